@@ -1,0 +1,330 @@
+#!/usr/bin/env python3
+"""Curated mutation testing of helisim: plant one plausible bug at a time and
+check that the test suite notices.
+
+Each mutation below is a one-line bug a real change could bring in (a sign, a
+dropped term, swapped indices, a wrong frame, an off-by-one in a table, a
+blade count or rotation direction hard-coded).  For each one the tool copies
+the tracked tree to a temporary folder, applies the mutation (the ``find``
+text must occur exactly once in the file, so a stale entry is an error, not a
+silent pass), builds and installs the mutated package into a private folder
+(``pip install --target``, with the build requirements of the current
+environment: run it from the project's venv after ``pip install meson
+meson-python ninja patchelf``), and runs the tests that the mutation's file
+needs against it.  A mutation is *killed* when a test fails, *survived* when
+all pass, *stillborn* when it does not build.
+
+Usage::
+
+    python tools/mutate.py                 # all mutations, table on stdout
+    python tools/mutate.py --only rb-gravity-sign tr-torque-sign
+    python tools/mutate.py --check         # every mutation still applies (fast; run by the tests)
+    python tools/mutate.py --list
+    python tools/mutate.py --json out.json
+
+The full run takes about 20-30 minutes on a 2-core machine (about 40 s a
+mutation: 5-10 s to build, the rest for its test selection).
+Equivalent mutations (no observable change) are listed in EQUIVALENT with
+the reason; they are not run.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@dataclass(frozen=True)
+class Mutation:
+    id: str
+    file: str
+    find: str
+    replace: str
+    what: str
+    tests: tuple[str, ...] = field(default_factory=tuple)
+
+
+# Test selections by component (paths relative to the repository root).
+T_ROTOR = ("tests/test_main_rotor.py", "tests/test_physics_cross_checks.py", "tests/test_trim.py")
+T_RB = ("tests/test_rigid_body.py", "tests/test_vehicle.py")
+T_INFLOW = ("tests/test_inflow.py", "tests/test_dynamic_inflow.py", "tests/test_trim.py")
+T_TR = ("tests/test_tail_rotor.py", "tests/test_trim.py")
+T_FUS = ("tests/test_fuselage.py", "tests/test_trim.py")
+T_TAIL = ("tests/test_empennage.py", "tests/test_physics_cross_checks.py")
+T_GROUND = ("tests/test_ground.py",)
+T_TURB = ("tests/test_turbulence.py",)
+T_ACT = ("tests/test_vehicle.py", "tests/test_inputs.py")
+T_AF = ("tests/test_airfoil.py", "tests/test_main_rotor.py")
+T_PY = ("tests/test_trim.py", "tests/test_simulate_cli.py", "tests/test_inputs.py")
+
+MUTATIONS: tuple[Mutation, ...] = (
+    # ---------------------------------------------------------------- rigid body
+    Mutation("rb-gravity-sign", "csrc/rigid_body.c",
+             "xdot[HS_W] = -(om[0] * v - om[1] * u) + g * T[8]",
+             "xdot[HS_W] = -(om[0] * v - om[1] * u) - g * T[8]",
+             "gravity sign in the heave equation (Eq. 2)", T_RB),
+    Mutation("rb-coriolis-v", "csrc/rigid_body.c",
+             "xdot[HS_V] = -(om[2] * u - om[0] * w)",
+             "xdot[HS_V] = -(om[2] * u + om[0] * w)",
+             "sign of one omega x V term in the sway equation", T_RB),
+    Mutation("rb-gyro-dropped", "csrc/rigid_body.c",
+             "rhs[1] = M_b[1] - wxh[1];",
+             "rhs[1] = M_b[1];",
+             "gyroscopic term omega x I omega dropped in pitch (Eq. 3)", T_RB),
+    Mutation("rb-euler-psi", "csrc/frames.c",
+             "E[6] = 0.0; E[7] = sf / ct;  E[8] = cf / ct;",
+             "E[6] = 0.0; E[7] = sf / ct;  E[8] = cf;",
+             "yaw-rate kinematics missing 1/cos(theta) (Eq. 4)", T_RB),
+    Mutation("rb-Tob-swap", "csrc/frames.c",
+             "T[6] = -st;     T[7] = ct * sf;                T[8] = ct * cf;",
+             "T[6] = -st;     T[7] = ct * cf;                T[8] = ct * sf;",
+             "roll terms swapped in the gravity row of T_ob (Eq. 5)", T_RB),
+    # ----------------------------------------------------------------- actuators
+    Mutation("act-rate-unclipped", "csrc/actuators.c",
+             "xdot_act[i] = clip(v, -rate[i], rate[i]);",
+             "xdot_act[i] = v;",
+             "actuator rate limit not applied", T_ACT),
+    Mutation("act-wrong-limit", "csrc/actuators.c",
+             "const double c = clip(cmd[i], lo[i], hi[i]);",
+             "const double c = clip(cmd[i], lo[i], hi[i > 0 ? i - 1 : 0]);",
+             "position limit of the neighbouring channel (off by one)", T_ACT),
+    # ------------------------------------------------------------------ fuselage
+    Mutation("fus-moment-transfer", "csrc/fuselage.c",
+             "M_b[1] = Ma[1] + (r[2] * F[0] - r[0] * F[2]);",
+             "M_b[1] = Ma[1];",
+             "fuselage pitching moment not transferred to the CG", T_FUS),
+    Mutation("fus-table-offbyone", "csrc/fuselage.c",
+             "const size_t o1 = o0 + na;",
+             "const size_t o1 = o0 + na + 1;",
+             "fuselage table: wrong neighbouring row in beta (off by one)", T_FUS),
+    Mutation("fus-beta-sign", "csrc/fuselage.c",
+             "const double beta = atan2(va[1], sqrt(uw2));",
+             "const double beta = atan2(-va[1], sqrt(uw2));",
+             "sideslip sign flipped in the fuselage table lookup", T_FUS),
+    # ------------------------------------------------------------------- airfoil
+    Mutation("af-interp-offbyone", "csrc/airfoil.c",
+             "return (1.0 - f) * row[i] + f * row[i + 1];",
+             "return (1.0 - f) * row[i] + f * row[i];",
+             "airfoil table: no interpolation to the next alpha", T_AF),
+    Mutation("af-re-row", "csrc/airfoil.c",
+             "const size_t o1 = (n_re > 1) ? o0 + n_alpha : o0;",
+             "const size_t o1 = o0;",
+             "airfoil table: Reynolds-number interpolation dropped", T_AF),
+    # ----------------------------------------------------------------- empennage
+    Mutation("tail-vt-normal", "csrc/model.c",
+             "const hs_tail_surface_t vt = {p->S_VT, p->x_VT, p->y_VT, p->z_VT, {0.0, 1.0, 0.0},",
+             "const hs_tail_surface_t vt = {p->S_VT, p->x_VT, p->y_VT, p->z_VT, {0.0, 0.0, 1.0},",
+             "vertical tail given the horizontal tail's normal", T_TAIL),
+    Mutation("tail-rate-term", "csrc/empennage.c",
+             "V_air_b[1] + w[2] * r[0] - w[0] * r[2],",
+             "V_air_b[1] - w[2] * r[0] - w[0] * r[2],",
+             "sign of the yaw-rate velocity at the tail (fin damping)", T_TAIL),
+    # -------------------------------------------------------------------- ground
+    # ---------------------------------------------------------------- turbulence
+    # ---------------------------------------------------------------- main rotor
+    Mutation("mr-omegadot-lag", "csrc/main_rotor.c",
+             "fi->Omegadot = env->Omega_dot;",
+             "fi->Omegadot = 0.0;",
+             "rotor acceleration not passed to the flap-lag equations", T_ROTOR),
+    Mutation("mr-twist-sign", "csrc/main_rotor.c",
+             "const double twist = m->p.theta_wash * r / m->d.R_bl;",
+             "const double twist = -m->p.theta_wash * r / m->d.R_bl;",
+             "blade twist sign flipped (Eq. 24)", T_ROTOR),
+    Mutation("mr-azimuth-2blades", "csrc/main_rotor.c",
+             "2.0 * PI * (double)k / (double)p->N_b",
+             "PI * (double)k",
+             "blade azimuths hard-coded for two blades", T_ROTOR),
+    Mutation("mr-uniform-mu-swap", "csrc/main_rotor.c",
+             "solve_uniform_inflow(m, &env, kin, nb, w->mu, w->mu_z,",
+             "solve_uniform_inflow(m, &env, kin, nb, w->mu_z, w->mu,",
+             "mu and mu_z swapped in the uniform-inflow solve", T_ROTOR),
+    # ----------------------------------------------------------------- Python layer
+    Mutation("py-trim-vz-sign", "helisim/trim.py",
+             "res = heli._model.trim([V_N, V_E, -V_Z],",
+             "res = heli._model.trim([V_N, V_E, V_Z],",
+             "trim API's V_Z-up convention lost", T_PY),
+)
+
+#: Mutations judged equivalent (no observable behaviour change), with the reason.
+EQUIVALENT: dict[str, str] = {}
+
+
+def tracked_files(root: Path) -> list[str]:
+    out = subprocess.run(["git", "ls-files", "-z"], cwd=root, check=True,
+                         capture_output=True).stdout.decode()
+    return [f for f in out.split("\0") if f]
+
+
+def check(mutations, root: Path = ROOT) -> list[str]:
+    """Problems with the list: a find text absent or ambiguous, a test file missing."""
+    problems = []
+    ids = [m.id for m in mutations]
+    for dup in sorted({i for i in ids if ids.count(i) > 1}):
+        problems.append(f"duplicate id {dup}")
+    for m in mutations:
+        path = root / m.file
+        if not path.is_file():
+            problems.append(f"{m.id}: file {m.file} does not exist")
+            continue
+        n = path.read_text().count(m.find)
+        if n != 1:
+            problems.append(f"{m.id}: find text occurs {n} times in {m.file} (must be once)")
+        if m.find == m.replace:
+            problems.append(f"{m.id}: replace equals find")
+        for t in m.tests:
+            if not (root / t).is_file():
+                problems.append(f"{m.id}: test file {t} does not exist")
+        if not m.tests:
+            problems.append(f"{m.id}: no tests selected")
+    return problems
+
+
+def copy_tree(dst: Path) -> None:
+    for f in tracked_files(ROOT):
+        src = ROOT / f
+        if not src.is_file():
+            continue
+        out = dst / f
+        out.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, out)
+    shared = ROOT.parent / "shared"
+    if shared.is_dir():               # tests read ../shared/reference beside the tree
+        (dst.parent / "shared").symlink_to(shared.resolve())
+
+
+def build(tree: Path, target: Path, log: Path) -> bool:
+    env = dict(os.environ)
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-build-isolation",
+                        "--no-deps", "--target", str(target), str(tree)],
+                       capture_output=True, text=True, env=env)
+    log.write_text(r.stdout + r.stderr)
+    return r.returncode == 0
+
+
+FAILED_RE = re.compile(r"^(?:FAILED|ERROR) (\S+)", re.M)
+
+
+def run_tests(tree: Path, target: Path, tests, timeout: float) -> tuple[str, list[str], float]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(target) + os.pathsep + env.get("PYTHONPATH", "")
+    env["PATH"] = str(target / "bin") + os.pathsep + str(Path(sys.executable).parent) + os.pathsep \
+        + env.get("PATH", "")
+    t0 = time.perf_counter()
+    try:
+        r = subprocess.run([sys.executable, "-P", "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                            "--maxfail=5", "-rfE", "-o", "addopts=", *tests],
+                           cwd=tree, capture_output=True, text=True, env=env, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return "killed (timeout)", ["(timeout)"], time.perf_counter() - t0
+    dt = time.perf_counter() - t0
+    if r.returncode == 0:
+        return "survived", [], dt
+    killers = FAILED_RE.findall(r.stdout)
+    if not killers:
+        killers = [f"(pytest exit {r.returncode}) " + r.stdout.strip().splitlines()[-1]
+                   if r.stdout.strip() else f"(pytest exit {r.returncode})"]
+    return "killed", killers, dt
+
+
+def run_one(m: Mutation | None, tests, timeout: float, keep: bool) -> dict:
+    with tempfile.TemporaryDirectory(prefix="hs-mutant-") as tmp:
+        tree = Path(tmp) / "tree"
+        target = Path(tmp) / "site"
+        copy_tree(tree)
+        if m is not None:
+            p = tree / m.file
+            p.write_text(p.read_text().replace(m.find, m.replace, 1))
+        t0 = time.perf_counter()
+        ok = build(tree, target, Path(tmp) / "build.log")
+        t_build = time.perf_counter() - t0
+        if not ok:
+            log = (Path(tmp) / "build.log").read_text()
+            return {"status": "stillborn", "killers": [log.strip().splitlines()[-1] if log else ""],
+                    "t_build": t_build, "t_test": 0.0}
+        status, killers, t_test = run_tests(tree, target, tests, timeout)
+        if keep:
+            shutil.copytree(tmp, ROOT / "build" / f"mutant-{m.id if m else 'baseline'}",
+                            dirs_exist_ok=True, symlinks=True)
+        return {"status": status, "killers": killers, "t_build": t_build, "t_test": t_test}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--only", nargs="+", metavar="ID", help="run only these mutations")
+    ap.add_argument("--check", action="store_true", help="check that every mutation applies; run nothing")
+    ap.add_argument("--list", action="store_true", help="list the mutations")
+    ap.add_argument("--json", type=Path, help="write the results as JSON here")
+    ap.add_argument("--timeout", type=float, default=600.0, help="test timeout per mutation [s]")
+    ap.add_argument("--no-baseline", action="store_true",
+                    help="skip the unmutated run that checks the selections pass")
+    ap.add_argument("--keep", action="store_true", help="keep mutated trees under build/")
+    args = ap.parse_args(argv)
+
+    problems = check(MUTATIONS)
+    if args.check or problems:
+        for p in problems:
+            print(f"mutate.py: {p}", file=sys.stderr)
+        if not problems:
+            print(f"{len(MUTATIONS)} mutations apply cleanly ({len(EQUIVALENT)} documented equivalent)")
+        return 1 if problems else 0
+    if args.list:
+        for m in MUTATIONS:
+            print(f"{m.id:24s} {m.file:24s} {m.what}")
+        return 0
+    todo = list(MUTATIONS)
+    if args.only:
+        unknown = set(args.only) - {m.id for m in MUTATIONS}
+        if unknown:
+            print(f"mutate.py: unknown mutation id(s): {', '.join(sorted(unknown))}", file=sys.stderr)
+            return 2
+        todo = [m for m in MUTATIONS if m.id in args.only]
+    todo = [m for m in todo if m.id not in EQUIVALENT]
+
+    results = {}
+    if not args.no_baseline:
+        sel = sorted({t for m in todo for t in m.tests})
+        print(f"baseline: unmutated tree against {len(sel)} test files ...", flush=True)
+        base = run_one(None, sel, args.timeout, False)
+        if base["status"] != "survived":
+            print(f"mutate.py: the unmutated tree fails its own selection: {base}", file=sys.stderr)
+            return 1
+        print(f"baseline passes ({base['t_build']:.0f} s build, {base['t_test']:.0f} s tests)")
+    t_all = time.perf_counter()
+    for i, m in enumerate(todo, 1):
+        print(f"[{i}/{len(todo)}] {m.id} ...", end=" ", flush=True)
+        r = run_one(m, m.tests, args.timeout, args.keep)
+        results[m.id] = {"file": m.file, "what": m.what, **r}
+        print(f"{r['status']} ({r['t_build'] + r['t_test']:.0f} s)", flush=True)
+
+    print()
+    print(f"{'mutation':24s} {'status':10s} {'file':22s} killed by / what")
+    print("-" * 100)
+    for mid, r in results.items():
+        killers = ", ".join(k.split("::")[-1] for k in r["killers"][:3]) or r["what"]
+        print(f"{mid:24s} {r['status']:10s} {r['file']:22s} {killers}")
+    for mid, why in EQUIVALENT.items():
+        print(f"{mid:24s} {'equivalent':10s} {'':22s} {why}")
+    n_surv = sum(r["status"] == "survived" for r in results.values())
+    n_kill = sum(r["status"].startswith("killed") for r in results.values())
+    n_still = sum(r["status"] == "stillborn" for r in results.values())
+    print(f"\n{n_kill} killed, {n_surv} survived, {n_still} stillborn, {len(EQUIVALENT)} equivalent; "
+          f"{time.perf_counter() - t_all:.0f} s")
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps({"results": results, "equivalent": EQUIVALENT}, indent=2))
+    return 1 if n_surv or n_still else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
