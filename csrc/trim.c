@@ -4,6 +4,9 @@
  * A trim is a flight condition whose revolution-averaged accelerations vanish
  * (paper: the inertial linear accelerations dV_N/dt, dV_E/dt, dV_Z/dt and the
  * angular accelerations dp/dt, dq/dt, dr/dt; in autorotation also dOmega/dt).
+ * With body rates (a steady turn) the body-axis accelerations du/dt, dv/dt,
+ * dw/dt vanish instead: the inertial acceleration is then the centripetal
+ * omega x V, not zero.
  * The unknowns are the four controls and the roll and pitch angles, plus the
  * rotor speed in autorotation; the inertial velocity, the body rates, the
  * heading and the altitude are given.
@@ -158,13 +161,14 @@ static int residual(const trim_ctx_t *c, const double *z, double *x_warm, int re
     int st = hs_periodic_average(m, x, &in, revs, 1, avg);
     if (st != HS_OK) return st;
     memcpy(x_warm, avg->x_start, (size_t)m->d.nx * sizeof(double));
-    /* inertial acceleration in F_o: T_ob (dV_b/dt + omega x V_b) */
-    double T[9], a[3], wxv[3], ao[3];
+    /* Steady flight, straight or turning: the body-axis velocity is constant,
+     * dV_b/dt = 0 (expressed in F_o for scaling).  In straight flight this is
+     * the paper's dV_N/dt = dV_E/dt = dV_Z/dt = 0; in a turn at body rates
+     * omega the inertial acceleration is the centripetal omega x V_b, which
+     * the trim must not cancel. */
+    double T[9], a[3], ao[3];
     hs_T_ob(z[4], z[5], c->spec->psi, T);
-    const double om[3] = {avg->x_start[HS_P], avg->x_start[HS_Q], avg->x_start[HS_R]};
-    const double vb[3] = {avg->x_start[HS_U], avg->x_start[HS_V], avg->x_start[HS_W]};
-    hs_cross(om, vb, wxv);
-    for (int i = 0; i < 3; ++i) a[i] = avg->xdot[HS_U + i] + wxv[i];
+    for (int i = 0; i < 3; ++i) a[i] = avg->xdot[HS_U + i];
     hs_mat3_vec(T, a, ao);
     for (int i = 0; i < 3; ++i) {
         r[i] = ao[i];
