@@ -592,7 +592,10 @@ def test_thrust_monotone_in_collective_and_torque_positive():
         loads, _ = settled(h, h.initial_state(altitude=ALT), u, nrev=10)
         T.append(np.mean([L["thrust"] for L in loads]))
         Q.append(np.mean([L["torque"] for L in loads]))
-        assert all(L["power"] == pytest.approx(L["torque"] * h.params.Omega_nom) for L in loads)
+        # momentum theory: the power absorbed is at least the ideal induced power
+        P = np.mean([L["power"] for L in loads])
+        P_ideal = max(T[-1], 0.0) ** 1.5 / math.sqrt(2 * h.params.rho * math.pi * h.params.R_rot ** 2)
+        assert P > P_ideal, (deg, P, P_ideal)
     assert abs(T[0]) < 1.0
     assert np.all(np.diff(T) > 5.0), T
     assert np.all(np.array(Q) > 0.0), Q

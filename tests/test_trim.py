@@ -67,7 +67,10 @@ def test_hover_trim_values_are_physical(hover, heli):
     # vehicle rolls right (phi > 0) to balance that side force
     assert hover.theta_TR > 0 and hover.phi > 0
     assert 0 < hover.power_TR < 0.2 * hover.power
-    assert hover.torque * p.Omega_nom == pytest.approx(hover.power, rel=1e-9)
+    # momentum theory: the ideal induced power T^1.5 / sqrt(2 rho A) is a lower bound, and
+    # a small rotor's figure of merit lies between 0.4 and 0.8 (profile power, tip loss)
+    P_ideal = hover.thrust ** 1.5 / math.sqrt(2 * p.rho * math.pi * p.R_rot ** 2)
+    assert 0.4 < P_ideal / hover.power < 0.8
 
 
 def test_bucket_speed_near_11_to_13_m_s(heli):

@@ -169,7 +169,16 @@ for col, (axis, sw) in enumerate(sweeps.items()):
 ax[0, 0].set_ylabel("collectives [deg]"); ax[1, 0].set_ylabel("attitude [deg]"); ax[2, 0].set_ylabel("power [W]")
 fig.tight_layout()
 P = sweeps["V_N"]["power"]
-print("bucket speed ~ %.0f m/s" % sweeps["V_N"].values[np.argmin(P)])"""),
+bucket = sweeps["V_N"].values[np.argmin(P)]
+print("bucket speed ~ %.0f m/s" % bucket)
+# the paper's trends (Section 7.1): a power bucket at 11-13 m/s (sampled every 2 m/s here),
+# more power in hover than at the bucket and at 20 m/s than at the bucket, more power
+# sideward to starboard than to port for the CW rotor, and more power in climb than in hover
+assert 9.0 <= bucket <= 14.0 and P[0] > P.min() and P[-1] > P.min()
+PE, VE = sweeps["V_E"]["power"], sweeps["V_E"].values
+assert PE[VE == 8.0][0] > PE[VE == -8.0][0]
+PZ, VZ = sweeps["V_Z"]["power"], sweeps["V_Z"].values
+assert PZ[VZ == 4.0][0] > PZ[VZ == 0.0][0]"""),
     ("markdown", """## Steady autorotation and the local LTI model in hover
 
 The paper's third dynamic test case starts from a steady autorotation at
@@ -180,7 +189,12 @@ print(auto.summary())
 hover = heli.trim()
 lin = heli.linearize(hover)
 print(lin.reduced.mode_table())
-print("time to double [s]:", lin.reduced.time_to_double())"""),
+t2 = lin.reduced.time_to_double()
+print("time to double [s]:", t2)
+# the paper: steady autorotation at (6, -6) m/s exists near the nominal rotor speed, and
+# the hover's unstable modes double in 0.9-2.3 s
+assert auto.converged and abs(auto.Omega / heli.params.Omega_nom - 1) < 0.15
+assert len(t2) > 0 and all(0.9 <= t <= 2.3 for t in t2)"""),
 ]
 
 NOTEBOOKS = {"01_rigid_body.ipynb": RIGID_BODY, "02_main_rotor.ipynb": MAIN_ROTOR,
