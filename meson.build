@@ -7,6 +7,7 @@ project('helisim', 'c',
 py = import('python').find_installation(pure: false)
 cc = meson.get_compiler('c')
 m_dep = cc.find_library('m', required: false)
+threads_dep = dependency('threads')
 
 # LAPACKE: the pinned scipy-openblas32 wheel (default; its header prefixes
 # every symbol with "scipy_"), or a system LAPACKE found by pkg-config.
@@ -54,13 +55,14 @@ core_sources = files(
   'csrc/ground.c',
   'csrc/turbulence.c',
   'csrc/trim.c',
+  'csrc/batch.c',
 )
 
 # The C core: strict warnings as errors (DESIGN.md Section 3).
 core_lib = static_library('helisim_core', core_sources,
   include_directories: inc,
   c_args: lapacke_args,
-  dependencies: [lapacke_dep, m_dep],
+  dependencies: [lapacke_dep, m_dep, threads_dep],
   override_options: ['werror=true'],
   pic: true,
   install: false)
@@ -73,7 +75,7 @@ py.extension_module('_core', 'csrc/python/coremodule.c',
   c_args: ['-isystem', numpy_inc],
   override_options: ['werror=true'],
   link_with: core_lib,
-  dependencies: [lapacke_dep, m_dep],
+  dependencies: [lapacke_dep, m_dep, threads_dep],
   install_rpath: rpath,
   subdir: 'helisim',
   install: true)

@@ -17,11 +17,26 @@
 
 #define HS_LINALG_MAXN 64
 
+/* Row-major in and out, as the header says, but through LAPACKE's
+ * column-major work routine on stack copies: the row-major LAPACKE driver
+ * transposes into heap buffers on every call, and this solve sits in the
+ * derivative's hot path (the 6x6 body-rotor coupling).  The transposes are
+ * the ones that driver makes, so the results are the same bit for bit. */
 int hs_linalg_solve(int n, int nrhs, double *A, double *B)
 {
-    if (A == NULL || B == NULL || n < 1 || nrhs < 1 || n > HS_LINALG_MAXN) return HS_EINVAL;
+    if (A == NULL || B == NULL || n < 1 || nrhs < 1 || n > HS_LINALG_MAXN || nrhs > HS_LINALG_MAXN)
+        return HS_EINVAL;
     lapack_int ipiv[HS_LINALG_MAXN];
-    lapack_int info = HS_LAPACKE(dgesv)(LAPACK_ROW_MAJOR, n, nrhs, A, n, ipiv, B, nrhs);
+    double Ac[HS_LINALG_MAXN * HS_LINALG_MAXN], Bc[HS_LINALG_MAXN * HS_LINALG_MAXN];
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) Ac[j * n + i] = A[i * n + j];
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < nrhs; ++j) Bc[j * n + i] = B[i * nrhs + j];
+    lapack_int info = HS_LAPACKE(dgesv_work)(LAPACK_COL_MAJOR, n, nrhs, Ac, n, ipiv, Bc, n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) A[i * n + j] = Ac[j * n + i];
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < nrhs; ++j) B[i * nrhs + j] = Bc[j * n + i];
     if (info > 0) return HS_ESINGULAR;
     if (info < 0) return HS_ELAPACK;
     return HS_OK;

@@ -30,10 +30,12 @@ from .turbulence import Dryden  # noqa: E402
 from .trim import TrimError, TrimResult, TrimSweep, trim, trim_sweep  # noqa: E402
 from .linear import LinearModel, Linearization, linearize  # noqa: E402
 from . import validation  # noqa: E402
+from .batch import Batch  # noqa: E402
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "Batch",
     "CONTROL_NAMES",
     "Dryden",
     "LinearModel",

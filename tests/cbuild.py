@@ -38,7 +38,7 @@ def openblas_flags() -> tuple[list[str], list[str]]:
 
     cflags = [f"-I{ob.get_include_dir()}", "-DHS_SCIPY_OPENBLAS=1"]
     libdir = ob.get_lib_dir()
-    lflags = [f"-L{libdir}", f"-Wl,-rpath,{libdir}", f"-l{ob.get_library()}", "-lm"]
+    lflags = [f"-L{libdir}", f"-Wl,-rpath,{libdir}", f"-l{ob.get_library()}", "-lm", "-pthread"]
     return cflags, lflags
 
 

@@ -570,6 +570,57 @@ double hs_rng_uniform(uint64_t s[4]);
 void hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
 
 
+/* ------------------------------------------------------- batched stepping
+ * N vehicles sharing one immutable model, stepped together (csrc/batch.c).
+ * The batch owns its memory: the states as one contiguous row-major (N, nx)
+ * block (vehicle i at state + i nx), a time [s], a status (enum hs_status;
+ * HS_OK while the vehicle runs) and a "which state" index per vehicle (the
+ * state entry that made it fail, -1 when none is named).  Each vehicle is
+ * advanced by hs_step() itself, so a batch of N gives, bit for bit, what N
+ * hs_step() calls give, whatever the thread count and wherever the vehicle
+ * sits.  A vehicle whose step fails is frozen at its last good RK4 step with
+ * the step's status and is skipped by later calls until hs_batch_reset();
+ * the others go on.  A pool of worker threads is created once with the batch
+ * (contiguous blocks of vehicles, one per thread); hs_batch_step neither
+ * allocates nor touches global state.  One hs_batch_step() call at a time per
+ * batch (different batches may run concurrently, also on one model). */
+typedef struct hs_batch hs_batch_t;
+
+/* Create a batch of n >= 1 vehicles on model m (which must outlive it) with
+ * `threads` worker threads in all (threads <= 0: the number of online
+ * processors; at most n are used).  States, times and "which" entries start at
+ * zero, statuses at HS_OK.  HS_EINVAL for a NULL pointer or n < 1; HS_ENOMEM
+ * when memory or threads cannot be had. */
+int hs_batch_create(const hs_model_t *m, int n, int threads, hs_batch_t **out);
+/* Stop the threads and free the batch (NULL: nothing). */
+void hs_batch_free(hs_batch_t *b);
+
+int hs_batch_n(const hs_batch_t *b);        /* number of vehicles */
+int hs_batch_nx(const hs_batch_t *b);       /* state length of one vehicle */
+int hs_batch_threads(const hs_batch_t *b);  /* threads in use (the caller's included) */
+double *hs_batch_state(hs_batch_t *b);      /* (n, nx) row-major, writable */
+double *hs_batch_time(hs_batch_t *b);       /* (n) [s], writable */
+const int *hs_batch_status(const hs_batch_t *b); /* (n) enum hs_status */
+const int *hs_batch_which(const hs_batch_t *b);  /* (n) failing state index or -1 */
+
+/* Advance every running vehicle by nsteps >= 0 RK4 steps of dt [s] (dt <= 0:
+ * the model's dt_default) with its inputs held over the call.  Inputs, row i
+ * for vehicle i, row-major: controls (n, HS_NU) [rad], required; wind_E
+ * (n, 3) [m/s] in F_E, force_b (n, 3) [N] and moment_b (n, 3) [N m] in body
+ * axes, engine_failed (n) (nonzero: failed): each may be NULL (zero).
+ * Returns HS_EINVAL for bad arguments (nothing stepped), HS_ENONFINITE for a
+ * non-finite dt, else HS_OK; the per-vehicle outcome is in
+ * hs_batch_status().  n_failed (may be NULL) receives the number of vehicles
+ * that are stopped after the call. */
+int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
+                  const double *force_b, const double *moment_b, const int *engine_failed,
+                  double dt, int nsteps, int *n_failed);
+
+/* Restart vehicle i: copy x (nx entries; NULL keeps the state) into its row,
+ * set its time to t and its status to HS_OK.  HS_EINVAL for a bad index or a
+ * non-finite x or t (nothing changed then). */
+int hs_batch_reset(hs_batch_t *b, int i, const double *x, double t);
+
 /* ------------------------------------------------------------ frames, maths */
 /* T_ob of Eq. 5 (body -> F_o), row-major. */
 void hs_T_ob(double phi, double theta, double psi, double T[9]);
@@ -580,9 +631,9 @@ void hs_T_ob(double phi, double theta, double psi, double T[9]);
  * (j, j+1) columns j and j+1 hold its real and imaginary parts. */
 int hs_linalg_eig(int n, double *A, double *wr, double *wi, double *vr);
 
-/* Solve A X = B for X (LAPACKE dgesv), n <= 64.  A is n x n row-major and is
- * overwritten by its LU factors; B is n x nrhs row-major and is
- * overwritten by X.  HS_ESINGULAR for a singular A. */
+/* Solve A X = B for X (LAPACKE dgesv), n <= 64, nrhs <= 64.  A is n x n
+ * row-major and is overwritten by its LU factors; B is n x nrhs row-major and
+ * is overwritten by X.  HS_ESINGULAR for a singular A.  No allocation. */
 int hs_linalg_solve(int n, int nrhs, double *A, double *B);
 
 #ifdef __cplusplus

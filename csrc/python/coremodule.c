@@ -914,6 +914,336 @@ static PyType_Spec Dryden_spec = {
     Py_TPFLAGS_DEFAULT | Py_TPFLAGS_IMMUTABLETYPE, Dryden_slots
 };
 
+/* ------------------------------------------------------------ Batch type
+ * N vehicles on one Model (csrc/batch.c).  The state, time, status and
+ * "which" arrays are NumPy views of the batch's C memory that keep the Batch
+ * object alive.  A Batch is initialised once (a second __init__ is refused,
+ * so the memory behind existing views is never freed early); a busy flag,
+ * set while the GIL is released, refuses a concurrent step or reset. */
+typedef struct {
+    PyObject_HEAD
+    hs_batch_t *batch;
+    PyObject *model_obj;        /* the ModelObject, kept alive */
+    const hs_model_t *model;    /* its hs_model_t when the batch was made */
+    PyObject *module;
+    int n, nx;
+    int busy;
+} BatchObject;
+
+static int Batch_init(BatchObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"model", "n", "threads", NULL};
+    PyObject *mo;
+    Py_ssize_t n, threads = 0;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "On|n:Batch", kwlist, &mo, &n, &threads))
+        return -1;
+    if (self->batch != NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "Batch is already initialised (create a new Batch instead)");
+        return -1;
+    }
+    PyObject *mod = PyType_GetModule(Py_TYPE(self));
+    if (mod == NULL) return -1;
+    core_state *s = get_state(mod);
+    if (!PyObject_TypeCheck(mo, s->ModelType)) {
+        PyErr_Format(PyExc_TypeError, "argument 'model' must be a helisim._core.Model, got %s",
+                     Py_TYPE(mo)->tp_name);
+        return -1;
+    }
+    ModelObject *model = (ModelObject *)mo;
+    if (check_model(model) < 0) return -1;
+    if (n < 1 || n > 100000000) {
+        PyErr_Format(PyExc_ValueError, "argument 'n' must be in 1..1e8 vehicles, got %zd", n);
+        return -1;
+    }
+    if (threads < 0 || threads > 1024) {
+        PyErr_Format(PyExc_ValueError, "argument 'threads' must be in 0..1024 (0: one per CPU), got %zd",
+                     threads);
+        return -1;
+    }
+    hs_batch_t *b = NULL;
+    int st = hs_batch_create(model->model, (int)n, (int)threads, &b);
+    if (st != HS_OK) {
+        if (st == HS_ENOMEM) PyErr_Format(PyExc_MemoryError, "cannot allocate a batch of %zd vehicles", n);
+        else PyErr_Format(PyExc_ValueError, "hs_batch_create: %s", hs_strerror(st));
+        return -1;
+    }
+    self->batch = b;
+    Py_INCREF(mo);
+    self->model_obj = mo;
+    self->model = model->model;
+    Py_INCREF(mod);
+    self->module = mod;
+    self->n = (int)n;
+    self->nx = hs_batch_nx(b);
+    return 0;
+}
+
+static void Batch_dealloc(BatchObject *self)
+{
+    PyTypeObject *tp = Py_TYPE(self);
+    hs_batch_free(self->batch);
+    Py_XDECREF(self->model_obj);
+    Py_XDECREF(self->module);
+    tp->tp_free((PyObject *)self);
+    Py_DECREF(tp);
+}
+
+static int batch_ready(BatchObject *self)
+{
+    if (self->batch == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "Batch is not initialised");
+        return -1;
+    }
+    if (((ModelObject *)self->model_obj)->model != self->model) {
+        PyErr_SetString(PyExc_RuntimeError, "the Model under this Batch was re-initialised; create a new Batch");
+        return -1;
+    }
+    if (self->busy) {
+        PyErr_SetString(PyExc_RuntimeError, "Batch is busy: another thread is stepping or resetting it");
+        return -1;
+    }
+    return 0;
+}
+
+static PyObject *shape_tuple(PyArrayObject *a)
+{
+    PyObject *shape = PyTuple_New(PyArray_NDIM(a));
+    if (shape != NULL)
+        for (int i = 0; i < PyArray_NDIM(a); ++i)
+            PyTuple_SET_ITEM(shape, i, PyLong_FromSsize_t(PyArray_DIM(a, i)));
+    return shape;
+}
+
+/* obj -> a new C-contiguous array of type `type` and shape (rows,) when
+ * cols == 0, else (rows, cols); safe casts only (non-contiguous input is
+ * copied); float64 entries must be finite (the message names the row and the
+ * column).  NULL with an exception naming `arg` otherwise. */
+static PyArrayObject *get_rows(PyObject *obj, const char *arg, int type, npy_intp rows, npy_intp cols,
+                               const char *const *colnames)
+{
+    PyArrayObject *a = (PyArrayObject *)PyArray_FromAny(obj, PyArray_DescrFromType(type), 0, 0,
+                                                        NPY_ARRAY_IN_ARRAY, NULL);
+    if (a == NULL) {
+        if (PyErr_ExceptionMatches(PyExc_TypeError) || PyErr_ExceptionMatches(PyExc_ValueError)) {
+            PyObject *et, *ev, *tb;
+            PyErr_Fetch(&et, &ev, &tb);
+            PyErr_Format(PyExc_TypeError, "argument '%s' must be convertible to %s without loss (%S)",
+                         arg, type == NPY_DOUBLE ? "float64" : "int32 (bool or int)", ev ? ev : Py_None);
+            Py_XDECREF(et); Py_XDECREF(ev); Py_XDECREF(tb);
+        }
+        return NULL;
+    }
+    const int ndim = cols == 0 ? 1 : 2;
+    if (PyArray_NDIM(a) != ndim || PyArray_DIM(a, 0) != rows || (ndim == 2 && PyArray_DIM(a, 1) != cols)) {
+        PyObject *shape = shape_tuple(a);
+        if (ndim == 1)
+            PyErr_Format(PyExc_ValueError, "argument '%s' must have shape (%zd,), got %S",
+                         arg, (Py_ssize_t)rows, shape ? shape : Py_None);
+        else
+            PyErr_Format(PyExc_ValueError, "argument '%s' must have shape (%zd, %zd), got %S",
+                         arg, (Py_ssize_t)rows, (Py_ssize_t)cols, shape ? shape : Py_None);
+        Py_XDECREF(shape);
+        Py_DECREF(a);
+        return NULL;
+    }
+    if (type == NPY_DOUBLE) {
+        const double *d = (const double *)PyArray_DATA(a);
+        const npy_intp nc = cols == 0 ? 1 : cols;
+        for (npy_intp i = 0; i < rows * nc; ++i)
+            if (!isfinite(d[i])) {
+                char val[32], nbuf[24];
+                snprintf(val, sizeof val, "%g", d[i]);
+                const npy_intp r = i / nc, c = i % nc;
+                const char *cn = colnames == STATE_ENTRIES ? state_entry_name(c, nbuf)
+                               : colnames != NULL ? colnames[c] : "";
+                PyErr_Format(PyExc_ValueError, "argument '%s' must be finite: entry [%zd, %zd] ('%s') is %s",
+                             arg, (Py_ssize_t)r, (Py_ssize_t)c, cn, val);
+                Py_DECREF(a);
+                return NULL;
+            }
+    }
+    return a;
+}
+
+static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"controls", "n", "dt", "wind", "force", "moment", "engine_failed", NULL};
+    PyObject *uo, *dto = NULL, *wo = NULL, *fo = NULL, *mo = NULL, *eo = NULL;
+    Py_ssize_t nsteps = 1;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O|n$OOOOO:step", kwlist,
+                                     &uo, &nsteps, &dto, &wo, &fo, &mo, &eo))
+        return NULL;
+    if (batch_ready(self) < 0) return NULL;
+    if (nsteps < 0 || nsteps > 1000000000) {
+        PyErr_Format(PyExc_ValueError, "argument 'n' must be in 0..1e9, got %zd", nsteps);
+        return NULL;
+    }
+    double dt = 0.0;
+    int r = get_finite_double(dto, "dt", &dt);
+    if (r < 0) return NULL;
+    if (r == 0 && !(dt > 0.0)) {
+        PyErr_Format(PyExc_ValueError, "argument 'dt' must be > 0 s, got %R", dto);
+        return NULL;
+    }
+    const npy_intp n = self->n;
+    PyArrayObject *u = NULL, *w = NULL, *f = NULL, *m = NULL, *e = NULL;
+    PyObject *result = NULL;
+    u = get_rows(uo, "controls", NPY_DOUBLE, n, HS_NU, CONTROL_NAMES);
+    if (u == NULL) goto done;
+    if (wo != NULL && wo != Py_None && (w = get_rows(wo, "wind", NPY_DOUBLE, n, 3, XYZ)) == NULL) goto done;
+    if (fo != NULL && fo != Py_None && (f = get_rows(fo, "force", NPY_DOUBLE, n, 3, XYZ)) == NULL) goto done;
+    if (mo != NULL && mo != Py_None && (m = get_rows(mo, "moment", NPY_DOUBLE, n, 3, XYZ)) == NULL) goto done;
+    if (eo != NULL && eo != Py_None && (e = get_rows(eo, "engine_failed", NPY_INT, n, 0, NULL)) == NULL)
+        goto done;
+    int st, nfail = 0;
+    self->busy = 1;
+    Py_BEGIN_ALLOW_THREADS
+    st = hs_batch_step(self->batch, (const double *)PyArray_DATA(u),
+                       w ? (const double *)PyArray_DATA(w) : NULL,
+                       f ? (const double *)PyArray_DATA(f) : NULL,
+                       m ? (const double *)PyArray_DATA(m) : NULL,
+                       e ? (const int *)PyArray_DATA(e) : NULL, dt, (int)nsteps, &nfail);
+    Py_END_ALLOW_THREADS
+    self->busy = 0;
+    if (st != HS_OK) {
+        raise_status(self->module, st, "batch step");
+        goto done;
+    }
+    result = PyLong_FromLong(nfail);
+done:
+    Py_XDECREF(u); Py_XDECREF(w); Py_XDECREF(f); Py_XDECREF(m); Py_XDECREF(e);
+    return result;
+}
+
+/* reset(index, states=None, t=None): restart the vehicles index (k,) from
+ * states (k, nx) (None: keep their states) at times t (k,) (None: 0). */
+static PyObject *Batch_reset(BatchObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"index", "states", "t", NULL};
+    PyObject *io, *xo = Py_None, *to = Py_None;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O|OO:reset", kwlist, &io, &xo, &to)) return NULL;
+    if (batch_ready(self) < 0) return NULL;
+    PyArrayObject *idx = (PyArrayObject *)PyArray_FromAny(io, PyArray_DescrFromType(NPY_INTP), 1, 1,
+                                                          NPY_ARRAY_IN_ARRAY, NULL);
+    if (idx == NULL) {
+        PyErr_Clear();
+        PyErr_SetString(PyExc_TypeError, "argument 'index' must be a 1-d array of vehicle indices (int)");
+        return NULL;
+    }
+    const npy_intp k = PyArray_DIM(idx, 0);
+    const npy_intp *ip = (const npy_intp *)PyArray_DATA(idx);
+    PyArrayObject *x = NULL, *t = NULL;
+    PyObject *result = NULL;
+    for (npy_intp j = 0; j < k; ++j)
+        if (ip[j] < 0 || ip[j] >= self->n) {
+            PyErr_Format(PyExc_IndexError, "argument 'index': vehicle %zd is out of range 0..%d",
+                         (Py_ssize_t)ip[j], self->n - 1);
+            goto done;
+        }
+    if (xo != Py_None && (x = get_rows(xo, "states", NPY_DOUBLE, k, self->nx, STATE_ENTRIES)) == NULL)
+        goto done;
+    if (to != Py_None && (t = get_rows(to, "t", NPY_DOUBLE, k, 0, NULL)) == NULL) goto done;
+    for (npy_intp j = 0; j < k; ++j) {
+        const double *xj = x ? (const double *)PyArray_DATA(x) + j * self->nx : NULL;
+        const double tj = t ? ((const double *)PyArray_DATA(t))[j] : 0.0;
+        if (hs_batch_reset(self->batch, (int)ip[j], xj, tj) != HS_OK) {
+            PyErr_SetString(PyExc_ValueError, "reset: invalid state or time");
+            goto done;
+        }
+    }
+    Py_INCREF(Py_None);
+    result = Py_None;
+done:
+    Py_DECREF(idx); Py_XDECREF(x); Py_XDECREF(t);
+    return result;
+}
+
+/* A view of batch memory (1-d (n,) or 2-d (n, nx)) that keeps self alive. */
+static PyObject *batch_view(BatchObject *self, void *data, int type, int ndim, int writable)
+{
+    if (self->batch == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "Batch is not initialised");
+        return NULL;
+    }
+    npy_intp dims[2] = {self->n, self->nx};
+    PyObject *a = PyArray_New(&PyArray_Type, ndim, dims, type, NULL, data, 0,
+                              NPY_ARRAY_CARRAY, NULL);
+    if (a == NULL) return NULL;
+    if (!writable) PyArray_CLEARFLAGS((PyArrayObject *)a, NPY_ARRAY_WRITEABLE);
+    Py_INCREF(self);
+    if (PyArray_SetBaseObject((PyArrayObject *)a, (PyObject *)self) < 0) {
+        Py_DECREF(a);
+        return NULL;
+    }
+    return a;
+}
+
+static PyObject *Batch_get_state(BatchObject *self, void *c)
+{
+    (void)c;
+    return batch_view(self, self->batch ? hs_batch_state(self->batch) : NULL, NPY_DOUBLE, 2, 1);
+}
+static PyObject *Batch_get_time(BatchObject *self, void *c)
+{
+    (void)c;
+    return batch_view(self, self->batch ? hs_batch_time(self->batch) : NULL, NPY_DOUBLE, 1, 1);
+}
+static PyObject *Batch_get_status(BatchObject *self, void *c)
+{
+    (void)c;
+    return batch_view(self, self->batch ? (void *)hs_batch_status(self->batch) : NULL, NPY_INT, 1, 0);
+}
+static PyObject *Batch_get_which(BatchObject *self, void *c)
+{
+    (void)c;
+    return batch_view(self, self->batch ? (void *)hs_batch_which(self->batch) : NULL, NPY_INT, 1, 0);
+}
+static PyObject *Batch_get_n(BatchObject *self, void *c) { (void)c; return PyLong_FromLong(self->n); }
+static PyObject *Batch_get_nx(BatchObject *self, void *c) { (void)c; return PyLong_FromLong(self->nx); }
+static PyObject *Batch_get_threads(BatchObject *self, void *c)
+{
+    (void)c;
+    return PyLong_FromLong(hs_batch_threads(self->batch));
+}
+
+static PyMethodDef Batch_methods[] = {
+    {"step", (PyCFunction)(void (*)(void))Batch_step, METH_VARARGS | METH_KEYWORDS,
+     "step(controls, n=1, *, dt=None, wind=None, force=None, moment=None, engine_failed=None) -> "
+     "number of stopped vehicles"},
+    {"reset", (PyCFunction)(void (*)(void))Batch_reset, METH_VARARGS | METH_KEYWORDS,
+     "reset(index, states=None, t=None): restart the vehicles index with status OK"},
+    {NULL, NULL, 0, NULL}
+};
+
+static PyGetSetDef Batch_getset[] = {
+    {"state", (getter)Batch_get_state, NULL, "(n, nx) float64 view of the states (writable)", NULL},
+    {"time", (getter)Batch_get_time, NULL, "(n,) float64 view of the times [s] (writable)", NULL},
+    {"status", (getter)Batch_get_status, NULL, "(n,) int32 read-only view of the statuses (hs_status)", NULL},
+    {"which", (getter)Batch_get_which, NULL, "(n,) int32 read-only view: state index named by a failure, -1", NULL},
+    {"n", (getter)Batch_get_n, NULL, "number of vehicles", NULL},
+    {"nx", (getter)Batch_get_nx, NULL, "state length of one vehicle", NULL},
+    {"threads", (getter)Batch_get_threads, NULL, "threads used by step (the caller's included)", NULL},
+    {NULL, NULL, NULL, NULL, NULL}
+};
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"
+static PyType_Slot Batch_slots[] = {
+    {Py_tp_doc, "Batch(model, n, threads=0): n vehicles on one Model, stepped in C by a thread pool."},
+    {Py_tp_new, PyType_GenericNew},
+    {Py_tp_init, (void *)Batch_init},
+    {Py_tp_dealloc, (void *)Batch_dealloc},
+    {Py_tp_methods, Batch_methods},
+    {Py_tp_getset, Batch_getset},
+    {0, NULL}
+};
+#pragma GCC diagnostic pop
+
+static PyType_Spec Batch_spec = {
+    "helisim._core.Batch", sizeof(BatchObject), 0,
+    Py_TPFLAGS_DEFAULT | Py_TPFLAGS_IMMUTABLETYPE, Batch_slots
+};
+
 /* ------------------------------------------------------ module functions */
 static PyObject *core_param_table(PyObject *module, PyObject *noargs)
 {
@@ -1103,6 +1433,11 @@ static int core_exec(PyObject *m)
     s->DrydenType = (PyTypeObject *)PyType_FromModuleAndSpec(m, &Dryden_spec, NULL);
     if (s->DrydenType == NULL) return -1;
     if (PyModule_AddType(m, s->DrydenType) < 0) return -1;
+    PyObject *batch_type = PyType_FromModuleAndSpec(m, &Batch_spec, NULL);
+    if (batch_type == NULL) return -1;
+    int batch_added = PyModule_AddType(m, (PyTypeObject *)batch_type);
+    Py_DECREF(batch_type);
+    if (batch_added < 0) return -1;
 
     PyObject *names = state_names(2);
     if (names == NULL) return -1;

@@ -1,0 +1,260 @@
+/*
+ * batch.c - N vehicles on one immutable model, stepped together by a pool of
+ * worker threads (see "batched stepping" in helisim.h).
+ *
+ * Between the binding and the integrator: knows nothing of Python.  Each
+ * vehicle is advanced by hs_step() (the one RK4 of the library), so a batch
+ * reproduces single-vehicle stepping bit for bit.  The pool is created once
+ * per batch; a call hands every thread one contiguous block of vehicles
+ * (block k = vehicles [k n / T, (k+1) n / T)), the calling thread doing block
+ * 0, and waits for all blocks.  Vehicles never share data, so the partition
+ * cannot change any result.  Nothing is allocated after hs_batch_create().
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "helisim.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* One call's arguments, shared read-only by the workers. */
+typedef struct batch_job {
+    const double *controls, *wind_E, *force_b, *moment_b;
+    const int *engine_failed;
+    double dt;
+    int nsteps;
+} batch_job_t;
+
+typedef struct worker_arg {
+    struct hs_batch *b;
+    int k;        /* block index, 1..threads-1 */
+} worker_arg_t;
+
+struct hs_batch {
+    const hs_model_t *m;
+    int n, nx, threads;
+    double *x;       /* (n, nx) */
+    double *t;       /* (n) */
+    int *status;     /* (n) */
+    int *which;      /* (n) */
+    /* pool */
+    pthread_t *tid;  /* threads - 1 workers */
+    worker_arg_t *args;  /* one per worker */
+    pthread_mutex_t mu;
+    pthread_cond_t go, done;
+    unsigned long generation;  /* bumped by each call */
+    int pending;               /* workers still busy with this generation */
+    int quit;
+    batch_job_t job;
+    int started;               /* workers successfully started */
+};
+
+/* Index of the state entry that explains a failure, or -1: the first
+ * non-finite entry of the (frozen) state.  The place to name the state that
+ * left the model's envelope once hs_step reports it. */
+static int batch_which_state(const hs_model_t *m, const double *x, int status)
+{
+    (void)status;
+    const int nx = hs_model_nx(m);
+    for (int i = 0; i < nx; ++i)
+        if (!isfinite(x[i])) return i;
+    return -1;
+}
+
+/* Step vehicles [lo, hi) of b with the current job. */
+static void batch_run_block(hs_batch_t *b, int lo, int hi)
+{
+    const batch_job_t *j = &b->job;
+    const int nx = b->nx;
+    for (int i = lo; i < hi; ++i) {
+        if (b->status[i] != HS_OK) continue;   /* frozen until reset */
+        hs_input_t in;
+        memset(&in, 0, sizeof in);
+        for (int c = 0; c < HS_NU; ++c) in.controls[c] = j->controls[(size_t)i * HS_NU + c];
+        for (int c = 0; c < 3; ++c) {
+            if (j->wind_E) in.wind_E[c] = j->wind_E[(size_t)i * 3 + c];
+            if (j->force_b) in.force_b[c] = j->force_b[(size_t)i * 3 + c];
+            if (j->moment_b) in.moment_b[c] = j->moment_b[(size_t)i * 3 + c];
+        }
+        in.engine_failed = j->engine_failed ? (j->engine_failed[i] != 0) : 0;
+        double *x = b->x + (size_t)i * (size_t)nx;
+        const int st = hs_step(b->m, &b->t[i], x, &in, j->dt, j->nsteps);
+        if (st != HS_OK) {
+            b->status[i] = st;
+            b->which[i] = batch_which_state(b->m, x, st);
+        }
+    }
+}
+
+static void block_range(const hs_batch_t *b, int k, int *lo, int *hi)
+{
+    *lo = (int)((long long)k * b->n / b->threads);
+    *hi = (int)((long long)(k + 1) * b->n / b->threads);
+}
+
+static void *batch_worker(void *arg)
+{
+    hs_batch_t *b = ((worker_arg_t *)arg)->b;
+    const int k = ((worker_arg_t *)arg)->k;
+    unsigned long seen = 0;
+    pthread_mutex_lock(&b->mu);
+    for (;;) {
+        while (!b->quit && b->generation == seen) pthread_cond_wait(&b->go, &b->mu);
+        if (b->quit) break;
+        seen = b->generation;
+        pthread_mutex_unlock(&b->mu);
+        int lo, hi;
+        block_range(b, k, &lo, &hi);
+        batch_run_block(b, lo, hi);
+        pthread_mutex_lock(&b->mu);
+        if (--b->pending == 0) pthread_cond_signal(&b->done);
+    }
+    pthread_mutex_unlock(&b->mu);
+    return NULL;
+}
+
+static void batch_stop_workers(hs_batch_t *b)
+{
+    pthread_mutex_lock(&b->mu);
+    b->quit = 1;
+    pthread_cond_broadcast(&b->go);
+    pthread_mutex_unlock(&b->mu);
+    for (int k = 0; k < b->started; ++k) pthread_join(b->tid[k], NULL);
+    b->started = 0;
+}
+
+int hs_batch_create(const hs_model_t *m, int n, int threads, hs_batch_t **out)
+{
+    if (out == NULL) return HS_EINVAL;
+    *out = NULL;
+    if (m == NULL || n < 1) return HS_EINVAL;
+    if (threads <= 0) {
+        long nc = sysconf(_SC_NPROCESSORS_ONLN);
+        threads = nc > 0 ? (int)(nc < 1024 ? nc : 1024) : 1;
+    }
+    if (threads > n) threads = n;
+    hs_batch_t *b = calloc(1, sizeof *b);
+    if (b == NULL) return HS_ENOMEM;
+    b->m = m;
+    b->n = n;
+    b->nx = hs_model_nx(m);
+    b->threads = threads;
+    b->x = calloc((size_t)n * (size_t)b->nx, sizeof *b->x);
+    b->t = calloc((size_t)n, sizeof *b->t);
+    b->status = calloc((size_t)n, sizeof *b->status);
+    b->which = malloc((size_t)n * sizeof *b->which);
+    worker_arg_t *args = threads > 1 ? malloc((size_t)(threads - 1) * sizeof *args) : NULL;
+    b->tid = threads > 1 ? malloc((size_t)(threads - 1) * sizeof *b->tid) : NULL;
+    if (b->x == NULL || b->t == NULL || b->status == NULL || b->which == NULL
+        || (threads > 1 && (args == NULL || b->tid == NULL))) {
+        free(args);
+        free(b->tid);
+        free(b->x); free(b->t); free(b->status); free(b->which);
+        free(b);
+        return HS_ENOMEM;
+    }
+    for (int i = 0; i < n; ++i) b->which[i] = -1;
+    b->args = args;
+    if (pthread_mutex_init(&b->mu, NULL) != 0) goto fail_mu;
+    if (pthread_cond_init(&b->go, NULL) != 0) goto fail_go;
+    if (pthread_cond_init(&b->done, NULL) != 0) goto fail_done;
+    for (int k = 1; k < threads; ++k) {
+        args[k - 1].b = b;
+        args[k - 1].k = k;
+        if (pthread_create(&b->tid[k - 1], NULL, batch_worker, &args[k - 1]) != 0) {
+            batch_stop_workers(b);
+            pthread_cond_destroy(&b->done);
+            goto fail_done;
+        }
+        b->started = k;
+    }
+    *out = b;
+    return HS_OK;
+fail_done:
+    pthread_cond_destroy(&b->go);
+fail_go:
+    pthread_mutex_destroy(&b->mu);
+fail_mu:
+    free(args);
+    free(b->tid);
+    free(b->x); free(b->t); free(b->status); free(b->which);
+    free(b);
+    return HS_ENOMEM;
+}
+
+void hs_batch_free(hs_batch_t *b)
+{
+    if (b == NULL) return;
+    batch_stop_workers(b);
+    pthread_cond_destroy(&b->done);
+    pthread_cond_destroy(&b->go);
+    pthread_mutex_destroy(&b->mu);
+    free(b->args);
+    free(b->tid);
+    free(b->x);
+    free(b->t);
+    free(b->status);
+    free(b->which);
+    free(b);
+}
+
+int hs_batch_n(const hs_batch_t *b) { return b ? b->n : 0; }
+int hs_batch_nx(const hs_batch_t *b) { return b ? b->nx : 0; }
+int hs_batch_threads(const hs_batch_t *b) { return b ? b->threads : 0; }
+double *hs_batch_state(hs_batch_t *b) { return b ? b->x : NULL; }
+double *hs_batch_time(hs_batch_t *b) { return b ? b->t : NULL; }
+const int *hs_batch_status(const hs_batch_t *b) { return b ? b->status : NULL; }
+const int *hs_batch_which(const hs_batch_t *b) { return b ? b->which : NULL; }
+
+int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
+                  const double *force_b, const double *moment_b, const int *engine_failed,
+                  double dt, int nsteps, int *n_failed)
+{
+    if (b == NULL || controls == NULL || nsteps < 0) return HS_EINVAL;
+    if (!isfinite(dt)) return HS_ENONFINITE;
+    b->job.controls = controls;
+    b->job.wind_E = wind_E;
+    b->job.force_b = force_b;
+    b->job.moment_b = moment_b;
+    b->job.engine_failed = engine_failed;
+    b->job.dt = dt;
+    b->job.nsteps = nsteps;
+    if (b->threads > 1) {
+        pthread_mutex_lock(&b->mu);
+        b->pending = b->threads - 1;
+        ++b->generation;
+        pthread_cond_broadcast(&b->go);
+        pthread_mutex_unlock(&b->mu);
+    }
+    int lo, hi;
+    block_range(b, 0, &lo, &hi);
+    batch_run_block(b, lo, hi);
+    if (b->threads > 1) {
+        pthread_mutex_lock(&b->mu);
+        while (b->pending > 0) pthread_cond_wait(&b->done, &b->mu);
+        pthread_mutex_unlock(&b->mu);
+    }
+    if (n_failed != NULL) {
+        int nf = 0;
+        for (int i = 0; i < b->n; ++i) nf += b->status[i] != HS_OK;
+        *n_failed = nf;
+    }
+    return HS_OK;
+}
+
+int hs_batch_reset(hs_batch_t *b, int i, const double *x, double t)
+{
+    if (b == NULL || i < 0 || i >= b->n || !isfinite(t)) return HS_EINVAL;
+    if (x != NULL) {
+        for (int k = 0; k < b->nx; ++k)
+            if (!isfinite(x[k])) return HS_EINVAL;
+        memcpy(b->x + (size_t)i * (size_t)b->nx, x, (size_t)b->nx * sizeof *x);
+    }
+    b->t[i] = t;
+    b->status[i] = HS_OK;
+    b->which[i] = -1;
+    return HS_OK;
+}

@@ -1,0 +1,398 @@
+"""helisim.Batch: many vehicles stepped in C by a thread pool.
+
+Every vehicle of a batch is stepped by hs_step, the function behind
+Helicopter.step, so the comparisons below are exact (bit for bit): any
+difference would mean the batch mixes vehicles up, uses another integrator or
+lets threads interfere.
+"""
+from __future__ import annotations
+
+import gc
+import threading
+
+import numpy as np
+import pytest
+
+import helisim as hs
+from helisim import StateIndex as S
+
+
+@pytest.fixture(scope="module")
+def heli():
+    return hs.Helicopter(engine="limited")
+
+
+def _scatter(heli, n, seed=0):
+    """n different flight states and inputs around hover (every channel varied)."""
+    rng = np.random.default_rng(seed)
+    x = np.empty((n, heli.nx))
+    for i in range(n):
+        x[i] = heli.initial_state(altitude=30.0, u=rng.uniform(-3, 3), v=rng.uniform(-2, 2),
+                                  w=rng.uniform(-1, 1), phi=rng.uniform(-0.2, 0.2),
+                                  theta=rng.uniform(-0.2, 0.2), psi=rng.uniform(-3, 3),
+                                  p=rng.uniform(-0.3, 0.3), q=rng.uniform(-0.3, 0.3),
+                                  Omega=heli.params.Omega_nom * rng.uniform(0.95, 1.05))
+    u = np.column_stack([rng.uniform(0.04, 0.12, n), rng.uniform(-0.05, 0.05, n),
+                         rng.uniform(-0.05, 0.05, n), rng.uniform(0.0, 0.1, n)])
+    wind = rng.uniform(-3, 3, (n, 3))
+    force = rng.uniform(-5, 5, (n, 3))
+    moment = rng.uniform(-0.5, 0.5, (n, 3))
+    failed = rng.uniform(size=n) < 0.3
+    return x, u, wind, force, moment, failed
+
+
+def _single(heli, x, u, wind, force, moment, failed, nsteps):
+    return np.array([heli.step(x[i], u[i], n=nsteps, wind=wind[i], force=force[i], moment=moment[i],
+                               engine_failed=bool(failed[i])) for i in range(len(x))])
+
+
+def test_batch_equals_single_vehicle_steps_bit_for_bit(heli):
+    n, nsteps = 7, 12
+    x, u, wind, force, moment, failed = _scatter(heli, n)
+    b = hs.Batch(heli, n, threads=2)
+    b.state[:] = x
+    st = b.step(u, nsteps, wind=wind, force=force, moment=moment, engine_failed=failed)
+    assert np.all(st == 0)
+    ref = _single(heli, x, u, wind, force, moment, failed, nsteps)
+    assert np.array_equal(b.state, ref)
+    # per-vehicle time: nsteps default steps, accumulated as hs_step does
+    t_end = 0.0
+    for _ in range(nsteps):
+        t_end += heli.dt_default
+    assert np.array_equal(b.time, np.full(n, t_end))
+    # a second call goes on from there (time and state carried)
+    b.step(u, 3, wind=wind, force=force, moment=moment, engine_failed=failed)
+    ref2 = np.array([heli.step(ref[i], u[i], n=3, wind=wind[i], force=force[i], moment=moment[i],
+                               engine_failed=bool(failed[i]), t=t_end)
+                     for i in range(n)])
+    assert np.array_equal(b.state, ref2)
+
+
+def test_identical_whatever_the_thread_count(heli):
+    n = 13
+    x, u, wind, force, moment, failed = _scatter(heli, n, seed=3)
+    out = []
+    for threads in (1, 2, 3, 13):
+        b = hs.Batch(heli, n, threads=threads)
+        assert b.threads == threads
+        b.state[:] = x
+        b.step(u, 6, wind=wind, force=force, moment=moment, engine_failed=failed)
+        out.append(b.state.copy())
+    for o in out[1:]:
+        assert np.array_equal(o, out[0])
+    # more threads than vehicles: capped at n
+    assert hs.Batch(heli, 2, threads=8).threads == 2
+
+
+def test_identical_wherever_a_vehicle_sits(heli):
+    n = 6
+    x, u, wind, force, moment, failed = _scatter(heli, n, seed=5)
+    probe = [a[0].copy() for a in (x, u, wind, force, moment, failed)]
+    results = []
+    for pos in range(n):
+        xs, us, ws, fs, ms, es = (np.roll(a, pos, axis=0).copy() for a in (x, u, wind, force, moment, failed))
+        for a, p in zip((xs, us, ws, fs, ms, es), probe):
+            assert np.array_equal(a[pos], p)
+        b = hs.Batch(heli, n, threads=2)
+        b.state[:] = xs
+        b.step(us, 5, wind=ws, force=fs, moment=ms, engine_failed=es)
+        results.append(b.state[pos].copy())
+    for r in results[1:]:
+        assert np.array_equal(r, results[0])
+
+
+def _run(heli, x, u, nsteps, threads=2):
+    b = hs.Batch(heli, len(x), threads=threads)
+    b.state[:] = x
+    b.step(u, nsteps)
+    return b
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_nan_state_is_frozen_and_flagged_neighbours_unchanged(heli, threads):
+    n = 5
+    x, u, *_ = _scatter(heli, n, seed=7)
+    good = _run(heli, x, u, 4, threads)
+    bad_x = x.copy()
+    bad_x[2, S.Omega] = np.nan
+    b = _run(heli, bad_x, u, 4, threads)
+    assert b.status[2] == 3  # HS_ENONFINITE
+    assert b.which[2] == S.Omega  # the entry named
+    assert b.time[2] == 0.0  # no step taken
+    assert np.array_equal(b.state[2], bad_x[2], equal_nan=True)  # frozen where it was
+    others = [0, 1, 3, 4]
+    assert np.all(b.status[others] == 0)
+    assert np.array_equal(b.state[others], good.state[others])
+    assert any("vehicle 2" in line and "Omega" in line for line in b.explain())
+    # later calls skip it; the others go on
+    b.step(u, 2)
+    good.step(u, 2)
+    assert np.array_equal(b.state[2], bad_x[2], equal_nan=True)
+    assert np.array_equal(b.state[others], good.state[others])
+
+
+def test_over_speeding_rotor_is_stopped_neighbours_unchanged(heli):
+    """Random actions used to spin the rotor to 3.4e9 rad/s: such a vehicle must stop
+    (the status says why) and leave its neighbours untouched."""
+    n = 4
+    x, u, *_ = _scatter(heli, n, seed=8)
+    good = _run(heli, x, u, 3)
+    fast = x.copy()
+    fast[1, S.Omega] = 3.4e9
+    b = _run(heli, fast, u, 3)
+    assert b.status[1] != 0
+    assert b.time[1] < 3 * heli.dt_default
+    assert np.all(np.isfinite(b.state[1]))  # frozen at a (finite) last good step
+    assert np.array_equal(b.state[[0, 2, 3]], good.state[[0, 2, 3]])
+    assert np.all(b.status[[0, 2, 3]] == 0)
+
+
+def test_absurd_controls(heli):
+    """NaN controls are refused with the entry named; huge finite ones are clipped to the
+    actuator limits like Helicopter.step does, leaving the other vehicles alone."""
+    n = 3
+    x, u, *_ = _scatter(heli, n, seed=9)
+    b = hs.Batch(heli, n)
+    b.state[:] = x
+    bad = u.copy()
+    bad[1, 2] = np.nan
+    with pytest.raises(ValueError, match=r"'controls'.*\[1, 2\].*theta_1s"):
+        b.step(bad)
+    assert np.array_equal(b.state, x)  # nothing stepped
+    huge = u.copy()
+    huge[1] = [1e6, -1e6, 1e6, -1e6]
+    b.step(huge, 2)
+    assert np.all(b.status == 0)
+    ref = np.array([heli.step(x[i], huge[i], n=2) for i in range(n)])
+    assert np.array_equal(b.state, ref)
+    good = _run(heli, x, u, 2)
+    assert np.array_equal(b.state[[0, 2]], good.state[[0, 2]])
+
+
+def test_resets_through_the_view_and_reset(heli):
+    n = 4
+    x, u, *_ = _scatter(heli, n, seed=11)
+    b = hs.Batch(heli, n)
+    b.state[:] = x
+    b.step(u, 2)
+    # reset vehicle 3 by writing its row, and its time
+    b.state[3] = x[0]
+    b.time[3] = 0.0
+    b.step(u, 2)
+    assert np.array_equal(b.state[3], heli.step(x[0], u[3], n=2))
+    # named channel views write through
+    b["Omega"][0] = 150.0
+    assert b.state[0, S.Omega] == 150.0
+    assert b["Omega"].shape == (n,) and np.shares_memory(b["Omega"], b.state)
+    with pytest.raises(KeyError, match="Omgea"):
+        b["Omgea"]
+    # a frozen vehicle runs again after reset(mask, states)
+    b.state[1, S.u] = np.inf
+    b.step(u)
+    assert b.status[1] == 3
+    mask = np.zeros(n, bool)
+    mask[1] = True
+    b.reset(mask, x[1])
+    assert b.status[1] == 0 and b.which[1] == -1 and b.time[1] == 0.0
+    b.step(u, 2)
+    assert np.array_equal(b.state[1], heli.step(x[1], u[1], n=2))
+    # by indices, with times
+    b.reset([0, 2], x[[0, 2]], t=[1.0, 2.0])
+    assert np.array_equal(b.state[[0, 2]], x[[0, 2]]) and list(b.time[[0, 2]]) == [1.0, 2.0]
+    with pytest.raises(ValueError, match="'states'.*finite"):
+        b.reset([0], np.full(heli.nx, np.nan))
+    with pytest.raises(IndexError, match="'index'"):
+        b.reset([n])
+    with pytest.raises(ValueError, match="'mask'"):
+        b.reset(np.ones(n + 1, bool))
+
+
+def test_from_trim(heli):
+    tr = heli.trim()
+    b = hs.Batch.from_trim(heli, tr, 3)
+    assert np.array_equal(b.state, np.tile(tr.state, (3, 1)))
+    b.step(tr.controls, 24)
+    assert np.array_equal(b.state[2], heli.step(tr.state, tr.controls, n=24))
+    with pytest.raises(TypeError, match="trim_result"):
+        hs.Batch.from_trim(heli, tr.state, 3)
+
+
+def test_inputs_checked_naming_the_argument(heli):
+    n = 3
+    b = hs.Batch(heli, n)
+    x, u, *_ = _scatter(heli, n, seed=12)
+    b.state[:] = x
+    with pytest.raises(ValueError, match=r"'controls' must have shape \(3, 4\), got \(3, 3\)"):
+        b.step(u[:, :3])
+    with pytest.raises(TypeError, match="'controls'"):
+        b.step(u.astype(complex))
+    with pytest.raises(TypeError, match="'controls'"):
+        b.step([["a"] * 4] * 3)
+    with pytest.raises(ValueError, match=r"'wind' must have shape \(3, 3\)"):
+        b.step(u, wind=np.zeros((2, 3)))
+    with pytest.raises(ValueError, match=r"'wind'.*\[2, 1\].*'y'"):
+        w = np.zeros((3, 3))
+        w[2, 1] = np.inf
+        b.step(u, wind=w)
+    with pytest.raises(ValueError, match="'force'"):
+        b.step(u, force=np.zeros(3))
+    with pytest.raises(TypeError, match="'engine_failed'"):
+        b.step(u, engine_failed=np.zeros(3))  # float flags are not silently truncated
+    with pytest.raises(ValueError, match="'n'"):
+        b.step(u, -1)
+    with pytest.raises(TypeError, match="'n'"):
+        b.step(u, 1.5)
+    with pytest.raises(ValueError, match="'dt'"):
+        b.step(u, dt=-1.0)
+    assert np.array_equal(b.state, x) and np.all(b.time == 0)  # nothing stepped
+    # non-contiguous and other-dtype inputs are copied: same result as contiguous float64
+    big = np.zeros((n, 8))
+    big[:, ::2] = u
+    wind_f = np.asfortranarray(np.ones((n, 3), dtype=np.float32))
+    b.step(big[:, ::2], 2, wind=wind_f, engine_failed=[True, False, True])
+    ref = np.array([heli.step(x[i], u[i], n=2, wind=np.ones(3), engine_failed=i != 1) for i in range(n)])
+    assert np.array_equal(b.state, ref)
+    # a (4,) control vector is broadcast to all vehicles
+    b2 = hs.Batch(heli, n)
+    b2.state[:] = x
+    b2.step(u[0])
+    assert np.array_equal(b2.state[1], heli.step(x[1], u[0]))
+    with pytest.raises(TypeError, match="'heli'"):
+        hs.Batch(heli._model, 3)
+    with pytest.raises(ValueError, match="'n'"):
+        hs.Batch(heli, 0)
+    with pytest.raises(ValueError, match="'threads'"):
+        hs.Batch(heli, 3, threads=0)
+
+
+def test_views_keep_the_memory_alive_and_reinit_is_refused(heli):
+    b = hs.Batch(heli, 4)
+    b.state[:] = heli.initial_state(altitude=10.0)
+    view = b.state
+    status = b.status
+    with pytest.raises(RuntimeError, match="already initialised"):
+        b._b.__init__(heli._model, 8)
+    assert not status.flags.writeable
+    del b
+    gc.collect()
+    assert view.shape == (4, heli.nx) and np.all(view[:, S.x_Z] == -10.0)
+
+
+def test_two_batches_in_two_python_threads(heli):
+    """The GIL is released while C steps: two batches stepped from two Python threads at
+    once give what they give one after the other."""
+    n = 16
+    x, u, *_ = _scatter(heli, n, seed=13)
+    seq = _run(heli, x, u, 8, threads=1).state.copy()
+    batches = [hs.Batch(heli, n, threads=1) for _ in range(2)]
+    for b in batches:
+        b.state[:] = x
+    th = [threading.Thread(target=b.step, args=(u, 8)) for b in batches]
+    for t in th:
+        t.start()
+    for t in th:
+        t.join()
+    for b in batches:
+        assert np.array_equal(b.state, seq)
+
+
+def test_memory_and_repr(heli):
+    b = hs.Batch(heli, 10, threads=1)
+    assert b.bytes_per_vehicle == 8 * heli.nx + 16
+    assert len(b) == 10 and b.n == 10 and b.nx == heli.nx
+    assert "n=10" in repr(b)
+    assert hs.batch.status_name(3) == "non-finite"
+
+
+# ----------------------------------------------------------------- from C alone
+def _c_batch_program(tmp_path, name, extra_cflags=None):
+    from cbuild import ROOT, build, core_sources
+
+    return build(tmp_path / name, core_sources() + [ROOT / "tests" / "c" / "test_batch.c"],
+                 extra_cflags=extra_cflags)
+
+
+def _check_c_output(proc):
+    import re
+
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
+    assert m is not None, proc.stdout
+    assert int(m.group(1)) >= 60 and int(m.group(2)) == 0, proc.stdout
+
+
+def _need_compiler():
+    from cbuild import compiler
+
+    if compiler() is None:
+        pytest.skip("no C compiler on this machine (set $CC)")
+
+
+def test_c_batch_program(tmp_path):
+    import subprocess
+
+    _need_compiler()
+    exe = _c_batch_program(tmp_path, "test_batch")
+    proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
+    _check_c_output(proc)
+    assert "alloc counter: absent" in proc.stdout
+
+
+def test_no_allocation_inside_a_step(tmp_path):
+    """hs_batch_step and hs_step under an LD_PRELOAD malloc counter (tests/c/alloc_count.c):
+    zero allocations by any thread, LAPACKE included (its row-major driver used to make
+    two per derivative)."""
+    import os
+    import platform
+    import subprocess
+
+    from cbuild import ROOT, build
+
+    _need_compiler()
+    if platform.system() != "Linux":
+        pytest.skip(f"the allocation counter interposes glibc's allocator; this is {platform.system()}")
+    try:
+        shim = build(tmp_path / "alloc_count.so", [ROOT / "tests" / "c" / "alloc_count.c"], shared=True)
+    except RuntimeError as e:
+        pytest.skip(f"the allocation counter does not build here (not glibc?): {e}")
+    exe = _c_batch_program(tmp_path, "test_batch")
+    proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "LD_PRELOAD": str(shim)})
+    _check_c_output(proc)
+    assert "allocations in steps: 0" in proc.stdout, proc.stdout
+
+
+def test_c_batch_program_under_address_and_ub_sanitizers(tmp_path):
+    import os
+    import subprocess
+
+    from cbuild import compiler
+
+    _need_compiler()
+    src = tmp_path / "probe.c"
+    src.write_text("int main(void) { return 0; }\n")
+    probe = subprocess.run([compiler(), "-fsanitize=address,undefined", str(src), "-o", str(tmp_path / "probe")],
+                           capture_output=True, text=True)
+    if probe.returncode != 0 or subprocess.run([str(tmp_path / "probe")]).returncode != 0:
+        pytest.skip(f"the compiler {compiler()} cannot build and run -fsanitize=address,undefined here")
+    flags = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g"]
+    exe = _c_batch_program(tmp_path, "test_batch_san", flags)
+    env = {**os.environ, "ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0", "UBSAN_OPTIONS": "print_stacktrace=1"}
+    proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300, env=env)
+    _check_c_output(proc)
+    assert "ERROR: AddressSanitizer" not in proc.stderr and "runtime error" not in proc.stderr
+
+
+def test_linsolve_matches_numpy():
+    """hs_linalg_solve (now LAPACKE's column-major work routine on stack copies) against
+    NumPy's solver; 1e-12 relative: both are LU with partial pivoting on matrices of
+    condition number below 1e3, so they agree to a few ulp times the condition number."""
+    rng = np.random.default_rng(0)
+    for n in (1, 3, 6, 7, 20, 64):
+        A = rng.normal(size=(n, n)) + n * np.eye(n)
+        b = rng.normal(size=n)
+        assert np.linalg.cond(A) < 1e3
+        x = hs._core.linsolve(A, b)
+        assert np.allclose(x, np.linalg.solve(A, b), rtol=1e-12, atol=1e-12)
+    with pytest.raises(ValueError, match="singular"):
+        hs._core.linsolve(np.zeros((6, 6)), np.ones(6))
