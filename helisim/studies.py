@@ -1,0 +1,77 @@
+"""Chunk functions for Monte-Carlo studies (:func:`helisim.distributed.run_study`).
+
+Each takes the study's shared ``constants`` (a dict) and a chunk of rows (a
+pandas DataFrame) and returns one outcome row per case, stepping all of the
+chunk's vehicles together in one :class:`helisim.Batch`.  They are plain
+module-level functions so that Ray can ship them to its workers, and they
+are deterministic: a chunk gives the same outcomes wherever it runs.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .batch import Batch
+from .helicopter import Helicopter
+from .params import Params
+from .state import StateIndex as S
+
+__all__ = ["collective_step_chunk", "model_from_constants"]
+
+
+def model_from_constants(constants: dict, **kw) -> Helicopter:
+    """The study's helicopter: ``constants["params"]`` (a dict of parameter
+    overrides of the T-REX, default none), components and engine options."""
+    params = constants.get("params", {})
+    if not isinstance(params, dict):
+        raise TypeError(f"constants['params'] must be a dict of overrides, got {type(params).__name__}")
+    return Helicopter(Params.trex(**params), components=constants.get("components"), **kw)
+
+
+def collective_step_chunk(constants: dict, rows):
+    """Collective steps from a trimmed hover: climb rate and rotor droop.
+
+    Rows: ``dtheta_0`` [deg] collective step, ``P_max`` [W] engine power
+    limit (the "limited" engine: the rotor droops when the demand exceeds
+    it).  Constants: ``duration`` [s] (default 1.0), ``params``.
+    Outcomes: ``climb_rate`` [m/s] at the end (up positive), ``Omega_min``
+    [rad/s] over the run, ``status`` (the batch status name).
+    """
+    import pandas as pd
+
+    for col in ("dtheta_0", "P_max"):
+        if col not in rows:
+            raise KeyError(f"the study needs a column {col!r}")
+    dth = np.radians(rows["dtheta_0"].to_numpy(float))
+    P_max = rows["P_max"].to_numpy(float)
+    if not np.all(np.isfinite(dth)) or not np.all(np.isfinite(P_max)) or np.any(P_max <= 0):
+        bad = rows.index[~(np.isfinite(dth) & np.isfinite(P_max) & (P_max > 0))].tolist()
+        raise ValueError(f"rows {bad}: dtheta_0 must be finite and P_max finite and > 0 W")
+    duration = float(constants.get("duration", 1.0))
+    n = len(rows)
+    out = {"climb_rate": np.zeros(n), "Omega_min": np.zeros(n), "status": [""] * n}
+    # one batch per distinct engine limit (the limit is a model parameter)
+    for P in np.unique(P_max):
+        idx = np.flatnonzero(P_max == P)
+        c = dict(constants)
+        c["params"] = {**constants.get("params", {}), "P_max": float(P)}
+        heli = model_from_constants(c, engine="limited")
+        tr = heli.trim()
+        b = Batch.from_trim(heli, tr, len(idx), threads=1)
+        b.state[:, S.P_shaft] = tr.power
+        u = np.tile(tr.controls, (len(idx), 1))
+        u[:, 0] += dth[idx]
+        steps = max(1, int(round(duration / heli.dt_default)))
+        om_min = b["Omega"].copy()
+        for _ in range(steps // 12):
+            b.step(u, n=12)
+            om_min = np.minimum(om_min, b["Omega"])
+        x = b.state
+        # climb rate: minus the down component of the earth-axis velocity
+        from ._core import T_ob
+
+        climb = np.array([-(T_ob(*xi[[S.phi, S.theta, S.psi]]) @ xi[[S.u, S.v, S.w]])[2] for xi in x])
+        out["climb_rate"][idx] = climb
+        out["Omega_min"][idx] = om_min
+        for j, k in enumerate(idx):
+            out["status"][k] = "ok" if b.status[j] == 0 else f"status {int(b.status[j])}"
+    return pd.DataFrame(out)
