@@ -15,7 +15,7 @@ from .helicopter import Helicopter
 from .params import Params
 from .state import StateIndex as S
 
-__all__ = ["collective_step_chunk", "model_from_constants"]
+__all__ = ["collective_step_chunk", "model_from_constants", "worker_cache"]
 
 
 def model_from_constants(constants: dict, **kw) -> Helicopter:
@@ -27,14 +27,34 @@ def model_from_constants(constants: dict, **kw) -> Helicopter:
     return Helicopter(Params.trex(**params), components=constants.get("components"), **kw)
 
 
-def collective_step_chunk(constants: dict, rows):
+def worker_cache(constants: dict) -> dict:
+    """Per-worker state for the chunk functions (``init_fn`` of
+    :func:`helisim.distributed.run_study`): models and trims built on first
+    use and reused by every later chunk on the same worker."""
+    return {}
+
+
+def _trimmed(cache: dict, constants: dict, P_max: float):
+    key = ("limited", float(P_max))
+    if key not in cache:
+        c = dict(constants)
+        c["params"] = {**constants.get("params", {}), "P_max": float(P_max)}
+        heli = model_from_constants(c, engine="limited")
+        cache[key] = (heli, heli.trim())
+    return cache[key]
+
+
+def collective_step_chunk(constants: dict, rows, cache: dict | None = None):
     """Collective steps from a trimmed hover: climb rate and rotor droop.
 
     Rows: ``dtheta_0`` [deg] collective step, ``P_max`` [W] engine power
     limit (the "limited" engine: the rotor droops when the demand exceeds
-    it).  Constants: ``duration`` [s] (default 1.0), ``params``.
+    it).  Constants: ``duration`` [s] (default 1.0), ``params``, ``threads``
+    (of each chunk's Batch; default 1, one Ray worker per core).
     Outcomes: ``climb_rate`` [m/s] at the end (up positive), ``Omega_min``
-    [rad/s] over the run, ``status`` (the batch status name).
+    [rad/s] over the run, ``status`` (the batch status name).  ``cache``:
+    see :func:`worker_cache` (the model and trim per engine limit are built
+    once per worker instead of once per chunk).
     """
     import pandas as pd
 
@@ -52,11 +72,8 @@ def collective_step_chunk(constants: dict, rows):
     # one batch per distinct engine limit (the limit is a model parameter)
     for P in np.unique(P_max):
         idx = np.flatnonzero(P_max == P)
-        c = dict(constants)
-        c["params"] = {**constants.get("params", {}), "P_max": float(P)}
-        heli = model_from_constants(c, engine="limited")
-        tr = heli.trim()
-        b = Batch.from_trim(heli, tr, len(idx), threads=1)
+        heli, tr = _trimmed({} if cache is None else cache, constants, P)
+        b = Batch.from_trim(heli, tr, len(idx), threads=constants.get("threads", 1))
         b.state[:, S.P_shaft] = tr.power
         u = np.tile(tr.controls, (len(idx), 1))
         u[:, 0] += dth[idx]
