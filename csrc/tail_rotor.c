@@ -2,6 +2,7 @@
  * tail_rotor.c - Bailey-type tail rotor (paper Section 4, Eqs. 74-80).
  *
  * Sources: F. J. Bailey Jr., NACA Report 716 (1941), as used by the paper;
+ * W. Johnson, NASA/TP-2005-213477 (2005) for the induced inflow (inflow.h);
  * the torque coefficient as restated in shared/reference/MODEL_NOTES.md.
  * Conventions, equations and the inflow solve are documented in
  * tail_rotor.h.
@@ -9,6 +10,7 @@
  * Pure functions: no allocation, no mutable static or global state.
  */
 #include "tail_rotor.h"
+#include "inflow.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -31,16 +33,21 @@ typedef struct tr_ctx {
     double c;     /* (a sigma / 2) / D: blade-element factor incl. the Eq. 74 coupling */
     double t1;    /* Eq. 75a */
     double N;     /* theta' t2 + mu_z t1 */
-    double mu2;   /* mu_xy^2 */
-    double mu_z;
+    double mu_xy; /* in-plane advance ratio */
+    double mu_z;  /* axial, positive against the thrust (see tail_rotor.h) */
 } tr_ctx_t;
 
-/* Fixed-point map of Eq. 76 (Eq. 77 inside): lambda_dw -> F(lambda_dw). */
-static double tr_F(const tr_ctx_t *k, double lam_dw)
+/* Induced inflow of thrust coefficient C: Johnson's empirical model (inflow.h),
+ * whose "climb" velocity is the hub's motion along the thrust, -mu_z. */
+static double tr_induced(const tr_ctx_t *k, double C)
 {
-    double lam = lam_dw - k->mu_z;                       /* Eq. 77 */
-    double V = sqrt(k->mu2 + lam * lam);
-    return k->c * k->N / (2.0 * V + k->c * k->t1);       /* Eq. 76 */
+    return hs_inflow_lambda_emp(k->mu_xy, -k->mu_z, C);
+}
+
+/* Residual of the thrust coefficient: C - C_BE(lambda_i(C)), increasing in C. */
+static double tr_res(const tr_ctx_t *k, double C)
+{
+    return C - k->c * (k->N - tr_induced(k, C) * k->t1);
 }
 
 int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
@@ -120,60 +127,55 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     k.c = 0.5 * a * sigma / D;
     k.t1 = t1;
     k.N = theta_p * t2 + mu_z * t1;
-    k.mu2 = mu2;
+    k.mu_xy = mu_xy;
     k.mu_z = mu_z;
 
     const double mu_tot = sqrt(mu2 + mu_z * mu_z);
-    const double tolx = tol * (mu_tot > 1.0 ? mu_tot : 1.0);
+    /* |r(C)| <= tol c t1 max(1, mu_tot): an error of at most tol in lambda_dw */
+    const double tolC = tol * k.c * t1 * (mu_tot > 1.0 ? mu_tot : 1.0);
 
-    /* ---- inflow solve: fixed point of Eq. 76, safeguarded (see tail_rotor.h) */
-    double lam = 0.0;
+    /* ---- inflow solve: root of r(C) = C - C_BE(lambda_i(C)) (see tail_rotor.h) */
+    double C = 0.0;
     int it = 0, conv = 0;
     if (k.N == 0.0) {
-        conv = 1;                  /* F == 0: lambda_dw = 0 exactly */
+        conv = 1;                  /* r(0) = 0: no thrust, no induced flow */
     } else {
-        double lo = 0.0, hi = k.N / t1;            /* r(lo) >= 0 >= r(hi) */
-        if (hi < lo) { lo = hi; hi = 0.0; }
-        /* exact hover root of 2 lam |lam| = c (N - lam t1) */
+        const double cN = k.c * k.N;
+        double lo = 0.0, hi = cN;                  /* r(lo) <= 0 <= r(hi) (increasing r) */
+        if (hi < lo) { lo = cN; hi = 0.0; }
+        double r_lo = tr_res(&k, lo), r_hi = tr_res(&k, hi);
+        /* start: the exact hover root of 2 lam|lam| = c (N - lam t1), as C */
         {
             double cn = k.c * t1;
             double l0 = (-cn + sqrt(cn * cn + 8.0 * k.c * fabs(k.N))) / 4.0;
-            lam = (k.N > 0.0) ? l0 : -l0;
-            if (lam < lo) lam = lo;
-            if (lam > hi) lam = hi;
+            C = (k.N > 0.0) ? 2.0 * l0 * l0 : -2.0 * l0 * l0;
+            if (!(C > lo && C < hi)) C = 0.5 * (lo + hi);
         }
-        double lam_prev = 0.0, r_prev = 0.0;
-        int have_prev = 0;
-        double w_hist[2] = {HUGE_VAL, HUGE_VAL};   /* bracket width 1 and 2 steps ago */
+        int side = 0;                              /* Illinois: end kept twice in a row */
         for (it = 1; it <= max_iter; ++it) {
-            double F = tr_F(&k, lam);
-            double res = F - lam;
-            if (fabs(res) <= tolx) { conv = 1; break; }
-            if (res > 0.0) lo = lam; else hi = lam;
-            if (hi - lo <= tolx) { lam = 0.5 * (lo + hi); conv = 1; break; }
-            if (it == max_iter) break;             /* keep the last evaluated iterate */
-            double cand;
-            if (!have_prev || res == r_prev) {
-                cand = F;                          /* plain Eq. 76 -> 77 step */
+            double r = tr_res(&k, C);
+            if (fabs(r) <= tolC) { conv = 1; break; }
+            if (r < 0.0) {
+                lo = C; r_lo = r;
+                if (side == -1) r_hi *= 0.5;
+                side = -1;
             } else {
-                cand = lam - res * (lam - lam_prev) / (res - r_prev);   /* Wegstein */
+                hi = C; r_hi = r;
+                if (side == 1) r_lo *= 0.5;
+                side = 1;
             }
-            double w = hi - lo;
-            int slow = (w > 0.5 * w_hist[1]);
-            w_hist[1] = w_hist[0];
-            w_hist[0] = w;
-            if (!(cand > lo && cand < hi) || slow) cand = 0.5 * (lo + hi);
-            lam_prev = lam;
-            r_prev = res;
-            have_prev = 1;
-            lam = cand;
+            if (hi - lo <= 1e-3 * tolC) { C = 0.5 * (lo + hi); conv = 1; break; }
+            if (it == max_iter) break;             /* keep the last evaluated iterate */
+            double cand = lo - r_lo * (hi - lo) / (r_hi - r_lo);   /* regula falsi */
+            if (!(cand > lo && cand < hi) || (it % 4 == 0)) cand = 0.5 * (lo + hi);
+            C = cand;
         }
     }
+    const double lam = tr_induced(&k, C);
 
     /* ---- loads at lam */
     const double lamTR = lam - mu_z;                               /* Eq. 77 */
-    const double V = sqrt(mu2 + lamTR * lamTR);
-    const double CT = 2.0 * lam * V;                               /* Eq. 79 */
+    const double CT = k.c * (k.N - lam * t1);                      /* blade element */
     const double T = CT * A;
     const double theta_eff = theta_p - k_cpl * T;                 /* Eq. 74 */
     const double CQi = lamTR * 0.5 * a * sigma

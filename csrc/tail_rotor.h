@@ -9,6 +9,9 @@
  *  [B41]  F. J. Bailey Jr., "A Simplified Theoretical Method of Determining
  *         the Characteristics of a Lifting Rotor in Forward Flight",
  *         NACA Report 716, 1941 (uniform inflow, tip loss B, no twist).
+ *  [J05]  W. Johnson, "Model for Vortex Ring State Influence on Rotorcraft
+ *         Flight Dynamics", NASA/TP-2005-213477, 2005 (induced inflow in the
+ *         vortex-ring and windmill states, via inflow.h).
  *  Paper: Eqs. 74-80 (the model being reproduced); C_Q after [B41] as
  *         restated in shared/reference/MODEL_NOTES.md.
  *
@@ -77,7 +80,9 @@ typedef struct hs_tail_rotor_out {
  *   t1 = B^2/2 + mu_xy^2/4, t2 = B^3/3 + B mu_xy^2/2 (Eq. 75, as printed).
  *   C_T = (a sigma/2) (theta~ t2 - lambda_TR t1)   (blade element; the form
  *         of which Eq. 76 is the fixed point)
- *       = 2 lambda_dw sqrt(mu_xy^2 + lambda_TR^2)  (momentum, Eq. 79).
+ *       = 2 lambda_dw sqrt(mu_xy^2 + lambda_TR^2)  (momentum, Eq. 79) in the
+ *         normal working state; in general lambda_dw = lambda_i(C_T) of
+ *         Johnson's model (below).
  *   theta~ = theta_TR + theta_bias_TR - T_TR dbeta0_dT_TR tan(delta3_TR)
  *         (Eq. 74); since C_T is linear in theta~ at fixed inflow, the
  *         coupling is solved exactly inside every residual evaluation.
@@ -90,26 +95,35 @@ typedef struct hs_tail_rotor_out {
  *   M_b = r_TR x F_b + (0, Q_TR, 0); r_TR x F_b equals the paper's
  *   (x_TR, 0, z_TR) x F_b exactly because F_b is along y.
  *
- * Inflow solve (Eqs. 76-77): the fixed point lambda_dw = F(lambda_dw) of
- * Eq. 76 (with Eq. 77 inside).  F has the sign of N = theta' t2 + mu_z t1
- * and |F| <= |N| / t1, so every root lies in the bracket between 0 and
- * N / t1.  Start: the exact hover root for N; then each step is the plain
- * fixed-point step (first step) or a Wegstein-relaxed step (relaxation
- * 1/(1 - s), s the secant slope of F: a secant step on the residual), which
- * is replaced by bisection of the bracket whenever it leaves the bracket or
- * the bracket has not halved over the last two steps.  The bracket is
- * updated from the sign of the residual at every step, so the solve cannot
- * diverge or oscillate, and it always returns a value inside the bracket.
- * Where momentum theory has several roots (the tail rotor's vortex-ring
- * state: hub moving against the thrust at about the induced velocity,
- * mu_z ~ 0.2-0.4 for the T-REX, at mu_xy below ~0.05) it returns a root it
- * reaches from the hover estimate, and the thrust jumps where that branch
- * ends (by up to ~20 N for the T-REX).  The paper's model has the same
- * non-uniqueness; an empirical VRS inflow (e.g. Johnson's, inflow.h) would
- * remove it.  Measured on a 29,265-case grid (mu up to 0.5 in any
- * direction, pitch -20..20 deg): the plain Eq. 76-77 iteration misses the
- * tolerance in 50 steps in ~2 % of the cases; this solve converges in all,
- * median 5 evaluations, at most 17.
+ * Induced inflow outside momentum theory (departure from the paper).  The
+ * paper's Eqs. 76-77 are uniform momentum theory, C_T = 2 lambda_dw
+ * sqrt(mu_xy^2 + lambda_TR^2).  When the hub moves against its thrust at about
+ * the induced velocity (the tail rotor's vortex-ring state: starboard
+ * sideward flight of the CW T-REX, yaw rates) that equation has up to three
+ * roots, and the thrust jumped by ~4x between them at 22-33 m/s of axial
+ * flow and was not monotonic in pitch at 9.5-11 m/s.  Here the induced
+ * inflow is Johnson's empirical model, the same one the main rotor uses
+ * (W. Johnson, NASA/TP-2005-213477, 2005; inflow.h, hs_inflow_lambda_emp):
+ *   lambda_dw = lambda_i(C_T) = C_T / (2 V_T,eff(mu_xy, -mu_z, C_T)),
+ * Johnson's "climb" velocity being the hub's motion along the thrust,
+ * -mu_z; negative thrust is the mirror image.  It equals momentum theory
+ * (hence the paper's Eqs. 76-77) in the normal working state (hub moving
+ * with the thrust, hover) and for in-plane speeds above Johnson's
+ * Vx = 0.95 v_h, and replaces the multi-valued branch by the measured
+ * vortex-ring / turbulent-wake / windmill curve.
+ *   C_T = (a sigma/2)(theta~ t2 - lambda_TR t1)   (blade element, the form of
+ *         which Eq. 76 is the fixed point), lambda_TR = lambda_dw - mu_z.
+ * Inflow solve: the root of r(C) = C - C_BE(lambda_i(C)).  lambda_i is
+ * continuous and non-decreasing in C (checked on a dense grid by the tests:
+ * thrust monotonic in pitch), and C_BE decreases with lambda_dw, so r is
+ * increasing with one root, which lies between 0 and c N (N = theta' t2 +
+ * mu_z t1, r(0) = -c N, r(c N) = c t1 lambda_i(c N)).  Illinois regula falsi
+ * on that bracket from the exact hover root, with a bisection step every
+ * fourth iteration (never leaves the bracket, cannot diverge); it stops at
+ * |r| <= tol c t1 max(1, mu_tot) (an error of at most tol in lambda_dw).
+ * The thrust is therefore single-valued, continuous in the flow and
+ * monotonic in pitch.  The outputs satisfy the blade-element equation
+ * exactly (T from lambda_dw) and the induced-inflow law to the tolerance.
  *
  * Fin blockage (b_t1, v_bl of Table 1) is NOT applied: the paper's Section
  * 4.1, assumption 2, neglects it, and neither the paper nor the sources we

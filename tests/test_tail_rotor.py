@@ -83,7 +83,8 @@ def lib(tmp_path_factory):
     h = d / "harness.c"
     h.write_text(HARNESS)
     so = build(d / "libtr.so",
-               [CSRC / "tail_rotor.c", CSRC / "params.c", CSRC / "linalg.c", CSRC / "status.c", h],
+               [CSRC / "tail_rotor.c", CSRC / "inflow.c", CSRC / "params.c", CSRC / "linalg.c",
+                CSRC / "status.c", h],
                shared=True)
     L = ctypes.CDLL(str(so))
     L.t_params_size.restype = ctypes.c_size_t
@@ -98,6 +99,10 @@ def lib(tmp_path_factory):
     L.hs_tail_rotor.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_void_p,
                                 ctypes.c_void_p, ctypes.c_double, ctypes.c_void_p]
     L.hs_tail_rotor.restype = ctypes.c_int
+    L.hs_inflow_lambda_emp.restype = ctypes.c_double
+    L.hs_inflow_lambda_emp.argtypes = [ctypes.c_double] * 3
+    L.hs_inflow_johnson.restype = ctypes.c_double
+    L.hs_inflow_johnson.argtypes = [ctypes.c_double] * 2
     return L
 
 
@@ -168,7 +173,6 @@ def test_hover_matches_momentum_theory(lib, over, theta_deg):
     # 2 lam^2 + c t1 lam - c theta t2 = 0
     lam = (-c * t1 + math.sqrt((c * t1) ** 2 + 8 * c * th * t2)) / 4
     CT = 2 * lam * lam
-    assert CT == pytest.approx(c * (th * t2 - lam * t1), rel=1e-13)   # the closed form itself
     assert r["lambda_dw"][0] == pytest.approx(lam, rel=1e-12)
     assert r["lambda_TR"][0] == pytest.approx(lam, rel=1e-12)      # no axial flow
     assert r["lambda_dw"][0] == pytest.approx(math.sqrt(CT / 2), rel=1e-12)
@@ -263,11 +267,13 @@ def _grid_cases(P):
 def test_dense_grid_converges_and_is_finite(lib, gamma):
     """mu in 0..0.5 along x, y (axial, both senses: reverse flow included), z and
     obliquely; pitch -20..20 deg.  Every case converges (no NaN ever), within
-    the iteration limit, and the returned inflow satisfies both the momentum
-    (Eq. 79) and blade-element (paper form) thrust to the stopping rule:
-    C_mom - C_BE = (2V + c t1)(lam - F(lam)), |lam - F(lam)| <= tol, or, when the
-    solve stopped on the bracket width (lam then lies within tol/2 of a root,
-    |F'| < 2 here), <= 1.5 tol; we allow 3 tol."""
+    the iteration limit; the thrust satisfies the blade-element equation (paper
+    form) exactly, and the induced inflow is Johnson's law lambda_i(C_T)
+    (hs_inflow_lambda_emp, climb velocity -mu_z) to the solver's tolerance:
+    the last iterate C has |C - C_BE| <= tol c t1 max(1, mu_tot) ~ 1e-11, so
+    lambda_dw = lambda_i(C) differs from lambda_i(C_out) by lambda_i' x 1e-11,
+    lambda_i' = dlambda/dC_T <= 1 / (4 lambda_h) (hover, the steepest case)
+    ~ 1e3 for the smallest thrusts on the grid: 1e-8 absolute."""
     P = Params(lib, Gamma=gamma)
     k = consts(P)
     V, th = _grid_cases(P)
@@ -281,17 +287,37 @@ def test_dense_grid_converges_and_is_finite(lib, gamma):
     B, c = k["B"], k["c"]
     t1, t2 = B * B / 2 + mu2 / 4, B ** 3 / 3 + B * mu2 / 2
     lam, lamTR = r["lambda_dw"], r["lambda_TR"]
-    Vt = np.sqrt(mu2 + lamTR ** 2)
-    C_mom = 2 * lam * Vt
     C_be = c * (th * t2 - lamTR * t1)
-    mu_tot = np.sqrt(mu2 + r["mu_z"] ** 2)
-    bound = (2 * Vt + c * t1) * 3 * TOL * np.maximum(1.0, mu_tot) + 1e-16
-    assert np.all(np.abs(C_mom - C_be) <= bound)
-    np.testing.assert_allclose(r["thrust"], C_mom * k["A"], rtol=1e-14, atol=1e-14)
+    CT = r["thrust"] / k["A"]
+    np.testing.assert_allclose(CT, C_be, rtol=1e-13, atol=1e-16)
+    lam_j = np.array([lib.hs_inflow_lambda_emp(m, -mz, C)
+                      for m, mz, C in zip(r["mu_xy"], r["mu_z"], CT)])
+    assert np.max(np.abs(lam - lam_j)) <= 1e-8
     # reverse axial flow actually occurs on the grid (windmill states)
     assert np.any(lamTR < -0.05)
-    # the solver is efficient where the plain iteration is slow or oscillates
+    # the solver is efficient
     assert np.median(r["iterations"]) <= 8
+
+
+def test_momentum_theory_in_the_normal_working_state(lib):
+    """Where Johnson's model is momentum theory (hub moving with its thrust, and
+    in-plane flow above Vx = 0.95 v_h), the thrust satisfies the paper's
+    Eq. 79, C_T = 2 lambda_dw sqrt(mu_xy^2 + lambda_TR^2), to the solver's
+    tolerance (1e-9 on C_T ~ 1e-2, as the grid test)."""
+    P = Params(lib)
+    k = consts(P)
+    tip = k["Om"] * k["R"]
+    muz = np.repeat(np.linspace(-0.15, 0.0, 26), 9)
+    th = np.tile(np.linspace(2, 20, 9) * DEG, 26)
+    V = np.zeros((th.size, 3))
+    V[:, 1] = -P["Gamma"] * muz * tip
+    V[:, 0] = 0.05 * tip
+    r = run(lib, P, V, theta=th)
+    assert np.all(r["converged"] == 1)
+    pos = r["thrust"] > 0        # negative thrust in fast "climb" is the mirror: a descent
+    assert pos.sum() > 100
+    C_mom = 2 * r["lambda_dw"] * np.sqrt(r["mu_xy"] ** 2 + r["lambda_TR"] ** 2)
+    np.testing.assert_allclose(r["thrust"][pos] / k["A"], C_mom[pos], rtol=0, atol=1e-9)
 
 
 def test_reverse_axial_flow_windmill(lib):
@@ -467,7 +493,7 @@ def test_blockage_constants_are_unused(lib):
 def test_nonconvergence_is_flagged_and_finite(lib):
     """With an iteration limit of 1 in forward flight the tolerance cannot be met:
     HS_ENOCONV, converged = 0, and finite loads computed from the last iterate
-    (consistent with it: T = 2 lambda_dw V A exactly, Eq. 79)."""
+    (consistent with it: the blade-element thrust at lambda_dw, to rounding)."""
     P = Params(lib)
     k = consts(P)
     tip = k["Om"] * k["R"]
@@ -477,9 +503,10 @@ def test_nonconvergence_is_flagged_and_finite(lib):
     assert r["iterations"][0] == 1
     for key in COLS:
         assert np.isfinite(r[key][0])
-    lam, lamTR = r["lambda_dw"][0], r["lambda_TR"][0]
-    Vt = math.sqrt(r["mu_xy"][0] ** 2 + lamTR ** 2)
-    assert r["thrust"][0] == pytest.approx(2 * lam * Vt * k["A"], rel=1e-14)
+    mu2, B = r["mu_xy"][0] ** 2, k["B"]
+    t1, t2 = B * B / 2 + mu2 / 4, B ** 3 / 3 + B * mu2 / 2
+    CT = k["c"] * (10 * DEG * t2 - r["lambda_TR"][0] * t1)
+    assert r["thrust"][0] == pytest.approx(CT * k["A"], rel=1e-13)
     full = run(lib, P, V, theta=10 * DEG)
     assert full["converged"][0] == 1 and full["iterations"][0] > 1
 
@@ -501,40 +528,76 @@ def test_stopped_rotor_and_errors(lib):
     assert lib.hs_tail_rotor(None, 141.0, v, v, 0.1, None) == HS_EINVAL
 
 
-def test_continuous_in_axial_flow_outside_the_momentum_fold(lib):
-    """Thrust is continuous in mu_z in [-0.5, 0.5] for mu_xy >= 0.1 and every pitch.
+def _zoom_is_continuous(f, xs):
+    """Zoom test: the largest neighbour differences of a continuous function shrink
+    by > 10x when their cell is refined 4e4-fold; a jump does not."""
+    v = f(xs)
+    d = np.abs(np.diff(v))
+    for i in np.argsort(d)[-3:]:
+        a, b = xs[i], xs[i + 1]
+        for _ in range(2):
+            sub = np.linspace(a, b, 201)
+            ds = np.abs(np.diff(f(sub)))
+            j = int(np.argmax(ds))
+            a, b = sub[j], sub[j + 1]
+        if not ds[j] <= 0.1 * d[i] + 1e-15:
+            return False, a
+    return True, None
 
-    Below mu_xy ~ 0.05 uniform momentum theory (Eqs. 76-77, as in the paper) has
-    up to three roots when the hub moves against the thrust at about the induced
-    velocity (the tail rotor's vortex-ring state, mu_z ~ 0.2-0.4 for the T-REX:
-    lateral speeds or yaw-rate-induced speeds over ~20 m/s); there the solve
-    returns a root it reaches from the hover estimate, and the thrust jumps
-    where a branch ends.  That region is excluded here and documented in
-    tail_rotor.h.  Zoom test: the largest neighbour difference of a continuous
-    function shrinks by > 10x when its cell is refined 4e4-fold; a jump does not."""
+
+@pytest.mark.parametrize("mu", [0.0, 0.02, 0.05, 0.1, 0.5])
+def test_thrust_continuous_in_axial_flow(lib, mu):
+    """Thrust is single-valued and continuous in axial flow, -40..+40 m/s (mu_z
+    -0.47..0.47), for every pitch, with the hub moving against its thrust
+    included (the tail rotor's vortex-ring state; with momentum theory the
+    thrust jumped there by up to 23 N between roots, measured at mu = 0).
+
+    Two checks.  (1) Dense grid, 0.01 m/s: each step changes the thrust by at
+    most S dV, S = (1 + J'max) c t1 A / (Omega_TR R): the blade-element slope
+    dC_T/dmu_z = c t1 (1 - dlambda_i/dmu_z) / (1 + c t1 dlambda_i/dC_T) with the
+    feedback term >= 0 and |dlambda_i/dmu_z| <= J'max = max |dJ/dVz| of Johnson's
+    curve in axial flow (its steepest part, the drop from X' to E'), read from
+    hs_inflow_johnson on a 1e-4 grid.  (2) The zoom test above."""
     P = Params(lib)
     k = consts(P)
     tip = k["Om"] * k["R"]
+    vz = np.linspace(-3.0, 1.0, 40001)
+    J = np.array([lib.hs_inflow_johnson(0.0, z) for z in vz])
+    Jp = np.max(np.abs(np.diff(J) / np.diff(vz)))
+    B = k["B"]
+    S = (1 + Jp) * k["c"] * (B * B / 2 + mu * mu / 4) * k["A"] / tip
 
-    def thrust(muz, mu, th):
-        V = np.zeros((muz.size, 3))
+    for th in (-20 * DEG, -5 * DEG, 5 * DEG, 10 * DEG, 20 * DEG):
+        def f(Vax):
+            Vax = np.atleast_1d(Vax)
+            V = np.zeros((Vax.size, 3))
+            V[:, 0] = mu * tip
+            V[:, 1] = -P["Gamma"] * Vax        # mu_z = Vax / tip: against the thrust
+            r = run(lib, P, V, theta=th)
+            assert np.all(r["converged"] == 1)
+            return r["thrust"]
+        xs = np.linspace(-40.0, 40.0, 8001)
+        d = np.abs(np.diff(f(xs)))
+        assert d.max() <= S * 0.01, (th, d.max(), S * 0.01)
+        ok, where = _zoom_is_continuous(f, xs)
+        assert ok, (mu, th, where)
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.05, 0.2])
+def test_thrust_monotonic_in_pitch(lib, mu):
+    """dT/dtheta_TR > 0 everywhere: pitch -20..20 deg in 0.01 deg steps at axial
+    speeds -40..40 m/s (with momentum theory the thrust fell from 3.8 to 0.6 N
+    as the pitch rose from -2 to +1 deg at 9.5-11 m/s, a control reversal).
+    The thrust is strictly increasing when the residual r(C) is (tail_rotor.h);
+    each step must be positive."""
+    P = Params(lib)
+    k = consts(P)
+    tip = k["Om"] * k["R"]
+    th = np.linspace(-20, 20, 4001) * DEG
+    for Vax in np.r_[np.arange(-40.0, 41.0, 2.5), 9.5, 10.0, 10.5, 11.0]:
+        V = np.zeros((th.size, 3))
         V[:, 0] = mu * tip
-        V[:, 1] = -P["Gamma"] * muz * tip
+        V[:, 1] = -P["Gamma"] * Vax
         r = run(lib, P, V, theta=th)
         assert np.all(r["converged"] == 1)
-        return r["thrust"]
-
-    xs = np.linspace(-0.5, 0.5, 2001)
-    for mu in (0.1, 0.2, 0.5):
-        for th in (-20 * DEG, 5 * DEG, 20 * DEG):
-            f = lambda m: thrust(np.atleast_1d(m), mu, th)   # noqa: E731
-            v = f(xs)
-            d = np.abs(np.diff(v))
-            for i in np.argsort(d)[-3:]:
-                a, b = xs[i], xs[i + 1]
-                for _ in range(2):
-                    sub = np.linspace(a, b, 201)
-                    ds = np.abs(np.diff(f(sub)))
-                    j = int(np.argmax(ds))
-                    a, b = sub[j], sub[j + 1]
-                assert ds[j] <= 0.1 * d[i] + 1e-15, (mu, th, a)
+        assert np.all(np.diff(r["thrust"]) > 0), Vax

@@ -227,3 +227,31 @@ def test_trim_state_carries_the_shaft_power(heli, hover):
     hist = hs.simulate(lim, hover.state, 0.2, u=hover.controls)
     # governor gain 5/s and engine lag 0.05 s: within 0.2 % of the speed over 0.2 s
     assert np.max(np.abs(hist["Omega"] / heli.params.Omega_nom - 1)) < 2e-3
+
+
+# ------------------------------------------------- sideward flight (issue 9, item 4)
+def test_starboard_sideward_trims_converge_to_12_m_s(heli):
+    """Starboard flight of the CW T-REX moves the tail rotor against its thrust (its
+    vortex-ring state at ~7-8 m/s, where the pedal reverses).  With the tail rotor's
+    momentum-theory inflow (paper Eqs. 76-77) the trims failed from V_E = 9.5 m/s; with
+    Johnson's inflow (tail_rotor.h) every 0.5 m/s from 0 to 12 m/s converges, and the
+    pedal passes through the VRS continuously (steps below 7 deg per 0.5 m/s; the
+    largest, 6.1 deg, is at 7-7.5 m/s, the VRS itself)."""
+    sweep = hs.trim_sweep(heli, "V_E", np.arange(0.0, 12.01, 0.5), progress=False)
+    assert np.all(sweep["residual_norm"] < TOL)
+    assert np.max(np.abs(np.diff(sweep["theta_TR"]))) < 7 * DEG
+
+
+def test_port_sideward_trims_converge_to_the_pedal_limit(heli):
+    """Port flight moves the tail rotor along its thrust (its normal working state:
+    momentum theory, unchanged by Johnson's model), so the pedal rises steadily.  It
+    reaches the Table 1 limit of 20 deg at about 10.2 m/s: trims converge every
+    0.5 m/s to 10 m/s, and 10.5 m/s fails AT the pedal limit -- a physical limit
+    of the vehicle, not of the solver (the issue asked for 12 m/s; see the report)."""
+    sweep = hs.trim_sweep(heli, "V_E", -np.arange(0.0, 10.01, 0.5), progress=False)
+    assert np.all(sweep["residual_norm"] < TOL)
+    assert np.all(np.diff(sweep["theta_TR"]) > 0)
+    assert sweep["theta_TR"][-1] > 19 * DEG
+    with pytest.raises(hs.TrimError) as err:
+        heli.trim(V_E=-10.5, guess=sweep.results[-1])
+    assert "theta_TR" in err.value.result.at_limit
