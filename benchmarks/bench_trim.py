@@ -42,14 +42,14 @@ def main() -> int:
     npts = 10 if args.quick else 40
     v = np.linspace(0.0, 20.0, npts)
     t_sweep, _ = best_of(lambda: hs.trim_sweep(h, "V_N", v, progress=False), 1 if args.quick else 3)
-    t_lin_red, lin = best_of(lambda: h.linearize(hover, full=False), rep)
-    t_lin_full, _ = best_of(lambda: h.linearize(hover, reduced=False), rep)
+    t_lin_red, lin = best_of(lambda: h.linearize(hover, floquet_model=False), rep)
+    t_lin_full, _ = best_of(lambda: h.linearize(hover, reduced=False), rep)   # Floquet
     rows = [
         ("hover trim", t_hover),
         ("autorotation trim (6, -6) m/s", t_auto),
         (f"{npts}-point sweep V_N 0..20 m/s (continuation)", t_sweep),
         ("linearization, averaged rigid-body model", t_lin_red),
-        ("linearization, full state (30 states)", t_lin_full),
+        ("Floquet monodromy, full periodic system", t_lin_full),
     ]
     print(f"{'operation (T-REX)':<48} {'seconds':>10}")
     for name, t in rows:

@@ -28,7 +28,7 @@ from .helicopter import Helicopter  # noqa: E402
 from .simulate import TimeHistory, simulate  # noqa: E402
 from .turbulence import Dryden  # noqa: E402
 from .trim import TrimError, TrimResult, TrimSweep, trim, trim_sweep  # noqa: E402
-from .linear import LinearModel, Linearization, linearize  # noqa: E402
+from .linear import FloquetModel, LinearModel, Linearization, floquet, linearize  # noqa: E402
 from . import validation  # noqa: E402
 
 __version__ = "0.1.0"
@@ -36,6 +36,8 @@ __version__ = "0.1.0"
 __all__ = [
     "CONTROL_NAMES",
     "Dryden",
+    "FloquetModel",
+    "floquet",
     "LinearModel",
     "Linearization",
     "TrimError",

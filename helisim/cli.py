@@ -102,7 +102,7 @@ def cmd_flight(args, params) -> int:
     heli = Helicopter(params)
     engine = "off" if args.autorotation else "on"
     tr = heli.trim(V_N=args.V_N, V_Z=args.V_Z, altitude=args.altitude, engine=engine)
-    lin = heli.linearize(tr, full=False).reduced
+    lin = heli.linearize(tr, floquet_model=False).reduced
     amp = np.array([0.5, 0.5, 0.5, 1.0]) * args.amplitude * DEG
     t0 = 0.25
 

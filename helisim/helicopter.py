@@ -6,6 +6,8 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from . import linear as _linear
+from . import trim as _trim
 from .params import Params
 from .state import StateIndex
 
@@ -313,15 +315,17 @@ class Helicopter:
         """Trim at the inertial velocity (V_N, V_E, V_Z) [m/s], **V_Z positive UP**
         (paper's convention); see :func:`helisim.trim.trim` for the options
         (``engine="off"`` for steady autorotation) and the result."""
-        from .trim import trim
-
-        return trim(self, V_N, V_E, V_Z, **kwargs)
+        return _trim.trim(self, V_N, V_E, V_Z, **kwargs)
 
     def linearize(self, trim_result, **kwargs):
-        """Linear models about a trim point; see :func:`helisim.linear.linearize`."""
-        from .linear import linearize
+        """Linear models about a trim point (Floquet analysis of the periodic system and
+        the revolution-averaged rigid-body model); see :func:`helisim.linear.linearize`."""
+        return _linear.linearize(self, trim_result, **kwargs)
 
-        return linearize(self, trim_result, **kwargs)
+    def floquet(self, x0, u, **kwargs):
+        """Floquet analysis along the periodic orbit through ``x0``; see
+        :func:`helisim.linear.floquet`."""
+        return _linear.floquet(self, x0, u, **kwargs)
 
     def __repr__(self) -> str:
         p = self.params

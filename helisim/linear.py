@@ -1,22 +1,39 @@
 """Linear models about a trim point (paper Section 7.2: "local LTI models").
 
-Two models, both by central differences of the C core's nonlinear equations:
+A helicopter with individual blades is a *periodic* system: its equations
+depend on the rotor azimuth.  Two models, both from the C core's nonlinear
+equations:
 
-* ``full``: A = df/dx, B = df/du of the complete state at the trim state (the
-  rotor at the azimuth where the trim's periodic orbit starts).  A helicopter's
-  rotor makes this model periodic in azimuth; the full A is the snapshot.
+* ``floquet`` (:class:`FloquetModel`): the monodromy matrix
+  Phi = dx(T)/dx(0) of the complete periodic system over one rotor revolution
+  T = 2 pi / Omega, by central differences of the RK4 flow map (each perturbed
+  column is one revolution of the model's own integrator, 24 steps by
+  default, the simulation's step).  Its eigenvalues, the characteristic
+  multipliers rho, give the characteristic exponents eta = ln(rho) / T
+  (Floquet theory: the periodic system is stable iff every |rho| < 1), mapped
+  to frequency, damping and time to double.  ln is defined up to
+  i 2 pi k / T = i k Omega: the branch is chosen from the azimuth-averaged
+  Jacobian (see :func:`floquet`).
 * ``reduced``: the rigid-body model with the rotor and inflow averaged over a
   revolution (quasi-static rotor): the states u, v, w, p, q, r, phi, theta,
   psi (and Omega in autorotation), the derivatives the revolution averages of
   the free vehicle with the rotor and inflow states settled on their periodic
   orbit for each perturbed body state (``hs_periodic_average``).
 
-Eigenvalues and eigenvectors come from LAPACKE (dgeev).  Step sizes: the
-central difference error is h^2 f'''/6 + eps f / h; with the model's
-smoothness (angles and speeds of order one) h = 1e-5 in the full model
-balances truncation and rounding (eps ~ 1e-16 relative); the reduced model's
-averaging carries a settling error of order 1e-9 of the perturbation, so a
-larger h = 1e-3 keeps it below the truncation error.
+The one-azimuth snapshot A = df/dx at the trim state, which this module used
+to return as ``full``, is gone: a periodic system's snapshot Jacobian has no
+stability meaning (its time to double, 0.74 s at hover, contradicted both the
+averaged model's 1.12 s and the Floquet exponents).
+
+Eigenvalues and eigenvectors come from LAPACKE (dgeev).  Step sizes: central
+differences err by h^2 f'''/6 + eps f / h; the flow map over one revolution
+is as smooth as the model (angles and speeds of order one), so
+h = 1e-6 max(1, |x|) balances truncation and rounding (the airfoil table is
+piecewise linear on a 1-degree grid: a station whose angle of attack crosses
+a breakpoint within +-h adds an O(h) error to that column, far below the
+exponents' scale).  The reduced model's averaging carries a settling error of
+order 1e-9 of the perturbation, so a larger h = 1e-3 keeps it below the
+truncation error.
 """
 from __future__ import annotations
 
@@ -26,6 +43,7 @@ import numpy as np
 
 from . import _core
 from .state import StateIndex as S
+from .trim import TrimResult, _check_heli
 
 REDUCED_STATES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
 CONTROL_NAMES = ("theta_0", "theta_1c", "theta_1s", "theta_TR")
@@ -109,9 +127,80 @@ class LinearModel:
         return control.ss(self.A, self.B, np.eye(n), np.zeros((n, m)))
 
 
+
+@dataclass(frozen=True)
+class FloquetMode:
+    """One characteristic multiplier rho of the monodromy matrix and its exponent.
+
+    ``exponent`` eta = ln(rho) / T + i k Omega [1/s] (branch k from the
+    azimuth-averaged Jacobian); ``frequency`` |eta| [rad/s] (natural frequency),
+    ``frequency_per_rev`` |eta| / Omega, ``damping`` -Re(eta) / |eta|, time to
+    double ln 2 / Re(eta) (unstable) or to half (stable) [s], and the states
+    that dominate its eigenvector at the orbit's start (blade and body rates and the
+    rotor speed scaled by 1/Omega, the shaft power by the trim's)."""
+
+    multiplier: complex
+    exponent: complex
+    frequency: float
+    frequency_per_rev: float
+    damping: float
+    time_to_double: float | None
+    time_to_half: float | None
+    dominant: tuple
+
+    def __str__(self) -> str:
+        s = self.exponent
+        t = (f"T2 = {self.time_to_double:.3f} s" if self.time_to_double is not None else
+             f"T1/2 = {self.time_to_half:.4f} s" if self.time_to_half is not None else "neutral")
+        return (f"|rho| {abs(self.multiplier):.5f}  eta {s.real:+9.4f} {s.imag:+9.3f}j  "
+                f"wn {self.frequency:8.3f} rad/s ({self.frequency_per_rev:.3f}/rev)  "
+                f"zeta {self.damping:+.3f}  {t}  [{', '.join(self.dominant)}]")
+
+
+@dataclass(frozen=True)
+class FloquetModel:
+    """Monodromy matrix of the periodic system over one revolution.
+
+    Attributes
+    ----------
+    monodromy : ndarray (n, n)
+        dx(T)/dx(0) over the states ``states`` (deviations; SI units, rad).
+    states : tuple of str
+        The states kept (see :func:`floquet`: position, heading and held states
+        are left out; their multipliers are exactly 1).
+    period : float
+        T = 2 pi / Omega [s].
+    Omega : float
+        Rotor speed [rad/s].
+    modes : list of FloquetMode
+        Sorted by the real part of the exponent, most unstable first; complex
+        pairs listed once (positive imaginary part).
+    """
+
+    monodromy: np.ndarray
+    states: tuple
+    period: float
+    Omega: float
+    modes: list
+
+    def time_to_double(self) -> list[float]:
+        """Times to double amplitude [s] of the unstable modes (|rho| > 1)."""
+        return [m.time_to_double for m in self.modes if m.time_to_double is not None]
+
+    def unstable(self) -> list[FloquetMode]:
+        """The modes with |rho| > 1."""
+        return [m for m in self.modes if m.time_to_double is not None]
+
+    def mode_table(self) -> str:
+        return "\n".join(str(m) for m in self.modes)
+
+
 @dataclass(frozen=True)
 class Linearization:
-    full: LinearModel | None
+    """``floquet``: :class:`FloquetModel` of the complete periodic system;
+    ``reduced``: the revolution-averaged rigid-body :class:`LinearModel`."""
+
+    floquet: FloquetModel | None
     reduced: LinearModel | None
     trim: object
 
@@ -127,17 +216,166 @@ def _central(f, x0, h):
     return J
 
 
-def linearize(heli, trim_result, *, full: bool = True, reduced: bool = True,
-              settle_revs: int = 4) -> Linearization:
+def _eigpairs(wr, wi, vr):
+    """Complex eigenvalues and eigenvectors (columns) from dgeev's real storage."""
+    n = len(wr)
+    vals, vecs = [], []
+    j = 0
+    while j < n:
+        if wi[j] != 0.0 and j + 1 < n:
+            v = vr[:, j] + 1j * vr[:, j + 1]
+            vals += [complex(wr[j], wi[j]), complex(wr[j + 1], wi[j + 1])]
+            vecs += [v, np.conj(v)]
+            j += 2
+        else:
+            vals.append(complex(wr[j], 0.0))
+            vecs.append(vr[:, j].astype(complex))
+            j += 1
+    return np.array(vals), np.array(vecs).T
+
+
+#: States the equations do not depend on (out of ground effect): left out of
+#: the monodromy matrix (unit columns, multipliers 1).
+NOT_DYNAMIC = ("x_N", "x_E", "x_Z", "psi")
+
+
+def floquet(heli, x0, u, *, engine_failed: bool = False, steps_per_rev: int = 24,
+            h: float = 1e-6) -> FloquetModel:
+    """Floquet analysis of ``heli`` along the periodic orbit through ``x0``.
+
+    Parameters
+    ----------
+    heli : Helicopter
+    x0 : array_like (nx,)
+        A state on the periodic orbit, e.g. ``TrimResult.state`` (or any state
+        of a model whose body is held, for rotor-stand studies).
+    u : array_like (4,)
+        Controls [rad], held.
+    engine_failed : bool
+        Shaft-power decay (autorotation: with ``P_shaft = 0`` in x0).
+    steps_per_rev : int
+        RK4 steps per revolution (24: the simulation's default step).
+    h : float
+        Relative central-difference step, h max(1, |x_j|).
+
+    The period is T = 2 pi / Omega(x0).  Left out of the monodromy matrix:
+    position and heading (:data:`NOT_DYNAMIC`), and, repeatedly, every state
+    whose row is a unit vector (a state nothing else moves: actuators when
+    off, the rotor speed and azimuth with the governed engine, the body when
+    held) or whose column has no off-diagonal entry (a state no other one
+    depends on: the shaft power with the governed engine).  Both leave the
+    other multipliers unchanged (block-triangular structure).  Cost: 2 n revolutions of RK4 and 2 n steps_per_rev
+    derivatives for n ~ 25 states (a fraction of a second).
+
+    Branch of ln: eta = ln(rho) / T is defined up to i k Omega.  Each Floquet
+    eigenvector is paired with the eigenvector of the azimuth-averaged
+    Jacobian A_avg (mean of df/dx at steps_per_rev azimuths on the orbit) that
+    it overlaps most, and k is chosen so that Im(eta) is nearest that
+    eigenvalue's imaginary part (the constant-coefficient approximation; a
+    real positive multiplier keeps k = 0).  The multipliers, and so the
+    stability, damping rates and times to double, do not depend on k.
+
+    Returns
+    -------
+    FloquetModel
+    """
+    _check_heli(heli)
+    x0 = np.array(x0, dtype=float)
+    u = np.array(u, dtype=float)
+    if x0.shape != (heli.nx,) or not np.all(np.isfinite(x0)):
+        raise ValueError(f"argument 'x0' must be a finite state of shape ({heli.nx},)")
+    if u.shape != (4,) or not np.all(np.isfinite(u)):
+        raise ValueError("argument 'u' must be 4 finite control angles [rad]")
+    if isinstance(steps_per_rev, bool) or not isinstance(steps_per_rev, (int, np.integer)) \
+            or steps_per_rev < 4:
+        raise ValueError(f"argument 'steps_per_rev' must be an int >= 4, got {steps_per_rev!r}")
+    if isinstance(h, bool) or not isinstance(h, (int, float)) or not 0.0 < h < 1e-2:
+        raise ValueError(f"argument 'h' must be a number in (0, 1e-2), got {h!r}")
+    Om = float(x0[S.Omega])
+    if not Om > 0:
+        raise ValueError(f"argument 'x0': the rotor must turn, Omega = {Om!r} rad/s")
+    n_step = int(steps_per_rev)
+    T = 2 * np.pi / Om
+    dt = T / n_step
+    names = heli.state_names
+    keep = np.array([j for j in range(heli.nx) if names[j] not in NOT_DYNAMIC])
+
+    def flow(z):
+        x = x0.copy()
+        x[keep] = z
+        return heli.step(x, u, dt, n_step, engine_failed=engine_failed)[keep]
+
+    hz_all = h * np.maximum(1.0, np.abs(x0))
+    Phi = _central(flow, x0[keep], hz_all[keep])
+    # Drop held states (unit rows) and states nothing depends on (columns along
+    # their own axis), repeatedly.  1e-8: the rounding of the central differences
+    # (|x| h / h ~ 1e-16 / 1e-6 relative, times |x| ~ 141 for Omega) is ~1e-11.
+    sel = list(range(keep.size))
+    while True:
+        sub = Phi[np.ix_(sel, sel)]
+        off = sub - np.diag(np.diag(sub))
+        eye = np.eye(len(sel))
+        drop = {i for i in range(len(sel))
+                if np.all(np.abs(sub[i] - eye[i]) <= 1e-8) or np.all(np.abs(off[:, i]) <= 1e-8)}
+        if not drop:
+            break
+        sel = [j for i, j in enumerate(sel) if i not in drop]
+    idx = keep[sel]
+    Phi = Phi[np.ix_(sel, sel)]
+    st_names = tuple(names[j] for j in idx)
+
+    # azimuth-averaged Jacobian along the orbit (for the branch of ln only)
+    x = x0.copy()
+    A_avg = np.zeros((idx.size, idx.size))
+    for _ in range(n_step):
+        def f(z, xb=x):
+            xx = xb.copy()
+            xx[idx] = z
+            return heli.derivative(xx, u, engine_failed=engine_failed)[idx]
+        A_avg += _central(f, x[idx], 10 * hz_all[idx]) / n_step
+        x = heli.step(x, u, dt, 1, engine_failed=engine_failed)
+    rho, vec = _eigpairs(*_core.eig(np.ascontiguousarray(Phi)))
+    s_avg, v_avg = _eigpairs(*_core.eig(np.ascontiguousarray(A_avg)))
+    n_avg = np.linalg.norm(v_avg, axis=0)
+
+    scale = np.array([1.0 / Om if ("_dot_" in n or n in ("Omega", "p", "q", "r")) else
+                      1.0 / max(abs(x0[S.P_shaft]), 1.0) if n == "P_shaft" else 1.0
+                      for n in st_names])
+    out = []
+    for r, v in zip(rho, vec.T):
+        if r.imag < 0:
+            continue
+        eta = complex(np.log(r) / T) if r != 0 else complex(-np.inf, 0.0)
+        if np.isfinite(eta.real) and not (r.imag == 0.0 and r.real > 0):
+            ov = np.abs(np.conj(v_avg).T @ v) / (n_avg * np.linalg.norm(v))
+            ov[s_avg.imag < 0] = -1.0          # pair with the upper half-plane
+            sa = s_avg[int(np.argmax(ov))]
+            k = np.round((sa.imag - eta.imag) / Om)
+            eta = complex(eta.real, eta.imag + k * Om)
+        mag = abs(eta)
+        zeta = -eta.real / mag if mag > 0 else 0.0
+        t2 = float(np.log(2) / eta.real) if eta.real > 1e-9 else None
+        th = float(np.log(2) / -eta.real) if eta.real < -1e-9 else None
+        w = np.abs(v) * scale
+        order = np.argsort(w)[::-1]
+        dom = tuple(st_names[i] for i in order[:3] if w[i] > 0.2 * w[order[0]])
+        out.append(FloquetMode(complex(r), eta, mag, mag / Om, zeta, t2, th, dom))
+    out.sort(key=lambda m: -m.exponent.real)
+    return FloquetModel(Phi, st_names, T, Om, out)
+
+
+def linearize(heli, trim_result, *, floquet_model: bool = True, reduced: bool = True,
+              settle_revs: int = 4, steps_per_rev: int = 24) -> Linearization:
     """Linearize ``heli`` about ``trim_result`` (a :class:`helisim.trim.TrimResult`).
 
-    Returns a :class:`Linearization` with ``full`` (complete state) and
-    ``reduced`` (rigid body with the rotor and inflow revolution-averaged)
-    :class:`LinearModel` objects; ``.modes`` lists eigenvalues, frequencies,
-    damping ratios and times to double.
+    Returns a :class:`Linearization` with ``floquet`` (:func:`floquet` of the
+    complete periodic system along the trim's periodic orbit; skip it with
+    ``floquet_model=False``) and ``reduced`` (rigid body with the rotor and
+    inflow revolution-averaged, :class:`LinearModel`); both give frequencies,
+    damping ratios and times to double.  In autorotation (``engine="off"``)
+    the shaft power is zero and the rotor speed is a state of both.
     """
-    from .trim import TrimResult
-
+    _check_heli(heli)
     if not isinstance(trim_result, TrimResult):
         raise TypeError("trim_result must be a helisim.trim.TrimResult")
     x0 = np.array(trim_result.state, dtype=float)
@@ -145,13 +383,9 @@ def linearize(heli, trim_result, *, full: bool = True, reduced: bool = True,
     failed = trim_result.engine == "off"
     if failed:
         x0[S.P_shaft] = 0.0
-    lin_full = lin_red = None
-    if full:
-        f = lambda x: heli.derivative(x, u0, engine_failed=failed)  # noqa: E731
-        h = 1e-5 * np.maximum(1.0, np.abs(x0))
-        A = _central(f, x0, h)
-        B = _central(lambda u: heli.derivative(x0, u, engine_failed=failed), u0, np.full(4, 1e-5))
-        lin_full = LinearModel(A, B, heli.state_names, CONTROL_NAMES)
+    fl = lin_red = None
+    if floquet_model:
+        fl = floquet(heli, x0, u0, engine_failed=failed, steps_per_rev=steps_per_rev)
     if reduced:
         idx = [S.u, S.v, S.w, S.p, S.q, S.r, S.phi, S.theta, S.psi]
         names = list(REDUCED_STATES)
@@ -171,4 +405,4 @@ def linearize(heli, trim_result, *, full: bool = True, reduced: bool = True,
         A = _central(lambda z: avg(z, u0), z0, np.full(idx.size, 1e-3))
         B = _central(lambda u: avg(z0, u), u0, np.full(4, 1e-3))
         lin_red = LinearModel(A, B, tuple(names), CONTROL_NAMES)
-    return Linearization(lin_full, lin_red, trim_result)
+    return Linearization(fl, lin_red, trim_result)

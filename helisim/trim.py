@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _core
 from ._core import HelisimError
 
 DEG = np.pi / 180.0
@@ -109,6 +110,13 @@ class TrimResult:
                 f"P_MR {self.power:.1f} W; residual {self.residual_norm:.2e} in {self.iterations} it")
 
 
+def _check_heli(heli) -> None:
+    """A helisim.Helicopter (duck-typed on its C model, so that this module does not
+    import helicopter.py, which imports it: one-way layering)."""
+    if not isinstance(getattr(heli, "_model", None), _core.Model):
+        raise TypeError("heli must be a helisim.Helicopter")
+
+
 _UNKNOWNS = ("theta_0", "theta_1c", "theta_1s", "theta_TR", "phi", "theta", "Omega")
 
 
@@ -144,10 +152,7 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         When the residual stays above ``tol`` (e.g. a condition beyond the
         actuator range); ``err.result`` is the best point found.
     """
-    from .helicopter import Helicopter
-
-    if not isinstance(heli, Helicopter):
-        raise TypeError("heli must be a helisim.Helicopter")
+    _check_heli(heli)
     if engine not in ("on", "off"):
         raise ValueError(f"engine must be 'on' or 'off', got {engine!r}")
     if not heli.components["rigid_body"]:

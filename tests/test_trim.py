@@ -140,7 +140,7 @@ def test_continuation_sweep_along_V_E(heli):
 def test_hover_time_to_double_in_paper_range(heli, hover):
     """Paper footnote 23: time to double 0.9-2.3 s from the eigenvalues of the local
     LTI models."""
-    lin = heli.linearize(hover, full=False)
+    lin = heli.linearize(hover, floquet_model=False)
     t2 = lin.reduced.time_to_double()
     assert len(t2) >= 1
     assert all(0.9 <= t <= 2.3 for t in t2), t2
@@ -150,7 +150,7 @@ def test_reduced_model_reproduces_the_nonlinear_response(heli, hover):
     """A 0.2 m/s forward-speed perturbation: the revolution-averaged nonlinear response
     over 0.3 s matches exp(A t) dx of the reduced model.  Tolerance: 15 % of the peak
     deviation (the rotor's own dynamics, ~30 ms, lag the quasi-static model)."""
-    lin = heli.linearize(hover, full=False).reduced
+    lin = heli.linearize(hover, floquet_model=False).reduced
     dx = np.zeros(len(lin.states))
     dx[0] = 0.2
     x = hover.state.copy()
@@ -168,26 +168,8 @@ def test_reduced_model_reproduces_the_nonlinear_response(heli, hover):
         assert np.all(err < 0.15 * 0.2 + 0.15 * np.abs(linear[:6])), (t, nonlin[:6], linear[:6])
 
 
-def test_full_linearization_matches_the_derivative(heli, hover):
-    """Central differences: A dx predicts f(x0 + dx) - f(x0).  The airfoil table is
-    piecewise linear on a 1-degree grid, so a blade station whose angle of attack crosses
-    a breakpoint changes slope: the prediction holds to ~1e-4 for small dx, not to the
-    second order of a smooth model; 2e-3 bounds it."""
-    lin = heli.linearize(hover, reduced=False).full
-    assert lin.A.shape == (heli.nx, heli.nx) and lin.B.shape == (heli.nx, 4)
-    rng = np.random.default_rng(3)
-    dx = 1e-6 * rng.normal(size=heli.nx)
-    f0 = heli.derivative(hover.state, hover.controls)
-    f1 = heli.derivative(hover.state + dx, hover.controls)
-    pred = lin.A @ dx
-    assert np.linalg.norm(f1 - f0 - pred) < 2e-3 * np.linalg.norm(pred)
-    du = np.array([1e-6, -1e-6, 5e-7, 2e-6])
-    f2 = heli.derivative(hover.state, hover.controls + du)
-    assert np.linalg.norm(f2 - f0 - lin.B @ du) < 2e-3 * np.linalg.norm(lin.B @ du)
-
-
 def test_mode_table_and_eig(heli, hover):
-    lin = heli.linearize(hover, full=False).reduced
+    lin = heli.linearize(hover, floquet_model=False).reduced
     table = lin.mode_table()
     assert "T2 =" in table and "rad/s" in table
     # LAPACKE eigenvalues agree with NumPy's
@@ -212,7 +194,7 @@ def test_python_control_state_space(heli, hover):
     """The reduced model converts to a python-control StateSpace with the same poles."""
     import control
 
-    lin = heli.linearize(hover, full=False).reduced
+    lin = heli.linearize(hover, floquet_model=False).reduced
     sys_ = lin.to_statespace()
     assert isinstance(sys_, control.StateSpace)
     np.testing.assert_allclose(np.sort_complex(control.poles(sys_)),
