@@ -394,6 +394,43 @@ double hs_inflow_vm(double mu, double lambda, double lambda_0, double V_T)
     return fmax(vm, vt);
 }
 
+/*
+ * Mass-flow parameter of the first-harmonic rows at low thrust.
+ *
+ * The defect: Pitt-Peters' V_M = (mu^2 + lambda (lambda + lambda_0)) / V_T
+ * [PH88] vanishes with the thrust in hover, so the cyclic inflow gain 2 / V_M
+ * of the harmonic rows diverges (bounded only by HS_INFLOW_V_MIN): at zero
+ * thrust one degree of cyclic gave 7 % of the flapping it gives with uniform
+ * inflow, 56 % at 11 % of the hover thrust (measured on the rotor stand).
+ * Physically a rotor that carries a first-harmonic (moment) loading moves air
+ * even at zero net thrust: the mass flux through each element of the disk is
+ * that element's own induced velocity.
+ *
+ * Remedy: annulus (differential) momentum theory, the classical theory from
+ * which the Pitt-Peters hover L matrix is itself derived [PP81]; see also
+ * W. Johnson, "Helicopter Theory", Princeton 1980 (Dover 1994), Sect. 2.6 and
+ * 10.6.  Each disk element carries dC_T = 2 lambda |lambda| dA / A.  With the
+ * linear inflow lambda = r lambda_1 cos(psi - psi_1) alone (zero mean flow,
+ * hover) its first moment is
+ *   int r cos(psi - psi_1) dC_T = (2/pi) lambda_1 |lambda_1| int_0^1 r^4 dr
+ *                                  int_0^2pi |cos|^3 dpsi
+ *                                = (16 / (15 pi)) lambda_1 |lambda_1|,
+ * while the steady harmonic row of Eq. 62 in hover (L33 = 2) gives
+ * V_M lambda_1 / 2: the two agree when V_M = K |lambda_1|,
+ * K = 32 / (15 pi) = 0.679.  The harmonic rows use
+ *   V_M,h = sqrt(V_M^2 + (K |lambda_1|)^2),  |lambda_1| = hypot(lambda_s, lambda_c),
+ * which is Pitt-Peters' V_M when the cyclic inflow is small against the mean
+ * flow (at hover thrust and 1 deg of cyclic the correction is 0.4 %), and the
+ * annulus-momentum value at zero thrust and speed (a smooth join of the two
+ * exact limits; the join itself is our choice).  The uniform row is unchanged.
+ * This is a derivation from a published theory; no source printing this
+ * exact correction was found (see docs/inflow_notes.md).
+ */
+double hs_inflow_vm_harmonic(double V_M, double lambda_s, double lambda_c)
+{
+    return hypot(V_M, HS_INFLOW_K_CYC * hypot(lambda_s, lambda_c));
+}
+
 /* Johnson embedding (MODEL_NOTES, "Use in Pitt-Peters", an inference): the
  * steady uniform row of Eq. 62 in hover-like form, lambda_0 = C_T / (2 V_T),
  * returns lambda_emp when V_T = lambda_h^2 / lambda_emp, lambda_h^2 = C_T / 2. */
@@ -474,8 +511,10 @@ int hs_inflow_pp_rhs(const double lambda[3], double mu, double mu_z,
         else
             f0 = VM * (k_ge * C_T / VT - y0);  /* row scaled by V_M / (G_eff V_T) */
     }
-    double fs = -C_L - VM * ys;
-    double fc = -C_M - VM * yc;
+    /* harmonic rows: mass flux with the moment-induced part (low-thrust remedy) */
+    double VMh = hs_inflow_vm_harmonic(VM, ls, lc);
+    double fs = -C_L - VMh * ys;
+    double fc = -C_M - VMh * yc;
 
     double r0 = f0 / HS_INFLOW_M11;
     double r1 = fs / HS_INFLOW_M22;

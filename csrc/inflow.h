@@ -117,6 +117,17 @@ double hs_inflow_vt(double mu, double lambda);
  * the VRS / windmill-brake transition). */
 double hs_inflow_vm(double mu, double lambda, double lambda_0, double V_T);
 
+/* Annulus-momentum constant of the harmonic mass flux, 32 / (15 pi) (see
+ * hs_inflow_vm_harmonic in inflow.c). */
+#define HS_INFLOW_K_CYC (32.0 / (15.0 * 3.14159265358979323846))
+
+/* Mass-flow parameter of the first-harmonic rows of Eq. 62:
+ * sqrt(V_M^2 + (HS_INFLOW_K_CYC hypot(lambda_s, lambda_c))^2): Pitt-Peters'
+ * V_M plus the mass flux that the moment loading induces itself (annulus
+ * momentum theory), so that the cyclic inflow gain stays finite and physical
+ * at low thrust.  Rotation-invariant (wind or hub axes alike). */
+double hs_inflow_vm_harmonic(double V_M, double lambda_s, double lambda_c);
+
 /* Effective total velocity embedding the Johnson model:
  *   V_T,eff = lambda_h^2 / lambda_emp = lambda_h / J(mu / lambda_h, s mu_z / lambda_h),
  * lambda_h = sqrt(|C_T| / 2), s = sign(C_T) (negative thrust is the mirror
@@ -132,7 +143,8 @@ double hs_inflow_lambda_emp(double mu, double mu_z, double C_T);
 /* Pitt-Peters right-hand side d(lambda_0, lambda_s, lambda_c)/dtau in TPP wind
  * axes, tau = Omega t (paper Eq. 62: d/dt = Omega d/dtau):
  *   M dlambda/dtau = (C_T, -C_L, -C_M) - L2^-1 L1^-1 lambda,
- *   L2^-1 = diag(G_eff V_T, V_M, V_M),  G_eff = 1 / k_ge,
+ *   L2^-1 = diag(G_eff V_T, V_M,h, V_M,h),  G_eff = 1 / k_ge,
+ * V_M,h = hs_inflow_vm_harmonic(V_M, lambda_s, lambda_c) (low-thrust remedy),
  * lambda = mu_z + lambda_0 in X and V_M.  k_ge (0 < k_ge, 1 out of ground
  * effect) is the factor on the induced velocity of hs_inflow_ground_effect.
  * vt_model selects V_T:

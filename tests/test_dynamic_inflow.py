@@ -217,3 +217,44 @@ def test_uniform_and_dynamic_inflow_agree_in_steady_hover():
     assert res["dynamic"] == pytest.approx(res["uniform"], rel=1e-3)
     with pytest.raises(ValueError, match="inflow must be one of"):
         hs.Helicopter(inflow="vortex")
+
+
+# ------------------------------------------- low-thrust cyclic control power (issue 9, item 6)
+def flapping_per_degree(h, theta_0, revs=40):
+    """Rotor stand, hover: thrust [N] and the tip-path-plane tilt [deg] per degree of
+    lateral cyclic (settled, revolution-averaged)."""
+    out = []
+    for c in (0.0, 1.0 * DEG):
+        u = np.array([theta_0, c, 0.0, 0.0])
+        x = settle(h, h.initial_state(altitude=100.0, controls=u), u, revs)
+        out.append((rev_mean(h, x, u, "thrust"), rev_mean(h, x, u, "beta_1c"),
+                    rev_mean(h, x, u, "beta_1s")))
+    (T0, c0, s0), (_, c1, s1) = out
+    return T0, math.hypot(c1 - c0, s1 - s0) / DEG
+
+
+def test_cyclic_control_power_at_low_thrust(stand):
+    """Flapping per degree of cyclic with Pitt-Peters inflow, as a fraction of the
+    flapping with uniform inflow (no cyclic inflow), against thrust.  With the bare
+    1e-3 floor on V_M the cyclic inflow gain 2 / V_M ate the cyclic at low thrust:
+    7.4 % at zero thrust, 40 % at 3 %, 56 % at 11 % of the weight (measured before
+    the remedy).  With the annulus-momentum mass flux of the harmonic rows
+    (inflow.c, hs_inflow_vm_harmonic) the fraction is 37 %, 46 %, 58 %, and it
+    rises monotonically to the hover value (82 %, unchanged: the correction is
+    0.4 % of V_M there).  Asserted: > 0.3 at zero thrust (the remedy acts; the
+    steady annulus-momentum balance at zero thrust predicts ~1/3, see
+    test_inflow.py::test_zero_thrust_cyclic_inflow_is_annulus_momentum), monotonic
+    in thrust, and between 0.75 and 0.9 at hover thrust (classical Pitt-Peters
+    hover, V_M = 2 lambda_0)."""
+    uni = hs.Helicopter(components={"rigid_body": False}, inflow="uniform")
+    W = stand.params.mass * stand.params.g
+    ratios, thrusts = [], []
+    for th0 in (0.0, 0.5, 1.0, 2.0, 4.2):
+        T, fd = flapping_per_degree(stand, th0 * DEG)
+        _, fu = flapping_per_degree(uni, th0 * DEG)
+        thrusts.append(T / W)
+        ratios.append(fd / fu)
+    assert abs(thrusts[0]) < 1e-6 and 0.9 < thrusts[-1] < 1.1
+    assert ratios[0] > 0.3, ratios
+    assert np.all(np.diff(ratios) > 0), ratios
+    assert 0.75 < ratios[-1] < 0.9, ratios

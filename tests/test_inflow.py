@@ -653,16 +653,60 @@ def test_wake_flattens_with_speed(lib):
 def test_moment_forcing_signs(lib):
     """Hover, Peters mode (V_M = 2 lambda_0, X = 0): more lift at the rear, -C_M > 0 (C_M < 0,
     nose-down for wind from the nose), gives lambda_c = 2 (-C_M) / V_M > 0; more lift at
-    psi = 90 deg, -C_L > 0, gives lambda_s = 2 (-C_L) / V_M > 0.  Inflow follows the load."""
+    psi = 90 deg, -C_L > 0, gives lambda_s = 2 (-C_L) / V_M > 0.  Inflow follows the load.
+    The harmonic rows use V_M,h = sqrt(V_M^2 + (K |lambda_1|)^2), K = 32/(15 pi)
+    (annulus momentum, inflow.c), so the steady |lambda_1| = 2 |F| / V_M,h solves
+    K^2 q^2 + V_M^2 q - 4 |F|^2 = 0, q = |lambda_1|^2 (a 0.01 % correction here)."""
     ct = 0.006
     lh = math.sqrt(ct / 2)
     CL, CM = -2e-5, -3e-5
     lam = integrate(lib, [lh, 0, 0], 200.0, 0.05, PETERS, 0.0, 0.0, ct, CL, CM)
     # lambda_0 moves too (X = 0 decouples it): it stays lambda_h
     assert lam[0] == pytest.approx(lh, rel=1e-9)
-    assert lam[1] == pytest.approx(2 * (-CL) / (2 * lh), rel=1e-9)
-    assert lam[2] == pytest.approx(2 * (-CM) / (2 * lh), rel=1e-9)
+    K, VM, F2 = 32 / (15 * math.pi), 2 * lh, CL ** 2 + CM ** 2
+    q = (-VM ** 2 + math.sqrt(VM ** 4 + 16 * K ** 2 * F2)) / (2 * K ** 2)
+    VMh = math.hypot(VM, K * math.sqrt(q))
+    assert VMh / VM - 1 < 1e-3
+    assert lam[1] == pytest.approx(2 * (-CL) / VMh, rel=1e-9)
+    assert lam[2] == pytest.approx(2 * (-CM) / VMh, rel=1e-9)
     assert lam[1] > 0 and lam[2] > 0
+
+
+@pytest.mark.parametrize("CM", [-1e-3, -3e-4, 2e-4])
+def test_zero_thrust_cyclic_inflow_is_annulus_momentum(lib, CM):
+    """Low-thrust remedy (inflow.c, hs_inflow_vm_harmonic).  Hover, zero thrust,
+    a pure first-harmonic load -C_M: Pitt-Peters' V_M is zero and the cyclic gain
+    was bounded only by the 1e-3 floor (lambda_c = 2 (-C_M) / 1e-3, i.e. 0.4-2
+    here).  Now the steady lambda_c must be that of annulus momentum theory,
+    dC_T = 2 lambda |lambda| dA / A per disk element with lambda = r lambda_c cos psi:
+    int r cos psi dC_T = -C_M, evaluated here by quadrature (Gauss-Legendre in r,
+    the midpoint rule in psi, both converged to 1e-12) and solved by bisection --
+    independent of the closed form 16 / (15 pi) lambda_c |lambda_c| in the C code.
+    Tolerance 3e-3 relative: the guard HS_INFLOW_V_MIN = 1e-3 on V_M still adds in
+    quadrature, (V_MIN / (K lambda_c))^2 / 2 = 0.3e-3 .. 1.8e-3 for these loads
+    (lambda_c = 0.024 .. 0.054); the integration (2000 time units, ~100 time
+    constants M22 / V_M,h) and the quadrature add < 1e-9."""
+    lam = integrate(lib, [0.0, 0.0, 0.0], 2000.0, 0.5, PETERS, 0.0, 0.0, 0.0, 0.0, CM)
+    xr, wr = np.polynomial.legendre.leggauss(40)
+    r, wr = 0.5 * (xr + 1), 0.5 * wr
+    psi = (np.arange(4000) + 0.5) * 2 * math.pi / 4000
+
+    def moment(lc):
+        lamd = r[:, None] * lc * np.cos(psi)[None, :]
+        dct = 2 * lamd * np.abs(lamd) / math.pi          # per (r dr dpsi)
+        return np.sum(wr[:, None] * r[:, None] * r[:, None] * np.cos(psi)[None, :] * dct) \
+            * 2 * math.pi / 4000
+
+    lo, hi = -1.0, 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if moment(mid) < -CM:
+            lo = mid
+        else:
+            hi = mid
+    assert lam[2] == pytest.approx(0.5 * (lo + hi), rel=3e-3)
+    assert lam[1] == pytest.approx(0.0, abs=1e-15)
+    assert abs(lam[2]) < 0.06            # finite and physical (it was 2 |C_M| / 1e-3, up to 2)
 
 
 def test_time_constants(lib):
