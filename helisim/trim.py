@@ -7,7 +7,7 @@ revolution-averaged accelerations, Newton iteration with LAPACKE.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -233,13 +233,45 @@ class TrimSweep:
         return fig
 
 
-def trim_sweep(heli, axis: str, values, *, progress: bool = True, **kwargs) -> TrimSweep:
+def _predict(hist, axis: str, v: float):
+    """Secant predictor: the trim unknowns (controls, attitude, rotor speed)
+    extrapolated linearly from the last two converged points to ``v``, with the
+    last point's periodic rotor state; the last point itself when there is one."""
+    if not hist:
+        return None
+    v1, r1 = hist[-1]
+    if len(hist) < 2:
+        return r1
+    v0, r0 = hist[-2]
+    if v1 == v0:
+        return r1
+    s = (v - v1) / (v1 - v0)
+    return replace(r1, controls=r1.controls + s * (r1.controls - r0.controls),
+                   phi=r1.phi + s * (r1.phi - r0.phi), theta=r1.theta + s * (r1.theta - r0.theta),
+                   Omega=r1.Omega + s * (r1.Omega - r0.Omega))
+
+
+def trim_sweep(heli, axis: str, values, *, progress: bool = True, max_halvings: int = 4,
+               **kwargs) -> TrimSweep:
     """Trim at each of ``values`` of one velocity (``axis`` = "V_N", "V_E" or "V_Z"),
-    the others zero (or as given in ``kwargs``), each starting from the previous
-    point (continuation).  Shows a tqdm progress bar unless ``progress=False``.
-    Raises :class:`TrimError` at the first point that does not trim."""
+    the others zero (or as given in ``kwargs``), by continuation.
+
+    Each point starts from a secant predictor (the unknowns extrapolated linearly
+    from the two previous converged points) and the previous point's periodic
+    rotor state.  When a point does not converge, the step from the last
+    converged point is halved (up to ``max_halvings`` times, the intermediate
+    points solved and dropped) so that the predictor follows the branch through
+    its steep parts: at the end of the vortex-ring state, where the net flow
+    through the rotor crosses zero (V_Z = -6.25 .. -6.45 m/s for the T-REX),
+    the collective falls by ~1.5 deg in 0.25 m/s and the averaged thrust is not
+    monotonic in collective, so a Newton start at the previous point's
+    collective stalls at a local minimum of the residual.  Shows a tqdm progress
+    bar unless ``progress=False``.  Raises :class:`TrimError` at the first point
+    that does not trim even so."""
     if axis not in ("V_N", "V_E", "V_Z"):
         raise ValueError(f"axis must be 'V_N', 'V_E' or 'V_Z', got {axis!r}")
+    if isinstance(max_halvings, bool) or not isinstance(max_halvings, int) or max_halvings < 0:
+        raise ValueError(f"max_halvings must be an int >= 0, got {max_halvings!r}")
     values = np.asarray(values, dtype=float)
     if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
         raise ValueError("values must be a non-empty 1-D array of finite velocities [m/s]")
@@ -248,9 +280,23 @@ def trim_sweep(heli, axis: str, values, *, progress: bool = True, **kwargs) -> T
         from tqdm.auto import tqdm
 
         it = tqdm(values, desc=f"trim sweep {axis}", unit="pt")
-    results, guess = [], kwargs.pop("guess", None)
+    guess = kwargs.pop("guess", None)
+    hist = [(getattr(guess, axis), guess)] if guess is not None else []
+
+    def solve(v, depth):
+        try:
+            res = trim(heli, **{axis: float(v)}, guess=_predict(hist, axis, v), **kwargs)
+        except TrimError:
+            if depth >= max_halvings or not hist:
+                raise
+            mid = 0.5 * (hist[-1][0] + v)
+            solve(mid, depth + 1)                  # appends the midpoint to hist
+            return solve(v, depth + 1)
+        hist.append((float(v), res))
+        return res
+
+    results = []
     for v in it:
-        res = trim(heli, **{axis: float(v)}, guess=guess, **kwargs)
-        results.append(res)
-        guess = res
+        results.append(solve(float(v), 0))
+        del hist[:-2]                              # the predictor needs two points
     return TrimSweep(axis, values, tuple(results))

@@ -237,3 +237,45 @@ def test_port_sideward_trims_converge_to_the_pedal_limit(heli):
     with pytest.raises(hs.TrimError) as err:
         heli.trim(V_E=-10.5, guess=sweep.results[-1])
     assert "theta_TR" in err.value.result.at_limit
+
+
+# ------------------------------------------ axial flight through the VRS (issue 9, item 5)
+def _net_flow(heli, sweep):
+    """Revolution-averaged net flow through the disk, mu_z + lambda_0 (climb positive)."""
+    OR = heli.params.Omega_nom * heli.params.R_rot
+    return sweep.values / OR + np.array([r.inflow[0] for r in sweep.results])
+
+
+def test_axial_sweep_converges_at_every_quarter_m_s(heli):
+    """V_Z = +5 .. -10 m/s every 0.25 m/s (61 points: climb, hover, the vortex-ring
+    state, its end where the net flow through the rotor crosses zero, the windmill
+    brake) all trim by continuation (secant predictor, step halving).  Before, -6.5
+    m/s failed (a natural-parameter start from the previous collective stalls
+    where the averaged thrust is not monotonic in collective).  The net flow does
+    change sign in the sweep, and the collective stays continuous (steps below
+    2 deg per 0.25 m/s; the steepest, 1.5 deg, is at the zero-through-flow point)."""
+    sweep = hs.trim_sweep(heli, "V_Z", np.arange(5.0, -10.001, -0.25), progress=False)
+    assert len(sweep.results) == 61
+    assert np.all(sweep["residual_norm"] < TOL)
+    net = _net_flow(heli, sweep)
+    assert net[0] > 0 and net[-1] < 0
+    assert np.max(np.abs(np.diff(sweep["theta_0"]))) < 2 * DEG
+
+
+def test_sweep_through_the_zero_through_flow_point(heli):
+    """The former gap, V_Z = -6.0 .. -6.8 m/s every 0.05 m/s (trims from above
+    stalled at -6.3 .. -6.45): every point converges and the net flow changes sign
+    exactly once."""
+    start = heli.trim(V_Z=-6.0)
+    sweep = hs.trim_sweep(heli, "V_Z", np.arange(-6.0, -6.8001, -0.05), progress=False,
+                          guess=start)
+    assert np.all(sweep["residual_norm"] < TOL)
+    net = _net_flow(heli, sweep)
+    assert np.count_nonzero(net[:-1] * net[1:] < 0) == 1
+
+
+def test_sweep_argument_errors(heli):
+    with pytest.raises(ValueError, match="max_halvings"):
+        hs.trim_sweep(heli, "V_Z", [0.0], max_halvings=-1, progress=False)
+    with pytest.raises(ValueError, match="axis"):
+        hs.trim_sweep(heli, "V_X", [0.0], progress=False)
