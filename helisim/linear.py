@@ -8,7 +8,8 @@ equations:
   Phi = dx(T)/dx(0) of the complete periodic system over one rotor revolution
   T = 2 pi / Omega, by central differences of the RK4 flow map (each perturbed
   column is one revolution of the model's own integrator, 24 steps by
-  default, the simulation's step).  Its eigenvalues, the characteristic
+  default, the simulation's step; all columns in one batched call,
+  :class:`helisim.Batch`).  Its eigenvalues, the characteristic
   multipliers rho, give the characteristic exponents eta = ln(rho) / T
   (Floquet theory: the periodic system is stable iff every |rho| < 1), mapped
   to frequency, damping and time to double.  ln is defined up to
@@ -42,6 +43,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
+from ._core import SimulationError
+from .batch import Batch
 from .state import StateIndex as S
 from .trim import TrimResult, _check_heli
 
@@ -234,6 +237,25 @@ def _eigpairs(wr, wi, vr):
     return np.array(vals), np.array(vecs).T
 
 
+def _monodromy(heli, x0, u, keep, hz, dt, n_step, engine_failed):
+    """Central-difference monodromy columns: the 2 m perturbed states x0 +- hz_j e_j
+    are independent, so they are integrated over one revolution together, in one
+    :class:`helisim.Batch` call (C threads; bit for bit the same as m single
+    :meth:`Helicopter.step` calls)."""
+    m = keep.size
+    X = np.repeat(x0[None, :], 2 * m, axis=0)
+    X[np.arange(m), keep] += hz
+    X[m + np.arange(m), keep] -= hz
+    b = Batch(heli, 2 * m)
+    b.state[:] = X
+    st = b.step(u, n_step, dt=dt, engine_failed=bool(engine_failed))
+    if np.any(st != 0):
+        raise SimulationError("Floquet analysis: a perturbed revolution failed: "
+                              + "; ".join(b.explain()))
+    Y = np.array(b.state[:, keep])
+    return (Y[:m] - Y[m:]).T / (2 * hz)
+
+
 #: States the equations do not depend on (out of ground effect): left out of
 #: the monodromy matrix (unit columns, multipliers 1).
 NOT_DYNAMIC = ("x_N", "x_E", "x_Z", "psi")
@@ -300,13 +322,8 @@ def floquet(heli, x0, u, *, engine_failed: bool = False, steps_per_rev: int = 24
     names = heli.state_names
     keep = np.array([j for j in range(heli.nx) if names[j] not in NOT_DYNAMIC])
 
-    def flow(z):
-        x = x0.copy()
-        x[keep] = z
-        return heli.step(x, u, dt, n_step, engine_failed=engine_failed)[keep]
-
     hz_all = h * np.maximum(1.0, np.abs(x0))
-    Phi = _central(flow, x0[keep], hz_all[keep])
+    Phi = _monodromy(heli, x0, u, keep, hz_all[keep], dt, n_step, engine_failed)
     # Drop held states (unit rows) and states nothing depends on (columns along
     # their own axis), repeatedly.  1e-8: the rounding of the central differences
     # (|x| h / h ~ 1e-16 / 1e-6 relative, times |x| ~ 141 for Omega) is ~1e-11.
