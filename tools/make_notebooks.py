@@ -197,8 +197,104 @@ assert auto.converged and abs(auto.Omega / heli.params.Omega_nom - 1) < 0.15
 assert len(t2) > 0 and all(0.9 <= t <= 2.3 for t in t2)"""),
 ]
 
+FLOQUET_INFLOW = [
+    ("markdown", """# Floquet analysis and low-thrust cyclic inflow (issue 9)
+
+A rotor with individual blades makes the helicopter a *periodic* system. Its
+stability is given by the characteristic multipliers of the monodromy matrix over
+one rotor revolution (`helisim.floquet`, `linearize(...).floquet`), not by the
+Jacobian at one azimuth. Here the Floquet exponents at hover are compared with the
+revolution-averaged rigid-body model, and the cyclic control power of the rotor
+is followed down to zero thrust (the Pitt-Peters cyclic inflow gain goes as
+1 / V_M; see `docs/inflow_notes.md` for the remedy)."""),
+    ("code", """import numpy as np
+import matplotlib.pyplot as plt
+import helisim as hs
+
+DEG = np.pi / 180
+heli = hs.Helicopter()
+hover = heli.trim()
+lin = heli.linearize(hover)
+print("Floquet (full periodic system):")
+print(lin.floquet.mode_table())
+print("\\nrevolution-averaged rigid-body model:")
+print(lin.reduced.mode_table())
+t2_f, t2_a = lin.floquet.time_to_double(), lin.reduced.time_to_double()
+print(f"\\ntime to double: Floquet {t2_f[0]:.3f} s, averaged {t2_a[0]:.3f} s")
+# one unstable mode in both, the same to a few per cent, in the paper's 0.9-2.3 s
+assert len(t2_f) == 1 and len(t2_a) == 1
+assert abs(t2_f[0] / t2_a[0] - 1) < 0.05 and 0.9 <= t2_f[0] <= 2.3"""),
+    ("code", """fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+th = np.linspace(0, 2 * np.pi, 400)
+ax[0].plot(np.cos(th), np.sin(th), "k-", lw=0.8)
+rho = np.array([m.multiplier for m in lin.floquet.modes])
+ax[0].plot(rho.real, rho.imag, "o", label="Floquet multipliers")
+ax[0].plot(rho.real, -rho.imag, "o", color="C0")
+ax[0].set_aspect("equal"); ax[0].set_xlabel("Re rho"); ax[0].set_ylabel("Im rho")
+ax[0].set_title("characteristic multipliers (unit circle: stability limit)")
+eta = np.array([m.exponent for m in lin.floquet.modes])
+s_avg = np.array([m.eigenvalue for m in lin.reduced.modes])
+ax[1].plot(eta.real, eta.imag, "o", label="Floquet exponents")
+ax[1].plot(s_avg.real, s_avg.imag, "x", ms=9, label="averaged model")
+ax[1].set_xlim(-3, 1.5); ax[1].set_ylim(-0.2, 1.5); ax[1].axvline(0, color="k", lw=0.8)
+ax[1].set_xlabel("Re [1/s]"); ax[1].set_ylabel("Im [rad/s]"); ax[1].legend()
+ax[1].set_title("body modes at hover")
+for a in ax: a.grid(alpha=0.3)
+fig.tight_layout()"""),
+    ("markdown", """## Rotor modes in vacuum
+
+With the aerodynamics off and the body held, each blade is a linear oscillator:
+flap at 1.149/rev (hinge spring), lag at 0.408/rev with the damper's damping ratio
+0.68. The Floquet exponents reproduce them."""),
+    ("code", """vac = hs.Helicopter(hs.Params.trex(g=0.0), components={"rotor_aero": False, "rigid_body": False})
+fl = vac.floquet(vac.initial_state(altitude=100.0), np.zeros(4))
+print(fl.mode_table())
+nu = sorted({round(m.frequency_per_rev, 3) for m in fl.modes})
+assert nu == [0.408, 1.149], nu"""),
+    ("markdown", """## Cyclic control power at low thrust
+
+Rotor stand (body held), hover: flapping per degree of lateral cyclic with the
+Pitt-Peters inflow, as a fraction of the flapping with uniform inflow (no cyclic
+inflow), against thrust. With the bare 1e-3 floor on V_M the cyclic inflow ate
+the cyclic at low thrust (7.4 % of the flapping at zero thrust); the harmonic
+rows now carry the moment-induced mass flux of annulus momentum theory."""),
+    ("code", """def flapping_per_degree(h, theta_0, revs=40):
+    out = []
+    for c in (0.0, 1.0 * DEG):
+        u = np.array([theta_0, c, 0.0, 0.0])
+        x = h.step(h.initial_state(altitude=100.0, controls=u), u, n=24 * revs)
+        T = b1c = b1s = 0.0
+        for _ in range(24):
+            L = h.loads(x, u)
+            T += L["thrust"] / 24; b1c += L["beta_1c"] / 24; b1s += L["beta_1s"] / 24
+            x = h.step(x, u)
+        out.append((T, b1c, b1s))
+    (T0, c0, s0), (_, c1, s1) = out
+    return T0, np.hypot(c1 - c0, s1 - s0) / DEG
+
+stand = hs.Helicopter(components={"rigid_body": False})
+uniform = hs.Helicopter(components={"rigid_body": False}, inflow="uniform")
+W = heli.params.mass * heli.params.g
+th0 = np.array([0.0, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.2, 6.0])
+res = np.array([[*flapping_per_degree(stand, t * DEG), flapping_per_degree(uniform, t * DEG)[1]]
+                for t in th0])
+T_W, f_dyn, f_uni = res[:, 0] / W, res[:, 1], res[:, 2]
+fig, ax = plt.subplots(figsize=(7, 4.2))
+ax.plot(T_W, f_dyn, "o-", label="Pitt-Peters + Johnson (dynamic inflow)")
+ax.plot(T_W, f_uni, "s--", label="uniform inflow (no cyclic inflow)")
+ax.plot(T_W, f_dyn / f_uni, "^-", label="ratio")
+ax.set_xlabel("thrust / weight"); ax.set_ylabel("flapping per degree of cyclic [deg/deg]")
+ax.grid(alpha=0.3); ax.legend(); ax.set_title("cyclic control power against thrust (rotor stand)")
+fig.tight_layout()
+for t, r in zip(T_W, f_dyn / f_uni):
+    print(f"T/W {t:6.3f}: {100 * r:5.1f} % of the uniform-inflow flapping")
+# finite control power at zero thrust (was 7.4 %), rising monotonically with thrust
+assert (f_dyn / f_uni)[0] > 0.3 and np.all(np.diff(f_dyn / f_uni) > 0)"""),
+]
+
 NOTEBOOKS = {"01_rigid_body.ipynb": RIGID_BODY, "02_main_rotor.ipynb": MAIN_ROTOR,
              "03_trim_and_linear_models.ipynb": TRIM}
+NOTEBOOKS["04_floquet_and_inflow.ipynb"] = FLOQUET_INFLOW
 
 
 def render(cells) -> str:
