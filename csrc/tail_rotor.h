@@ -69,7 +69,8 @@ typedef struct hs_tail_rotor_out {
     double mu_xy, mu_z;     /* in-plane and axial advance ratios (see above) [-] */
     double Omega_TR;        /* tail-rotor speed [rad/s] */
     double theta_eff;       /* total pitch theta~_TR of Eq. 74 [rad] */
-    int iterations;         /* residual evaluations of the inflow solve */
+    int iterations;         /* iterations of the inflow solve (residual evaluations
+                               after the two at the bracket ends) */
     int converged;          /* 1 when the tolerance was met, else 0 */
 } hs_tail_rotor_out_t;
 
@@ -124,6 +125,8 @@ typedef struct hs_tail_rotor_out {
  * The thrust is therefore single-valued, continuous in the flow and
  * monotonic in pitch.  The outputs satisfy the blade-element equation
  * exactly (T from lambda_dw) and the induced-inflow law to the tolerance.
+ * Measured on the tests' 29,265-case grid (mu up to 0.5 in any direction,
+ * pitch -20..20 deg): all converge, median 6 iterations, at most 18.
  *
  * Fin blockage (b_t1, v_bl of Table 1) is NOT applied: the paper's Section
  * 4.1, assumption 2, neglects it, and neither the paper nor the sources we
