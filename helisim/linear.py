@@ -139,8 +139,9 @@ class FloquetMode:
     azimuth-averaged Jacobian); ``frequency`` |eta| [rad/s] (natural frequency),
     ``frequency_per_rev`` |eta| / Omega, ``damping`` -Re(eta) / |eta|, time to
     double ln 2 / Re(eta) (unstable) or to half (stable) [s], and the states
-    that dominate its eigenvector at the orbit's start (blade and body rates and the
-    rotor speed scaled by 1/Omega, the shaft power by the trim's)."""
+    that dominate its eigenvector at the orbit's start (blade and body rates
+    scaled by 1/Omega, the rotor speed by R_rot (a tip-speed change), the shaft
+    power by the trim's; the rotor azimuth names only the phase mode)."""
 
     multiplier: complex
     exponent: complex
@@ -297,6 +298,13 @@ def floquet(heli, x0, u, *, engine_failed: bool = False, steps_per_rev: int = 24
     real positive multiplier keeps k = 0).  The multipliers, and so the
     stability, damping rates and times to double, do not depend on k.
 
+    Phase mode: when the rotor azimuth is a state (free-wheeling rotor,
+    autorotation) the system is autonomous and the orbit's own direction
+    f(x0) is an eigenvector with multiplier 1 (a shift along the orbit; 1 only
+    to the trim's periodicity, measured within 1e-3).  The real positive
+    multiplier nearest 1 whose eigenvector is aligned with f(x0) (|cos| > 0.9)
+    is reported as neutral, its ``dominant`` starting with "phase".
+
     Returns
     -------
     FloquetModel
@@ -355,11 +363,28 @@ def floquet(heli, x0, u, *, engine_failed: bool = False, steps_per_rev: int = 24
     s_avg, v_avg = _eigpairs(*_core.eig(np.ascontiguousarray(A_avg)))
     n_avg = np.linalg.norm(v_avg, axis=0)
 
-    scale = np.array([1.0 / Om if ("_dot_" in n or n in ("Omega", "p", "q", "r")) else
+    # weights for naming modes: blade and body rates per rev (1/Omega), the rotor
+    # speed as a tip-speed change (R_rot: m/s, like u, v, w), the shaft power
+    # relative to the trim's; the rotor azimuth only follows the rotor speed
+    # (d psi_rotor = d Omega / eta), so it names no mode but the phase mode
+    R = heli.params.R_rot
+    scale = np.array([1.0 / Om if ("_dot_" in n or n in ("p", "q", "r")) else
+                      R if n == "Omega" else 0.0 if n == "psi_rotor" else
                       1.0 / max(abs(x0[S.P_shaft]), 1.0) if n == "P_shaft" else 1.0
                       for n in st_names])
+    # The free-wheeling rotor (azimuth a state) makes the system autonomous: the
+    # orbit's own direction f(x0) is then a trivial eigenvector with multiplier 1
+    # (a shift of phase along the orbit), 1 only to the trim's periodicity.
+    phase = -1
+    if "psi_rotor" in st_names:
+        f0 = heli.derivative(x0, u, engine_failed=engine_failed)[idx]
+        cand = [(abs(r - 1.0), j) for j, r in enumerate(rho)
+                if abs(r.imag) < 1e-9 and r.real > 0
+                and abs(np.conj(vec[:, j]) @ f0) > 0.9 * np.linalg.norm(vec[:, j]) * np.linalg.norm(f0)]
+        if cand:
+            phase = min(cand)[1]
     out = []
-    for r, v in zip(rho, vec.T):
+    for j, (r, v) in enumerate(zip(rho, vec.T)):
         if r.imag < 0:
             continue
         eta = complex(np.log(r) / T) if r != 0 else complex(-np.inf, 0.0)
@@ -371,11 +396,13 @@ def floquet(heli, x0, u, *, engine_failed: bool = False, steps_per_rev: int = 24
             eta = complex(eta.real, eta.imag + k * Om)
         mag = abs(eta)
         zeta = -eta.real / mag if mag > 0 else 0.0
-        t2 = float(np.log(2) / eta.real) if eta.real > 1e-9 else None
-        th = float(np.log(2) / -eta.real) if eta.real < -1e-9 else None
+        t2 = float(np.log(2) / eta.real) if eta.real > 1e-9 and j != phase else None
+        th = float(np.log(2) / -eta.real) if eta.real < -1e-9 and j != phase else None
         w = np.abs(v) * scale
         order = np.argsort(w)[::-1]
         dom = tuple(st_names[i] for i in order[:3] if w[i] > 0.2 * w[order[0]])
+        if j == phase:
+            dom = ("phase",) + dom
         out.append(FloquetMode(complex(r), eta, mag, mag / Om, zeta, t2, th, dom))
     out.sort(key=lambda m: -m.exponent.real)
     return FloquetModel(Phi, st_names, T, Om, out)

@@ -139,7 +139,8 @@ def test_monodromy_predicts_one_revolution_of_the_nonlinear_model(heli, hover):
 
 def test_autorotation_floquet_keeps_the_rotor_speed(heli):
     """Engine off at (6, -6) m/s: the rotor speed and azimuth are states of the
-    periodic system (free-wheeling rotor) and the period is 2 pi / Omega_trim.
+    periodic system (free-wheeling rotor) and the period is 2 pi / Omega_trim;
+    the system is autonomous, so one multiplier is the orbit's phase (neutral).
     Both models find one slow unstable oscillation (measured: Floquet
     +0.056 +- 0.314j, averaged +0.066 +- 0.334j 1/s, times to double 12.5 and
     10.5 s): the same mode, eigenvalues within 10 % of its magnitude (the
@@ -155,6 +156,14 @@ def test_autorotation_floquet_keeps_the_rotor_speed(heli):
     assert len(uf) == 1 and len(ua) == 1, fl.mode_table()
     assert abs(uf[0].exponent - ua[0].eigenvalue) < 0.1 * abs(ua[0].eigenvalue)
     assert uf[0].time_to_double > 5.0
+    # the free rotor's phase: one trivial multiplier near 1, reported as neutral
+    # (1 only to the trim's periodicity: measured 1 - 1.2e-3; 5e-3 bounds it)
+    ph = [m for m in fl.modes if m.dominant[0] == "phase"]
+    assert len(ph) == 1 and abs(ph[0].multiplier - 1) < 5e-3
+    assert ph[0].time_to_double is None and ph[0].time_to_half is None
+    # the rotor-speed modes are stable: an autorotating rotor is speed-stable
+    om = [m for m in fl.modes if m.dominant[0] == "Omega"]
+    assert om and all(abs(m.multiplier) < 1 for m in om), fl.mode_table()
 
 
 def test_floquet_argument_errors(heli, hover):
