@@ -74,20 +74,20 @@ int main(int argc, char **argv)
     const double rigid = time_derivative(&p, HS_COMP_RIGID_BODY, DYN, n * 10);
 
     /* the generated flap-lag code alone, as the derivative calls it per blade:
-     * hs_flaplag_terms and hs_blade_inertial_load once each */
+     * hs_flaplag_terms and hs_blade_inertial_terms once each */
     hs_flaplag_in_t fi;
     memset(&fi, 0, sizeof fi);
     fi.e_P = 0.03; fi.e_L = 0.06; fi.e_F = 0.01; fi.M_bl = 0.2875; fi.C0 = 0.115;
     fi.I_beta = 0.0613; fi.Gamma = -1.0; fi.z_H = -0.213; fi.Omega = 141.37;
     fi.theta = 0.08; fi.u = 5.0;
     hs_flaplag_out_t fo;
-    double F[3], M[3];
+    hs_blade_inertia_t bi;
     double t0 = now();
     for (long i = 0; i < n; ++i) {
         fi.psi = 1e-3 * (double)(i & 1023);
         hs_flaplag_terms(&fi, &fo);
-        hs_blade_inertial_load(&fi, 0.0, 0.0, F, M);
-        sink += fo.F1 + F[0] + M[2];
+        hs_blade_inertial_terms(&fi, &bi);
+        sink += fo.F1 + bi.L0[0] + bi.Lacc[6][5];
     }
     const double gen_per_blade = 1e9 * (now() - t0) / (double)n;
 

@@ -7,7 +7,7 @@
  * Operation count (SymPy count_ops after CSE, incl. 8 sin/cos):
  *   kinematic pieces            257
  *   hs_flaplag_terms total      448
- *   hs_blade_inertial_load total 427
+ *   hs_blade_inertial_terms total 732
  */
 #include "flaplag_gen.h"
 #include <math.h>
@@ -271,8 +271,7 @@ void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out)
     out->F2 = Omegadot*out->G2[6] + Wz0[0]*ar0[0] + Wz0[1]*ar0[1] + Wz0[2]*ar0[2] + Wz1[0]*ar1[0] + Wz1[1]*ar1[1] + Wz1[2]*ar1[2] + out->G2[0]*udot + out->G2[1]*vdot + out->G2[2]*wdot + out->G2[3]*pdot + out->G2[4]*qdot + out->G2[5]*rdot;
 }
 
-void hs_blade_inertial_load(const hs_flaplag_in_t *in, double beta_ddot, double zeta_ddot,
-                            double F_HB[3], double M_HB[3])
+void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out)
 {
     hs_fl_pieces_t k;
     const double M_bl = in->M_bl;
@@ -280,27 +279,75 @@ void hs_blade_inertial_load(const hs_flaplag_in_t *in, double beta_ddot, double 
     const double I_beta = in->I_beta;
     const double beta_dot = in->beta_dot;
     const double zeta_dot = in->zeta_dot;
-    const double udot = in->udot;
-    const double vdot = in->vdot;
-    const double wdot = in->wdot;
-    const double pdot = in->pdot;
-    const double qdot = in->qdot;
-    const double rdot = in->rdot;
-    const double Omegadot = in->Omegadot;
-    double a0[3], a1[3];
+    double ar0[3], ar1[3];
     hs_fl_compute_pieces(in, &k);
-    /* inertial acceleration a = a0 + r a1 of the element, F_HB */
-    a0[0] = Omegadot*k.g0[6][0] + k.a_c0[0] + k.a_z0[0]*zeta_dot + k.a_zz0[0]*zeta_dot*zeta_dot + k.dZ0[0]*zeta_ddot + k.g0[4][0]*qdot + k.g0[5][0]*rdot + udot;
-    a0[1] = Omegadot*k.g0[6][1] + k.a_c0[1] + k.a_z0[1]*zeta_dot + k.a_zz0[1]*zeta_dot*zeta_dot + k.dZ0[1]*zeta_ddot + k.g0[3][1]*pdot + k.g0[5][1]*rdot + vdot;
-    a0[2] = k.a_c0[2] + k.a_z0[2]*zeta_dot + k.a_zz0[2]*zeta_dot*zeta_dot + k.dZ0[2]*zeta_ddot + k.g0[3][2]*pdot + k.g0[4][2]*qdot + wdot;
-    a1[0] = Omegadot*k.g1[6][0] + beta_ddot*k.dB1[0] + beta_dot*beta_dot*k.a_bb1[0] + beta_dot*k.a_b1[0] + beta_dot*k.a_bz1[0]*zeta_dot + k.a_c1[0] + k.a_z1[0]*zeta_dot + k.a_zz1[0]*zeta_dot*zeta_dot + k.dZ1[0]*zeta_ddot + k.g1[4][0]*qdot + k.g1[5][0]*rdot;
-    a1[1] = Omegadot*k.g1[6][1] + beta_ddot*k.dB1[1] + beta_dot*beta_dot*k.a_bb1[1] + beta_dot*k.a_b1[1] + beta_dot*k.a_bz1[1]*zeta_dot + k.a_c1[1] + k.a_z1[1]*zeta_dot + k.a_zz1[1]*zeta_dot*zeta_dot + k.dZ1[1]*zeta_ddot + k.g1[3][1]*pdot + k.g1[5][1]*rdot;
-    a1[2] = beta_ddot*k.dB1[2] + beta_dot*beta_dot*k.a_bb1[2] + beta_dot*k.a_b1[2] + beta_dot*k.a_bz1[2]*zeta_dot + k.a_c1[2] + k.a_z1[2]*zeta_dot + k.a_zz1[2]*zeta_dot*zeta_dot + k.dZ1[2]*zeta_ddot + k.g1[3][2]*pdot + k.g1[4][2]*qdot;
-    /* Fin = int a dm, Min = int HP x a dm (about the hub centre) */
-    F_HB[0] = C0*a1[0] + M_bl*a0[0];
-    F_HB[1] = C0*a1[1] + M_bl*a0[1];
-    F_HB[2] = C0*a1[2] + M_bl*a0[2];
-    M_HB[0] = C0*(-a0[1]*k.P1[2] + a0[2]*k.P1[1] - a1[1]*k.P0[2] + a1[2]*k.P0[1]) + I_beta*(-a1[1]*k.P1[2] + a1[2]*k.P1[1]) + M_bl*(-a0[1]*k.P0[2] + a0[2]*k.P0[1]);
-    M_HB[1] = C0*(a0[0]*k.P1[2] - a0[2]*k.P1[0] + a1[0]*k.P0[2] - a1[2]*k.P0[0]) + I_beta*(a1[0]*k.P1[2] - a1[2]*k.P1[0]) + M_bl*(a0[0]*k.P0[2] - a0[2]*k.P0[0]);
-    M_HB[2] = C0*(-a0[0]*k.P1[1] + a0[1]*k.P1[0] - a1[0]*k.P0[1] + a1[1]*k.P0[0]) + I_beta*(-a1[0]*k.P1[1] + a1[1]*k.P1[0]) + M_bl*(-a0[0]*k.P0[1] + a0[1]*k.P0[0]);
+    /* rate part of the inertial acceleration a = ar0 + r ar1 (accelerations zero) */
+    ar0[0] = k.a_c0[0] + k.a_z0[0]*zeta_dot + k.a_zz0[0]*zeta_dot*zeta_dot;
+    ar0[1] = k.a_c0[1] + k.a_z0[1]*zeta_dot + k.a_zz0[1]*zeta_dot*zeta_dot;
+    ar0[2] = k.a_c0[2] + k.a_z0[2]*zeta_dot + k.a_zz0[2]*zeta_dot*zeta_dot;
+    ar1[0] = beta_dot*beta_dot*k.a_bb1[0] + beta_dot*k.a_b1[0] + beta_dot*k.a_bz1[0]*zeta_dot + k.a_c1[0] + k.a_z1[0]*zeta_dot + k.a_zz1[0]*zeta_dot*zeta_dot;
+    ar1[1] = beta_dot*beta_dot*k.a_bb1[1] + beta_dot*k.a_b1[1] + beta_dot*k.a_bz1[1]*zeta_dot + k.a_c1[1] + k.a_z1[1]*zeta_dot + k.a_zz1[1]*zeta_dot*zeta_dot;
+    ar1[2] = beta_dot*beta_dot*k.a_bb1[2] + beta_dot*k.a_b1[2] + beta_dot*k.a_bz1[2]*zeta_dot + k.a_c1[2] + k.a_z1[2]*zeta_dot + k.a_zz1[2]*zeta_dot*zeta_dot;
+    /* (int a dm, int HP x a dm about the hub centre) of the rate part, then per unit
+       acceleration (udot, vdot, wdot, pdot, qdot, rdot, Omegadot, beta_ddot, zeta_ddot) */
+    out->L0[0] = C0*ar1[0] + M_bl*ar0[0];
+    out->L0[1] = C0*ar1[1] + M_bl*ar0[1];
+    out->L0[2] = C0*ar1[2] + M_bl*ar0[2];
+    out->L0[3] = -C0*ar0[1]*k.P1[2] + C0*ar0[2]*k.P1[1] - C0*ar1[1]*k.P0[2] + C0*ar1[2]*k.P0[1] - I_beta*ar1[1]*k.P1[2] + I_beta*ar1[2]*k.P1[1] - M_bl*ar0[1]*k.P0[2] + M_bl*ar0[2]*k.P0[1];
+    out->L0[4] = C0*ar0[0]*k.P1[2] - C0*ar0[2]*k.P1[0] + C0*ar1[0]*k.P0[2] - C0*ar1[2]*k.P0[0] + I_beta*ar1[0]*k.P1[2] - I_beta*ar1[2]*k.P1[0] + M_bl*ar0[0]*k.P0[2] - M_bl*ar0[2]*k.P0[0];
+    out->L0[5] = -C0*ar0[0]*k.P1[1] + C0*ar0[1]*k.P1[0] - C0*ar1[0]*k.P0[1] + C0*ar1[1]*k.P0[0] - I_beta*ar1[0]*k.P1[1] + I_beta*ar1[1]*k.P1[0] - M_bl*ar0[0]*k.P0[1] + M_bl*ar0[1]*k.P0[0];
+    out->Lacc[0][0] = M_bl;
+    out->Lacc[0][1] = 0;
+    out->Lacc[0][2] = 0;
+    out->Lacc[0][3] = 0;
+    out->Lacc[0][4] = C0*k.P1[2] + M_bl*k.P0[2];
+    out->Lacc[0][5] = -C0*k.P1[1] - M_bl*k.P0[1];
+    out->Lacc[1][0] = 0;
+    out->Lacc[1][1] = M_bl;
+    out->Lacc[1][2] = 0;
+    out->Lacc[1][3] = -C0*k.P1[2] - M_bl*k.P0[2];
+    out->Lacc[1][4] = 0;
+    out->Lacc[1][5] = C0*k.P1[0] + M_bl*k.P0[0];
+    out->Lacc[2][0] = 0;
+    out->Lacc[2][1] = 0;
+    out->Lacc[2][2] = M_bl;
+    out->Lacc[2][3] = C0*k.P1[1] + M_bl*k.P0[1];
+    out->Lacc[2][4] = -C0*k.P1[0] - M_bl*k.P0[0];
+    out->Lacc[2][5] = 0;
+    out->Lacc[3][0] = 0;
+    out->Lacc[3][1] = C0*k.g1[3][1] + M_bl*k.g0[3][1];
+    out->Lacc[3][2] = C0*k.g1[3][2] + M_bl*k.g0[3][2];
+    out->Lacc[3][3] = C0*k.P0[1]*k.g1[3][2] - C0*k.P0[2]*k.g1[3][1] + C0*k.P1[1]*k.g0[3][2] - C0*k.P1[2]*k.g0[3][1] + I_beta*k.P1[1]*k.g1[3][2] - I_beta*k.P1[2]*k.g1[3][1] + M_bl*k.P0[1]*k.g0[3][2] - M_bl*k.P0[2]*k.g0[3][1];
+    out->Lacc[3][4] = -C0*k.P0[0]*k.g1[3][2] - C0*k.P1[0]*k.g0[3][2] - I_beta*k.P1[0]*k.g1[3][2] - M_bl*k.P0[0]*k.g0[3][2];
+    out->Lacc[3][5] = C0*k.P0[0]*k.g1[3][1] + C0*k.P1[0]*k.g0[3][1] + I_beta*k.P1[0]*k.g1[3][1] + M_bl*k.P0[0]*k.g0[3][1];
+    out->Lacc[4][0] = C0*k.g1[4][0] + M_bl*k.g0[4][0];
+    out->Lacc[4][1] = 0;
+    out->Lacc[4][2] = C0*k.g1[4][2] + M_bl*k.g0[4][2];
+    out->Lacc[4][3] = C0*k.P0[1]*k.g1[4][2] + C0*k.P1[1]*k.g0[4][2] + I_beta*k.P1[1]*k.g1[4][2] + M_bl*k.P0[1]*k.g0[4][2];
+    out->Lacc[4][4] = -C0*k.P0[0]*k.g1[4][2] + C0*k.P0[2]*k.g1[4][0] - C0*k.P1[0]*k.g0[4][2] + C0*k.P1[2]*k.g0[4][0] - I_beta*k.P1[0]*k.g1[4][2] + I_beta*k.P1[2]*k.g1[4][0] - M_bl*k.P0[0]*k.g0[4][2] + M_bl*k.P0[2]*k.g0[4][0];
+    out->Lacc[4][5] = -C0*k.P0[1]*k.g1[4][0] - C0*k.P1[1]*k.g0[4][0] - I_beta*k.P1[1]*k.g1[4][0] - M_bl*k.P0[1]*k.g0[4][0];
+    out->Lacc[5][0] = C0*k.g1[5][0] + M_bl*k.g0[5][0];
+    out->Lacc[5][1] = C0*k.g1[5][1] + M_bl*k.g0[5][1];
+    out->Lacc[5][2] = 0;
+    out->Lacc[5][3] = -C0*k.P0[2]*k.g1[5][1] - C0*k.P1[2]*k.g0[5][1] - I_beta*k.P1[2]*k.g1[5][1] - M_bl*k.P0[2]*k.g0[5][1];
+    out->Lacc[5][4] = C0*k.P0[2]*k.g1[5][0] + C0*k.P1[2]*k.g0[5][0] + I_beta*k.P1[2]*k.g1[5][0] + M_bl*k.P0[2]*k.g0[5][0];
+    out->Lacc[5][5] = C0*k.P0[0]*k.g1[5][1] - C0*k.P0[1]*k.g1[5][0] + C0*k.P1[0]*k.g0[5][1] - C0*k.P1[1]*k.g0[5][0] + I_beta*k.P1[0]*k.g1[5][1] - I_beta*k.P1[1]*k.g1[5][0] + M_bl*k.P0[0]*k.g0[5][1] - M_bl*k.P0[1]*k.g0[5][0];
+    out->Lacc[6][0] = C0*k.g1[6][0] + M_bl*k.g0[6][0];
+    out->Lacc[6][1] = C0*k.g1[6][1] + M_bl*k.g0[6][1];
+    out->Lacc[6][2] = 0;
+    out->Lacc[6][3] = -C0*k.P0[2]*k.g1[6][1] - C0*k.P1[2]*k.g0[6][1] - I_beta*k.P1[2]*k.g1[6][1] - M_bl*k.P0[2]*k.g0[6][1];
+    out->Lacc[6][4] = C0*k.P0[2]*k.g1[6][0] + C0*k.P1[2]*k.g0[6][0] + I_beta*k.P1[2]*k.g1[6][0] + M_bl*k.P0[2]*k.g0[6][0];
+    out->Lacc[6][5] = C0*k.P0[0]*k.g1[6][1] - C0*k.P0[1]*k.g1[6][0] + C0*k.P1[0]*k.g0[6][1] - C0*k.P1[1]*k.g0[6][0] + I_beta*k.P1[0]*k.g1[6][1] - I_beta*k.P1[1]*k.g1[6][0] + M_bl*k.P0[0]*k.g0[6][1] - M_bl*k.P0[1]*k.g0[6][0];
+    out->Lb[0] = C0*k.dB1[0];
+    out->Lb[1] = C0*k.dB1[1];
+    out->Lb[2] = C0*k.dB1[2];
+    out->Lb[3] = C0*k.P0[1]*k.dB1[2] - C0*k.P0[2]*k.dB1[1] + I_beta*k.P1[1]*k.dB1[2] - I_beta*k.P1[2]*k.dB1[1];
+    out->Lb[4] = -C0*k.P0[0]*k.dB1[2] + C0*k.P0[2]*k.dB1[0] - I_beta*k.P1[0]*k.dB1[2] + I_beta*k.P1[2]*k.dB1[0];
+    out->Lb[5] = C0*k.P0[0]*k.dB1[1] - C0*k.P0[1]*k.dB1[0] + I_beta*k.P1[0]*k.dB1[1] - I_beta*k.P1[1]*k.dB1[0];
+    out->Lz[0] = C0*k.dZ1[0] + M_bl*k.dZ0[0];
+    out->Lz[1] = C0*k.dZ1[1] + M_bl*k.dZ0[1];
+    out->Lz[2] = C0*k.dZ1[2] + M_bl*k.dZ0[2];
+    out->Lz[3] = C0*k.P0[1]*k.dZ1[2] - C0*k.P0[2]*k.dZ1[1] + C0*k.P1[1]*k.dZ0[2] - C0*k.P1[2]*k.dZ0[1] + I_beta*k.P1[1]*k.dZ1[2] - I_beta*k.P1[2]*k.dZ1[1] + M_bl*k.P0[1]*k.dZ0[2] - M_bl*k.P0[2]*k.dZ0[1];
+    out->Lz[4] = -C0*k.P0[0]*k.dZ1[2] + C0*k.P0[2]*k.dZ1[0] - C0*k.P1[0]*k.dZ0[2] + C0*k.P1[2]*k.dZ0[0] - I_beta*k.P1[0]*k.dZ1[2] + I_beta*k.P1[2]*k.dZ1[0] - M_bl*k.P0[0]*k.dZ0[2] + M_bl*k.P0[2]*k.dZ0[0];
+    out->Lz[5] = C0*k.P0[0]*k.dZ1[1] - C0*k.P0[1]*k.dZ1[0] + C0*k.P1[0]*k.dZ0[1] - C0*k.P1[1]*k.dZ0[0] + I_beta*k.P1[0]*k.dZ1[1] - I_beta*k.P1[1]*k.dZ1[0] + M_bl*k.P0[0]*k.dZ0[1] - M_bl*k.P0[1]*k.dZ0[0];
 }

@@ -9,7 +9,7 @@
 #define HS_FLAPLAG_GEN_H
 
 /* Operation count of the generated code (SymPy count_ops after CSE, incl. 8 sin/cos):
- *   hs_flaplag_terms 448, hs_blade_inertial_load 427. */
+ *   hs_flaplag_terms 448, hs_blade_inertial_terms 732. */
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,7 +30,7 @@ typedef struct hs_flaplag_in {
     double u, v, w, p, q, r, Omega;
         /* body velocity [m/s], body rates [rad/s], rotor speed d(psi)/dt [rad/s] */
     double udot, vdot, wdot, pdot, qdot, rdot, Omegadot;
-        /* time derivatives of the above, used in F1, F2 and the inertial load */
+        /* time derivatives of the above, used in F1, F2 (not in hs_blade_inertial_terms) */
 } hs_flaplag_in_t;
 
 /* Lagrange left-hand sides (paper Eqs. 25, 35-36):
@@ -47,12 +47,19 @@ typedef struct hs_flaplag_out {
  * couplings of one blade.  No allocation, no global state. */
 void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out);
 
-/* F_HB = int a dm and M_HB = int HP x a dm (about the hub centre H), in F_HB,
- * where a is the inertial acceleration of the blade element, evaluated with
- * beta_ddot, zeta_ddot and the input's accelerations.  The inertial load the
- * blade applies to the hub is -F_HB, -M_HB. */
-void hs_blade_inertial_load(const hs_flaplag_in_t *in, double beta_ddot, double zeta_ddot,
-                            double F_HB[3], double M_HB[3]);
+/* Inertial load of one blade, affine in the accelerations: with a the inertial
+ * acceleration of the blade element (F_HB) and
+ *   L = (int a dm, int HP x a dm about the hub centre H)   (6-vector, F_HB)
+ *   L = L0 + sum_k acc_k Lacc[k] + beta_ddot Lb + zeta_ddot Lz,
+ * acc = (udot, vdot, wdot, pdot, qdot, rdot, Omegadot); L0 holds the rate terms
+ * (the input's accelerations are not used).  The inertial load the blade
+ * applies to the hub is -L (d'Alembert).  The same coefficients are the
+ * blade's share of the coupled mass matrix of body, blades and rotor speed. */
+typedef struct hs_blade_inertia {
+    double L0[6], Lacc[7][6], Lb[6], Lz[6];
+} hs_blade_inertia_t;
+
+void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out);
 
 #ifdef __cplusplus
 }

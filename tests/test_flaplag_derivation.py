@@ -363,6 +363,11 @@ class FlaplagOut(ctypes.Structure):
                [("G1", ctypes.c_double * 7), ("G2", ctypes.c_double * 7)]
 
 
+class BladeInertia(ctypes.Structure):
+    _fields_ = [("L0", ctypes.c_double * 6), ("Lacc", (ctypes.c_double * 6) * 7),
+                ("Lb", ctypes.c_double * 6), ("Lz", ctypes.c_double * 6)]
+
+
 @pytest.fixture(scope="module")
 def clib(tmp_path_factory):
     pytest.importorskip("scipy_openblas32", reason="tests/cbuild.py links scipy-openblas32")
@@ -375,10 +380,8 @@ def clib(tmp_path_factory):
     lib = ctypes.CDLL(str(out))
     lib.hs_flaplag_terms.argtypes = [ctypes.POINTER(FlaplagIn), ctypes.POINTER(FlaplagOut)]
     lib.hs_flaplag_terms.restype = None
-    arr3 = ctypes.c_double * 3
-    lib.hs_blade_inertial_load.argtypes = [ctypes.POINTER(FlaplagIn), ctypes.c_double,
-                                           ctypes.c_double, arr3, arr3]
-    lib.hs_blade_inertial_load.restype = None
+    lib.hs_blade_inertial_terms.argtypes = [ctypes.POINTER(FlaplagIn), ctypes.POINTER(BladeInertia)]
+    lib.hs_blade_inertial_terms.restype = None
     return lib
 
 
@@ -393,11 +396,14 @@ def c_terms(lib, d):
 
 
 def c_load(lib, d, bdd, zdd):
+    """Fin, Min from the affine form L0 + sum acc_k Lacc[k] + bdd Lb + zdd Lz."""
     cin = FlaplagIn(**{n: d[n] for n in IN_FIELDS})
-    F = (ctypes.c_double * 3)()
-    M = (ctypes.c_double * 3)()
-    lib.hs_blade_inertial_load(ctypes.byref(cin), bdd, zdd, F, M)
-    return np.array(F), np.array(M)
+    out = BladeInertia()
+    lib.hs_blade_inertial_terms(ctypes.byref(cin), ctypes.byref(out))
+    L = np.array(out.L0) + bdd * np.array(out.Lb) + zdd * np.array(out.Lz)
+    for kk, name in enumerate(gen.ACCEL):
+        L += d[name] * np.array(out.Lacc[kk])
+    return L[:3], L[3:]
 
 
 def test_c_matches_sympy(clib, structured, expanded):

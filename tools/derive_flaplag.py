@@ -459,25 +459,34 @@ def generate():
     ops_terms = (count_ops([e for _, e in wdefs]) + count_ops([e for _, e in ar_defs])
                  + count_ops([e for _, e in terms]) + count_ops([e for _, e in a_terms]))
 
-    # inertial load stage 2
-    a0s = sp.Matrix([sp.Symbol(f"a0[{i}]", real=True) for i in range(3)])
-    a1s = sp.Matrix([sp.Symbol(f"a1[{i}]", real=True) for i in range(3)])
+    # inertial load stage 2: the load is affine in the accelerations, emitted as
+    # L = L0 + sum_k acc_k Lacc[k] + beta_ddot Lb + zeta_ddot Lz
+    ar0s = sp.Matrix([sp.Symbol(f"ar0[{i}]", real=True) for i in range(3)])
+    ar1s = sp.Matrix([sp.Symbol(f"ar1[{i}]", real=True) for i in range(3)])
     load_a = []
     for j in (0, 1):
         ex = sum((cfm * piece(nm)[j] for nm, cfm in RATE_MONOMIALS), sp.zeros(3, 1))
-        ex += sum((x * gpiece(kk)[j] for kk, x in enumerate(accs)), sp.zeros(3, 1))
-        ex += BETA_DDOT * (sp.zeros(3, 1), dB1)[j] + ZETA_DDOT * (dZ0, dZ1)[j]
-        load_a.append((f"a{j}", ex))
+        load_a.append((f"ar{j}", ex))
     P0, P1 = V("k->P0[{i}]"), V("k->P1[{i}]")
-    load_out = [(f"F_HB[{i}]", (M * a0s + C0 * a1s)[i]) for i in range(3)]
-    Mv = M * cross(P0, a0s) + C0 * (cross(P0, a1s) + cross(P1, a0s)) + I * cross(P1, a1s)
-    load_out += [(f"M_HB[{i}]", Mv[i]) for i in range(3)]
+
+    def load6(x0, x1):
+        """(int a dm, int HP x a dm) for a = x0 + r x1."""
+        Fv = M * x0 + C0 * x1
+        Mv = M * cross(P0, x0) + C0 * (cross(P0, x1) + cross(P1, x0)) + I * cross(P1, x1)
+        return [sp.expand(e) for e in list(Fv) + list(Mv)]
+
+    load_out = [(f"out->L0[{i}]", e) for i, e in enumerate(load6(ar0s, ar1s))]
+    for kk in range(7):
+        g0, g1 = gpiece(kk)
+        load_out += [(f"out->Lacc[{kk}][{i}]", e) for i, e in enumerate(load6(g0, g1))]
+    load_out += [(f"out->Lb[{i}]", e) for i, e in enumerate(load6(sp.zeros(3, 1), dB1))]
+    load_out += [(f"out->Lz[{i}]", e) for i, e in enumerate(load6(dZ0, dZ1))]
     ops_load = count_ops([e for _, e in load_a]) + count_ops([e for _, e in load_out])
 
     stats = {"ops_pieces": ops_pieces, "ops_terms_assembly": ops_terms,
              "ops_load_assembly": ops_load,
              "ops_flaplag_terms": ops_pieces + ops_terms,
-             "ops_blade_inertial_load": ops_pieces + ops_load}
+             "ops_blade_inertial_terms": ops_pieces + ops_load}
 
     # --- emit
     L = []
@@ -539,18 +548,18 @@ def generate():
     w(fmt_stage2(terms[16:]))
     w("}\n\n")
 
-    # hs_blade_inertial_load
-    w("void hs_blade_inertial_load(const hs_flaplag_in_t *in, double beta_ddot, double zeta_ddot,\n"
-      "                            double F_HB[3], double M_HB[3])\n{\n")
+    # hs_blade_inertial_terms
+    w("void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out)\n{\n")
     w("    hs_fl_pieces_t k;\n")
     w(_unpack([e for _, e in load_a + load_out]))
-    w("    double a0[3], a1[3];\n")
+    w("    double ar0[3], ar1[3];\n")
     w("    hs_fl_compute_pieces(in, &k);\n")
-    w("    /* inertial acceleration a = a0 + r a1 of the element, F_HB */\n")
+    w("    /* rate part of the inertial acceleration a = ar0 + r ar1 (accelerations zero) */\n")
     for nm, vec in load_a:
         for i in range(3):
             w(f"    {nm}[{i}] = {ccode(vec[i])};\n")
-    w("    /* Fin = int a dm, Min = int HP x a dm (about the hub centre) */\n")
+    w("    /* (int a dm, int HP x a dm about the hub centre) of the rate part, then per unit\n"
+      "       acceleration (udot, vdot, wdot, pdot, qdot, rdot, Omegadot, beta_ddot, zeta_ddot) */\n")
     w(fmt_stage2(load_out))
     w("}\n")
     c_text = "".join(L)
@@ -576,7 +585,7 @@ def _stats_text(st):
     return (f" * Operation count (SymPy count_ops after CSE, incl. 8 sin/cos):\n"
             f" *   kinematic pieces            {st['ops_pieces']}\n"
             f" *   hs_flaplag_terms total      {st['ops_flaplag_terms']}\n"
-            f" *   hs_blade_inertial_load total {st['ops_blade_inertial_load']}\n")
+            f" *   hs_blade_inertial_terms total {st['ops_blade_inertial_terms']}\n")
 
 
 def _banner(kind):
@@ -604,14 +613,14 @@ def _header(stats):
         ("double u, v, w, p, q, r, Omega;",
          "body velocity [m/s], body rates [rad/s], rotor speed d(psi)/dt [rad/s]"),
         ("double udot, vdot, wdot, pdot, qdot, rdot, Omegadot;",
-         "time derivatives of the above, used in F1, F2 and the inertial load"),
+         "time derivatives of the above, used in F1, F2 (not in hs_blade_inertial_terms)"),
     ]
     t = []
     t.append(_banner("h"))
     t.append("#ifndef HS_FLAPLAG_GEN_H\n#define HS_FLAPLAG_GEN_H\n\n")
     t.append("/* Operation count of the generated code (SymPy count_ops after CSE, incl. 8 sin/cos):\n"
              f" *   hs_flaplag_terms {stats['ops_flaplag_terms']}, "
-             f"hs_blade_inertial_load {stats['ops_blade_inertial_load']}. */\n\n")
+             f"hs_blade_inertial_terms {stats['ops_blade_inertial_terms']}. */\n\n")
     t.append("#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n")
     t.append("/* Inputs for one blade.  All quantities in F_HB = body axes (x fwd, y right,\n"
              " * z down), zero shaft tilt. */\n")
@@ -631,12 +640,18 @@ def _header(stats):
     t.append("/* Mass matrix, gyroscopic coefficients, remaining terms and acceleration\n"
              " * couplings of one blade.  No allocation, no global state. */\n")
     t.append("void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out);\n\n")
-    t.append("/* F_HB = int a dm and M_HB = int HP x a dm (about the hub centre H), in F_HB,\n"
-             " * where a is the inertial acceleration of the blade element, evaluated with\n"
-             " * beta_ddot, zeta_ddot and the input's accelerations.  The inertial load the\n"
-             " * blade applies to the hub is -F_HB, -M_HB. */\n")
-    t.append("void hs_blade_inertial_load(const hs_flaplag_in_t *in, double beta_ddot, double zeta_ddot,\n"
-             "                            double F_HB[3], double M_HB[3]);\n\n")
+    t.append("/* Inertial load of one blade, affine in the accelerations: with a the inertial\n"
+             " * acceleration of the blade element (F_HB) and\n"
+             " *   L = (int a dm, int HP x a dm about the hub centre H)   (6-vector, F_HB)\n"
+             " *   L = L0 + sum_k acc_k Lacc[k] + beta_ddot Lb + zeta_ddot Lz,\n"
+             " * acc = (udot, vdot, wdot, pdot, qdot, rdot, Omegadot); L0 holds the rate terms\n"
+             " * (the input's accelerations are not used).  The inertial load the blade\n"
+             " * applies to the hub is -L (d'Alembert).  The same coefficients are the\n"
+             " * blade's share of the coupled mass matrix of body, blades and rotor speed. */\n")
+    t.append("typedef struct hs_blade_inertia {\n"
+             "    double L0[6], Lacc[7][6], Lb[6], Lz[6];\n"
+             "} hs_blade_inertia_t;\n\n")
+    t.append("void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out);\n\n")
     t.append("#ifdef __cplusplus\n}\n#endif\n\n#endif /* HS_FLAPLAG_GEN_H */\n")
     return "".join(t)
 
