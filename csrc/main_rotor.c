@@ -87,10 +87,14 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
     const hs_params_t *p = &m->p;
     const double G = (double)p->Gamma;
     const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
-    const double beta = x[o + HS_BL_BETA], zeta = x[o + HS_BL_ZETA];
+    const double beta_s = x[o + HS_BL_BETA], zeta = x[o + HS_BL_ZETA];
+    /* precone: the flap state is the deflection from the preconed position, on which
+     * the hinge spring acts (and the pitch-flap coupling); the geometry (Eq. 9) sees
+     * the geometric flap angle beta_P + beta */
+    const double beta = beta_s + p->beta_P;
     const double bd = x[o + HS_BL_BETA_DOT], zd = x[o + HS_BL_ZETA_DOT];
     const double psi = x[HS_PSI_ROTOR] + 2.0 * PI * (double)k / (double)p->N_b;
-    const double theta = blade_pitch(p, env->controls, psi, beta, zeta);
+    const double theta = blade_pitch(p, env->controls, psi, beta_s, zeta);
     kin->psi = psi;
     kin->theta = theta;
     kin->beta = beta;
@@ -307,8 +311,11 @@ static void gravity_Q(const hs_model_t *m, const hs_rotor_env_t *env, const hs_b
     *Qz = M * dot3(env->g_HB, kin->dzeta0) + C0 * dot3(env->g_HB, kin->dzeta1);
 }
 
+/* Inputs of the generated flap-lag code for blade k: geometry, blade state, body
+ * motion; the accelerations are left zero (they are the unknowns of the coupled
+ * solve, entering through the generated coefficients G1, G2 and Lacc). */
 static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
-                            const hs_blade_kin_t *kin, int body_motion, hs_flaplag_in_t *fi)
+                            const hs_blade_kin_t *kin, hs_flaplag_in_t *fi)
 {
     const hs_params_t *p = &m->p;
     memset(fi, 0, sizeof *fi);
@@ -329,63 +336,12 @@ static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
     fi->beta_dot = kin->beta_dot;
     fi->zeta_dot = kin->zeta_dot;
     fi->Omega = env->Omega;
-    fi->Omegadot = env->Omega_dot;
-    if (body_motion) {
-        fi->u = env->V_b[0];
-        fi->v = env->V_b[1];
-        fi->w = env->V_b[2];
-        fi->p = env->omega[0];
-        fi->q = env->omega[1];
-        fi->r = env->omega[2];
-    }
-}
-
-/* Inertial reaction of blade k's motion relative to the body on the hub:
- * -int (P'' + 2 omega x P') dm and its moment about the hub, as an affine
- * function of (beta_ddot, zeta_ddot): L = L0 + bdd Lb + zdd Lz (6-vectors). */
-static void relative_inertial_load(const hs_model_t *m, const hs_rotor_env_t *env,
-                                   const hs_blade_kin_t *kin, double L0[6], double Lb[6], double Lz[6])
-{
-    hs_flaplag_in_t fi;
-    fill_flaplag_in(m, env, kin, 0, &fi);   /* relative motion only: body at rest */
-    double F[3], M[3];
-    hs_blade_inertial_load(&fi, 0.0, 0.0, F, M);
-    for (int i = 0; i < 3; ++i) { L0[i] = -F[i]; L0[3 + i] = -M[i]; }
-    /* the blade accelerations enter the element acceleration as
-     * bdd dP/dbeta + zdd dP/dzeta, so Lb = -int dP/dbeta dm, Lz = -int dP/dzeta dm
-     * and their moments -int P x dP/dq dm (P = P0 + r P1, dP/dbeta = r dbeta1,
-     * dP/dzeta = dzeta0 + r dzeta1; int dm, r dm, r^2 dm = M_bl, C0, I_beta) */
-    {
-        const double Mb = m->p.M_bl, C0 = m->d.C0, Ib = m->d.I_beta;
-        double a[3], b[3], cc[3], d[3];
-        hs_cross(kin->P0, kin->dbeta1, a);
-        hs_cross(kin->P1, kin->dbeta1, b);
-        for (int i = 0; i < 3; ++i) {
-            Lb[i] = -C0 * kin->dbeta1[i];
-            Lb[3 + i] = -(C0 * a[i] + Ib * b[i]);
-        }
-        hs_cross(kin->P0, kin->dzeta0, a);
-        hs_cross(kin->P0, kin->dzeta1, b);
-        hs_cross(kin->P1, kin->dzeta0, cc);
-        hs_cross(kin->P1, kin->dzeta1, d);
-        for (int i = 0; i < 3; ++i) {
-            Lz[i] = -(Mb * kin->dzeta0[i] + C0 * kin->dzeta1[i]);
-            Lz[3 + i] = -(Mb * a[i] + C0 * (b[i] + cc[i]) + Ib * d[i]);
-        }
-    }
-    /* Coriolis of the relative motion in the rotating body frame */
-    const double Mb = m->p.M_bl, C0 = m->d.C0, Ib = m->d.I_beta;
-    double w0[3], w1[3], a[3], b[3];
-    hs_cross(env->omega, kin->Pd0, w0);
-    hs_cross(env->omega, kin->Pd1, w1);
-    for (int i = 0; i < 3; ++i) L0[i] -= 2.0 * (Mb * w0[i] + C0 * w1[i]);
-    hs_cross(kin->P0, w0, a);
-    for (int i = 0; i < 3; ++i) L0[3 + i] -= 2.0 * Mb * a[i];
-    hs_cross(kin->P0, w1, a);
-    hs_cross(kin->P1, w0, b);
-    for (int i = 0; i < 3; ++i) L0[3 + i] -= 2.0 * C0 * (a[i] + b[i]);
-    hs_cross(kin->P1, w1, a);
-    for (int i = 0; i < 3; ++i) L0[3 + i] -= 2.0 * Ib * a[i];
+    fi->u = env->V_b[0];
+    fi->v = env->V_b[1];
+    fi->w = env->V_b[2];
+    fi->p = env->omega[0];
+    fi->q = env->omega[1];
+    fi->r = env->omega[2];
 }
 
 /* Add a hub load (force F, moment about the hub M) to the CG totals. */
@@ -477,11 +433,94 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
     return HS_OK;
 }
 
-int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w, double Omega_dot,
-                       const double F_other[3], const double M_other[3],
+/* Unknowns of the coupled solve, in this order: the body accelerations
+ * (udot, vdot, wdot, pdot, qdot, rdot), the rotor acceleration Omega_dot, then
+ * (beta_ddot, zeta_ddot) of each blade. */
+#define Z_OMEGA 6
+#define Z_BLADE(k) (7 + 2 * (k))
+#define HS_NZ_MAX (7 + 2 * HS_MAX_BLADES)
+
+/* rH x L[0..2] + L[3..5]: a blade load (force, moment about the hub) as a moment
+ * about the reference point O */
+static void moment_about_O(const double rH[3], const double L[6], double out[3])
+{
+    double t[3];
+    hs_cross(rH, L, t);
+    for (int i = 0; i < 3; ++i) out[i] = t[i] + L[3 + i];
+}
+
+/* int a_rigid dm and int HP x a_rigid dm of a blade, a_rigid being the
+ * acceleration of the element if it were frozen to the body at its place:
+ * a_O + omega_dot x rho + omega x (omega x rho), rho = r_H + P0 + r P1. */
+static void rigid_load(const hs_model_t *m, const hs_blade_kin_t *kin, const double aO[3],
+                       const double om[3], const double omd[3], double L[6])
+{
+    const double Mb = m->p.M_bl, C0 = m->d.C0, Ib = m->d.I_beta;
+    const double rho0[3] = {m->p.x_H + kin->P0[0], m->p.y_H + kin->P0[1], m->p.z_H + kin->P0[2]};
+    double A0[3], A1[3], t[3], u[3];
+    hs_cross(omd, rho0, t);
+    hs_cross(om, rho0, u);
+    hs_cross(om, u, A0);
+    for (int i = 0; i < 3; ++i) A0[i] += aO[i] + t[i];
+    hs_cross(omd, kin->P1, t);
+    hs_cross(om, kin->P1, u);
+    hs_cross(om, u, A1);
+    for (int i = 0; i < 3; ++i) A1[i] += t[i];
+    double a[3], b[3], c[3];
+    hs_cross(kin->P0, A0, a);
+    hs_cross(kin->P0, A1, b);
+    hs_cross(kin->P1, A0, c);
+    hs_cross(kin->P1, A1, u);
+    for (int i = 0; i < 3; ++i) {
+        L[i] = Mb * A0[i] + C0 * A1[i];
+        L[3 + i] = Mb * a[i] + C0 * (b[i] + c[i]) + Ib * u[i];
+    }
+}
+
+/* Momentum, angular momentum about O and kinetic energy of the whole vehicle. */
+static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_blade_kin_t *kin,
+                             hs_loads_t *loads)
+{
+    const hs_derived_t *d = &m->d;
+    const double Mb = m->p.M_bl, C0 = d->C0, Ib = d->I_beta, mB = d->mass_body;
+    const double V[3] = {x[HS_U], x[HS_V], x[HS_W]}, om[3] = {x[HS_P], x[HS_Q], x[HS_R]};
+    double wc[3], Iw[3], cV[3];
+    hs_cross(om, d->c_body, wc);
+    hs_mat3_vec(d->inertia_body, om, Iw);
+    hs_cross(d->c_body, V, cV);
+    double T = 0.5 * mB * dot3(V, V) + mB * dot3(V, wc) + 0.5 * dot3(om, Iw);
+    for (int i = 0; i < 3; ++i) {
+        loads->momentum_b[i] = mB * (V[i] + wc[i]);
+        loads->angmom_b[i] = Iw[i] + mB * cV[i];
+    }
+    for (int k = 0; k < m->p.N_b; ++k) {
+        const hs_blade_kin_t *b = &kin[k];
+        const double rho0[3] = {m->p.x_H + b->P0[0], m->p.y_H + b->P0[1], m->p.z_H + b->P0[2]};
+        double h0[3], h1[3], h2[3], h3[3];
+        hs_cross(rho0, b->V0, h0);
+        hs_cross(rho0, b->V1, h1);
+        hs_cross(b->P1, b->V0, h2);
+        hs_cross(b->P1, b->V1, h3);
+        for (int i = 0; i < 3; ++i) {
+            loads->momentum_b[i] += Mb * b->V0[i] + C0 * b->V1[i];
+            loads->angmom_b[i] += Mb * h0[i] + C0 * (h1[i] + h2[i]) + Ib * h3[i];
+        }
+        T += 0.5 * (Mb * dot3(b->V0, b->V0) + 2.0 * C0 * dot3(b->V0, b->V1) + Ib * dot3(b->V1, b->V1));
+        const double bs = b->beta - m->p.beta_P;
+        loads->spring_energy += 0.5 * (m->p.K_S_beta * bs * bs + m->p.K_S_zeta * b->zeta * b->zeta);
+    }
+    /* the hub's relative spin */
+    const double Om = x[HS_OMEGA], G = (double)m->p.Gamma;
+    loads->angmom_b[2] += -G * m->p.I_hub * Om;
+    loads->kinetic_energy = T + m->p.I_hub * (0.5 * Om * Om - G * om[2] * Om);
+}
+
+int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w, int omega_free,
+                       double Q_drive, const double F_other[3], const double M_other[3],
                        double *xdot, hs_loads_t *loads)
 {
     const hs_params_t *p = &m->p;
+    const hs_derived_t *d = &m->d;
     const unsigned comp = m->opt.components;
     const int nb = p->N_b;
     const int dyn = (comp & HS_COMP_ROTOR_DYNAMICS) != 0;
@@ -489,52 +528,17 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     const int loads_on = (comp & HS_COMP_ROTOR_LOADS) != 0;
     const int body_free = (comp & HS_COMP_RIGID_BODY) != 0;
     const int dyn_inflow = m->opt.inflow == HS_INFLOW_DYNAMIC;
-    hs_rotor_env_t env = w->env;
-    env.Omega_dot = Omega_dot;
+    const hs_rotor_env_t env = w->env;
     const hs_blade_kin_t *kin = w->kin;
     const hs_blade_aero_t *aero = w->aero;
     double (*Qg)[2] = w->Qg;
     const double *Fa = w->Fa, *Ma_hub = w->Ma_hub, *Vh = w->Vh;
     const double mu = w->mu, mu_z = w->mu_z, ORv = w->ORv;
     const double rH[3] = {p->x_H, p->y_H, p->z_H};
+    const double G = (double)p->Gamma;
+    const double *V = env.V_b, *om = env.omega, *g = env.g_HB;
 
     int st = HS_OK;
-    /* per blade: aerodynamics, generalized forces, flap-lag terms */
-    double b0[2 * HS_MAX_BLADES];               /* blade accelerations with zero body acc */
-    double Kb[2 * HS_MAX_BLADES][6];            /* d(blade acc)/d(body acc) */
-    double L0[HS_MAX_BLADES][6], Lb[HS_MAX_BLADES][6], Lz[HS_MAX_BLADES][6];
-    for (int k = 0; k < nb; ++k) {
-        if (dyn) {
-            hs_flaplag_in_t fi;
-            hs_flaplag_out_t fo;
-            fill_flaplag_in(m, &env, &kin[k], 1, &fi);   /* body accelerations zero here */
-            hs_flaplag_terms(&fi, &fo);
-            const double Qb = aero[k].Q_beta + Qg[k][0] - p->K_D_beta * kin[k].beta_dot
-                            - p->K_S_beta * kin[k].beta;
-            const double Qz = aero[k].Q_zeta + Qg[k][1] - p->K_D_zeta * kin[k].zeta_dot
-                            - p->K_S_zeta * kin[k].zeta;
-            /* A [bdd, zdd] = Q - B rates - F  (Eq. 35) */
-            const double r1 = Qb - fo.B12 * kin[k].zeta_dot - fo.F1;
-            const double r2 = Qz - fo.B21 * kin[k].beta_dot - fo.F2;
-            const double det = fo.A11 * fo.A22 - fo.A12 * fo.A21;
-            if (!(fabs(det) > 0.0)) return HS_ESINGULAR;
-            const double i11 = fo.A22 / det, i12 = -fo.A12 / det, i21 = -fo.A21 / det, i22 = fo.A11 / det;
-            b0[2 * k] = i11 * r1 + i12 * r2;
-            b0[2 * k + 1] = i21 * r1 + i22 * r2;
-            for (int j = 0; j < 6; ++j) {
-                Kb[2 * k][j] = -(i11 * fo.G1[j] + i12 * fo.G2[j]);
-                Kb[2 * k + 1][j] = -(i21 * fo.G1[j] + i22 * fo.G2[j]);
-            }
-            relative_inertial_load(m, &env, &kin[k], L0[k], Lb[k], Lz[k]);
-        } else {
-            b0[2 * k] = b0[2 * k + 1] = 0.0;
-            memset(Kb[2 * k], 0, sizeof Kb[2 * k]);
-            memset(Kb[2 * k + 1], 0, sizeof Kb[2 * k + 1]);
-            /* frozen blades still carry their centrifugal/Coriolis load */
-            relative_inertial_load(m, &env, &kin[k], L0[k], Lb[k], Lz[k]);
-        }
-    }
-
     /* dynamic inflow forced by the instantaneous blade loads (Eq. 62) */
     double k_ge = 1.0;
     if (aero_on && dyn_inflow && ORv > 0.0) {
@@ -558,93 +562,178 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         if (st != HS_OK) return st;
     }
 
-    /* loads on the body with the zero-body-acceleration blade accelerations */
-    double Fin[3] = {0, 0, 0}, Min_hub[3] = {0, 0, 0};
-    for (int k = 0; k < nb; ++k)
-        for (int i = 0; i < 3; ++i) {
-            Fin[i] += L0[k][i] + b0[2 * k] * Lb[k][i] + b0[2 * k + 1] * Lz[k][i];
-            Min_hub[i] += L0[k][3 + i] + b0[2 * k] * Lb[k][3 + i] + b0[2 * k + 1] * Lz[k][3 + i];
-        }
-    double Fcg[3], Mcg[3];
-    for (int i = 0; i < 3; ++i) {
-        Fcg[i] = F_other[i];
-        Mcg[i] = M_other[i];
-    }
-    double FMR[3] = {0, 0, 0}, MMR[3] = {0, 0, 0};
-    if (loads_on) {
-        hub_to_cg(p, Fa, Ma_hub, FMR, MMR);
-        hub_to_cg(p, Fin, Min_hub, FMR, MMR);
-    }
-    for (int i = 0; i < 3; ++i) {
-        Fcg[i] += FMR[i];
-        Mcg[i] += MMR[i];
-    }
-    st = hs_rigid_body_derivative(p, &m->d, x, Fcg, Mcg, xdot);
+    /* kinematic rates (Eqs. 1, 4) and, for a body that does not feel the rotor
+     * (rotor loads off), the accelerations of the Table-1 rigid body */
+    st = hs_rigid_body_derivative(p, d, x, F_other, M_other, xdot);
     if (st != HS_OK) return st;
-    if (!body_free)   /* body held: velocities, attitude and rates constant */
-        for (int j = HS_U; j <= HS_R; ++j) xdot[j] = 0.0;
 
-    /* exact coupling: (I - K_a K_b) a = a0 (see the file comment) */
-    double a_b[6];
-    for (int j = 0; j < 6; ++j) a_b[j] = xdot[BODY_ACC[j]];
-    if (dyn && loads_on && body_free) {
-        /* K_a: body acceleration per unit blade acceleration, 6 x 2nb */
-        double Ka[6][2 * HS_MAX_BLADES];
-        for (int k = 0; k < nb; ++k)
-            for (int c = 0; c < 2; ++c) {
-                const double *L = c == 0 ? Lb[k] : Lz[k];
-                double F[3] = {0, 0, 0}, Mm[3] = {0, 0, 0};
-                hub_to_cg(p, L, L + 3, F, Mm);
-                double dom[3];
-                hs_mat3_vec(m->d.inertia_inv, Mm, dom);
-                for (int i = 0; i < 3; ++i) {
-                    Ka[i][2 * k + c] = F[i] / p->mass;
-                    Ka[3 + i][2 * k + c] = dom[i];
-                }
-            }
-        double A[36], rhs[6];
-        for (int i = 0; i < 6; ++i) {
-            rhs[i] = a_b[i];
-            for (int j = 0; j < 6; ++j) {
-                double s = 0.0;
-                for (int c = 0; c < 2 * nb; ++c) s += Ka[i][c] * Kb[c][j];
-                A[6 * i + j] = (i == j ? 1.0 : 0.0) - s;
-            }
+    /* The coupled linear system A z = b: Newton-Euler of the whole vehicle (body
+     * without blades + blades at their actual positions) about O, the Lagrange
+     * equations of each blade (Eqs. 25-35), and the Lagrange equation of the rotor
+     * azimuth (its angular momentum about the shaft: sum_k int a . dP/dpsi dm =
+     * Q_psi, dP/dpsi = -Gamma z_HB x P), all with the inertial acceleration a of
+     * every element.  The matrix is the vehicle's mass matrix, symmetric up to the
+     * rows replaced below by known accelerations. */
+    const int n = 7 + 2 * nb;
+    double A[HS_NZ_MAX * HS_NZ_MAX], z[HS_NZ_MAX];
+    memset(A, 0, (size_t)(n * n) * sizeof *A);
+    memset(z, 0, (size_t)n * sizeof *z);
+#define AA(i, j) A[(i) * n + (j)]
+    const double mB = d->mass_body, *cB = d->c_body, *IB = d->inertia_body;
+    double wV[3], wc[3], wwc[3], IBw[3], wIBw[3], cwV[3];
+    hs_cross(om, V, wV);
+    hs_cross(om, cB, wc);
+    hs_cross(om, wc, wwc);
+    hs_mat3_vec(IB, om, IBw);
+    hs_cross(om, IBw, wIBw);
+    hs_cross(cB, wV, cwV);
+    double S[3];   /* first moment of the whole vehicle about O, for the weight's moment */
+    for (int i = 0; i < 3; ++i) {
+        const double e[3] = {i == 0, i == 1, i == 2};
+        double ec[3];
+        hs_cross(e, cB, ec);                  /* column i of omega_dot x c_B */
+        AA(i, i) = mB;
+        for (int j = 0; j < 3; ++j) {
+            AA(j, 3 + i) = mB * ec[j];
+            AA(3 + j, i) = -mB * ec[j];       /* c_B x e_i = -(e_i x c_B) */
+            AA(3 + i, 3 + j) = IB[3 * i + j];
         }
-        st = hs_linalg_solve(6, 1, A, rhs);
-        if (st != HS_OK) return st;
-        for (int j = 0; j < 6; ++j) a_b[j] = rhs[j];
-        /* the loads consistent with the solution */
-        for (int k = 0; k < nb; ++k)
-            for (int c = 0; c < 2; ++c) {
-                double db = 0.0;
-                for (int j = 0; j < 6; ++j) db += Kb[2 * k + c][j] * a_b[j];
-                const double *L = c == 0 ? Lb[k] : Lz[k];
-                for (int i = 0; i < 3; ++i) {
-                    Fin[i] += db * L[i];
-                    Min_hub[i] += db * L[3 + i];
-                }
+        z[i] = F_other[i] + p->mass * g[i] - mB * (wV[i] + wwc[i]);
+        z[3 + i] = M_other[i] - wIBw[i] - mB * cwV[i];
+        S[i] = mB * cB[i];
+    }
+    if (loads_on)
+        for (int i = 0; i < 3; ++i) {
+            double t[3];
+            hs_cross(rH, Fa, t);
+            z[i] += Fa[i];
+            z[3 + i] += Ma_hub[i] + t[i];
+        }
+    /* rotor azimuth: aerodynamic torque (Q_psi = -torque), drive, weight; the hub's
+     * relative angular momentum -Gamma I_hub Omega z_HB (its share at Omega = 0 is in
+     * the body's inertia) */
+    z[Z_OMEGA] = -w->torque + Q_drive;
+    AA(Z_OMEGA, Z_OMEGA) = p->I_hub;
+    AA(Z_OMEGA, 5) = -G * p->I_hub;
+    AA(5, Z_OMEGA) = -G * p->I_hub;
+    z[3] -= om[1] * (-G * p->I_hub * env.Omega);
+    z[4] += om[0] * (-G * p->I_hub * env.Omega);
+    for (int k = 0; k < nb; ++k) {
+        hs_flaplag_in_t fi;
+        fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: they are the unknowns */
+        hs_blade_inertia_t bi;
+        hs_blade_inertial_terms(&fi, &bi);
+        const int cb = Z_BLADE(k), cz = cb + 1;
+        /* columns of this blade's load: the 7 accelerations, then its flap and lag */
+        const double *col[9] = {bi.Lacc[0], bi.Lacc[1], bi.Lacc[2], bi.Lacc[3], bi.Lacc[4],
+                                bi.Lacc[5], bi.Lacc[6], bi.Lb, bi.Lz};
+        const int idx[9] = {0, 1, 2, 3, 4, 5, Z_OMEGA, cb, cz};
+        for (int c = 0; c < 9; ++c) {
+            double mo[3];
+            moment_about_O(rH, col[c], mo);
+            for (int i = 0; i < 3; ++i) {
+                AA(i, idx[c]) += col[c][i];
+                AA(3 + i, idx[c]) += mo[i];
             }
-        for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = a_b[j];
+            AA(Z_OMEGA, idx[c]) += -G * col[c][5];
+        }
+        double mo[3];
+        moment_about_O(rH, bi.L0, mo);
+        for (int i = 0; i < 3; ++i) {
+            z[i] -= bi.L0[i];
+            z[3 + i] -= mo[i];
+        }
+        z[Z_OMEGA] += G * bi.L0[5];
+        /* weight: first moment of the blade about O and about the hub */
+        double Sh[3], Sg[3];
+        for (int i = 0; i < 3; ++i) {
+            Sh[i] = p->M_bl * kin[k].P0[i] + d->C0 * kin[k].P1[i];
+            S[i] += Sh[i] + p->M_bl * rH[i];
+        }
+        hs_cross(Sh, g, Sg);
+        z[Z_OMEGA] += -G * Sg[2];
+        if (dyn) {
+            hs_flaplag_out_t fo;
+            hs_flaplag_terms(&fi, &fo);
+            const double Qb = aero[k].Q_beta + Qg[k][0] - p->K_D_beta * kin[k].beta_dot
+                            - p->K_S_beta * (kin[k].beta - p->beta_P);
+            const double Qz = aero[k].Q_zeta + Qg[k][1] - p->K_D_zeta * kin[k].zeta_dot
+                            - p->K_S_zeta * kin[k].zeta;
+            /* A [bdd, zdd] + G . acc = Q - B rates - F  (Eq. 35) */
+            for (int j = 0; j < 7; ++j) {
+                AA(cb, idx[j]) = fo.G1[j];
+                AA(cz, idx[j]) = fo.G2[j];
+            }
+            AA(cb, cb) = fo.A11;
+            AA(cb, cz) = fo.A12;
+            AA(cz, cb) = fo.A21;
+            AA(cz, cz) = fo.A22;
+            z[cb] = Qb - fo.B12 * kin[k].zeta_dot - fo.F1;
+            z[cz] = Qz - fo.B21 * kin[k].beta_dot - fo.F2;
+        } else {   /* blades frozen at their flap and lag angles */
+            AA(cb, cb) = AA(cz, cz) = 1.0;
+        }
     }
-    double bdd[2 * HS_MAX_BLADES];
-    for (int c = 0; c < 2 * nb; ++c) {
-        double s = b0[c];
-        for (int j = 0; j < 6; ++j) s += Kb[c][j] * a_b[j];
-        bdd[c] = s;
+    {
+        double Sg[3];
+        hs_cross(S, g, Sg);
+        for (int i = 0; i < 3; ++i) z[3 + i] += Sg[i];
     }
+    /* the rotor row before it is replaced: the drive torque it takes, for the loads */
+    double rot_row[HS_NZ_MAX];
+    const double rot_rhs = z[Z_OMEGA] - Q_drive;
+    for (int j = 0; j < n; ++j) rot_row[j] = A[Z_OMEGA * n + j];
+    /* rows replaced by known accelerations */
+    if (!omega_free) {   /* governed: the relative rotor speed is held */
+        for (int j = 0; j < n; ++j) AA(Z_OMEGA, j) = 0.0;
+        AA(Z_OMEGA, Z_OMEGA) = 1.0;
+        z[Z_OMEGA] = 0.0;
+    }
+    if (!body_free || !loads_on)   /* held body, or a body that does not feel the rotor */
+        for (int i = 0; i < 6; ++i) {
+            for (int j = 0; j < n; ++j) AA(i, j) = 0.0;
+            AA(i, i) = 1.0;
+            z[i] = body_free ? xdot[BODY_ACC[i]] : 0.0;
+        }
+#undef AA
+    st = hs_linalg_solve(n, 1, A, z);
+    if (st != HS_OK) return st;
+    for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = z[j];
+    xdot[HS_OMEGA] = z[Z_OMEGA];
     for (int k = 0; k < nb; ++k) {
         const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
         if (dyn) {
             xdot[o + HS_BL_BETA] = kin[k].beta_dot;
             xdot[o + HS_BL_ZETA] = kin[k].zeta_dot;
-            xdot[o + HS_BL_BETA_DOT] = bdd[2 * k];
-            xdot[o + HS_BL_ZETA_DOT] = bdd[2 * k + 1];
+            xdot[o + HS_BL_BETA_DOT] = z[Z_BLADE(k)];
+            xdot[o + HS_BL_ZETA_DOT] = z[Z_BLADE(k) + 1];
         }
     }
 
     if (loads != NULL) {
         memset(loads, 0, sizeof *loads);
+        /* blade inertial reaction of the motion relative to the body,
+         * -int (P'' + 2 omega x P') dm = -int (a - a_rigid) dm, at the solution */
+        double Fin[3] = {0, 0, 0}, Min_hub[3] = {0, 0, 0};
+        const double aO[3] = {z[0] + wV[0], z[1] + wV[1], z[2] + wV[2]};
+        const double omd[3] = {z[3], z[4], z[5]};
+        for (int k = 0; k < nb; ++k) {
+            hs_flaplag_in_t fi;
+            fill_flaplag_in(m, &env, &kin[k], &fi);
+            hs_blade_inertia_t bi;
+            hs_blade_inertial_terms(&fi, &bi);
+            double L[6], Lr[6];
+            rigid_load(m, &kin[k], aO, om, omd, Lr);
+            for (int i = 0; i < 6; ++i) {
+                L[i] = bi.L0[i] + bi.Lacc[6][i] * z[Z_OMEGA] + bi.Lb[i] * z[Z_BLADE(k)]
+                     + bi.Lz[i] * z[Z_BLADE(k) + 1];
+                for (int j = 0; j < 6; ++j) L[i] += bi.Lacc[j][i] * z[j];
+            }
+            for (int i = 0; i < 3; ++i) {
+                Fin[i] -= L[i] - Lr[i];
+                Min_hub[i] -= L[3 + i] - Lr[3 + i];
+            }
+        }
         for (int i = 0; i < 3; ++i) {
             loads->F_MR_aero[i] = Fa[i];
             loads->M_MR_aero_hub[i] = Ma_hub[i];
@@ -661,6 +750,11 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             loads->F_total[i] = F_other[i] + loads->F_MR[i];
             loads->M_total[i] = M_other[i] + loads->M_MR[i];
         }
+        vehicle_momentum(m, x, kin, loads);
+        /* the drive torque: Q_drive when free, what the governor supplies otherwise */
+        double q = -rot_rhs;
+        for (int j = 0; j < n; ++j) q += rot_row[j] * z[j];
+        loads->torque_shaft = q;
         for (int j = 0; j < 6; ++j) loads->accel_b[j] = xdot[BODY_ACC[j]];
         loads->thrust = -Fa[2];
         loads->torque = w->torque;
@@ -705,8 +799,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             b->Q_zeta_aero = aero[k].Q_zeta;
             b->Q_beta_grav = Qg[k][0];
             b->Q_zeta_grav = Qg[k][1];
-            b->beta_ddot = dyn ? bdd[2 * k] : 0.0;
-            b->zeta_ddot = dyn ? bdd[2 * k + 1] : 0.0;
+            b->beta_ddot = dyn ? z[Z_BLADE(k)] : 0.0;
+            b->zeta_ddot = dyn ? z[Z_BLADE(k) + 1] : 0.0;
         }
     }
     return HS_OK;

@@ -10,7 +10,6 @@
 /* Rotor-level quantities shared by the blades in one evaluation. */
 typedef struct hs_rotor_env {
     double Omega;               /* rotor speed [rad/s] */
-    double Omega_dot;           /* rotor acceleration [rad/s^2] */
     double V_b[3], omega[3];    /* body velocity, rates (body axes) */
     double wind_HB[3];          /* wind velocity in F_HB [m/s] */
     double g_HB[3];             /* gravity acceleration in F_HB [m/s^2] */
@@ -59,13 +58,16 @@ typedef struct hs_rotor_work {
 int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
                        const double controls[HS_NU], hs_rotor_work_t *w);
 
-/* Phase 2: the dynamic inflow rates, the flap-lag accelerations coupled to
- * the body accelerations (rotor acceleration Omega_dot given), the loads on
- * the body and the rigid-body derivative with the other components' loads
- * F_other, M_other (about the CG, body axes).  Writes the rigid-body, inflow
- * and blade parts of xdot; fills loads (may be NULL). */
-int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w, double Omega_dot,
-                       const double F_other[3], const double M_other[3],
+/* Phase 2: the dynamic inflow rates and the accelerations of the whole vehicle
+ * in one linear solve: body accelerations, rotor acceleration Omega_dot and the
+ * flap-lag accelerations of every blade (see main_rotor.c).  omega_free = 0: the
+ * governor holds the rotor speed relative to the body (Omega_dot = 0); otherwise
+ * Q_drive [N m] is the drive torque on the rotor (engine minus tail-rotor load).
+ * F_other, M_other: the other components' and the external loads (about the CG,
+ * body axes, without gravity).  Writes the rigid-body, Omega, inflow and blade parts
+ * of xdot; fills loads (may be NULL). */
+int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w, int omega_free,
+                       double Q_drive, const double F_other[3], const double M_other[3],
                        double *xdot, hs_loads_t *loads);
 
 #endif

@@ -3,9 +3,10 @@
  * the components' forces and moments about the CG in body axes (paper
  * Eq. 6) driving the rigid body, plus the rotor, inflow, engine and actuator
  * states.  Order of evaluation: actuators -> main rotor, phase 1 (loads
- * that do not depend on accelerations, required power) -> rotor speed and
- * engine -> tail rotor, fuselage, tails, ground contact -> main rotor,
- * phase 2 (flap-lag accelerations coupled with the rigid body).
+ * that do not depend on accelerations, required power) -> tail rotor,
+ * fuselage, tails, ground contact -> engine (drive torque from the main and
+ * tail rotors' power) -> main rotor, phase 2 (body, rotor-speed and flap-lag
+ * accelerations of the whole vehicle in one linear solve).
  */
 #include "helisim.h"
 #include "model.h"
@@ -201,11 +202,6 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
     int st = hs_main_rotor_aero(m, x, in, pos, &w);
     if (st != HS_OK) return st;
 
-    /* rotor speed and engine (Eqs. 70-73) from the required power */
-    hs_powerplant_out_t pp;
-    hs_powerplant(&m->p, &m->d, m->opt.engine, in->engine_failed, x, w.P_req, &pp);
-    xdot[HS_OMEGA] = pp.Omega_dot;
-    xdot[HS_P_SHAFT] = pp.P_shaft_dot;
     xdot[HS_PSI_ROTOR] = x[HS_OMEGA];   /* azimuth of blade 0 */
 
     /* Eq. 6: loads of the components other than the main rotor, body axes,
@@ -247,13 +243,18 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
         M[i] += tr.M_b[i] + Mf[i] + Mh[i] + Mv[i] + gr.M_b[i];
     }
 
-    /* main rotor, phase 2: blade dynamics coupled with the rigid body */
-    st = hs_main_rotor_eval(m, x, &w, pp.Omega_dot, F, M, xdot, loads);
+    /* engine (Eqs. 71-73): drive torque on the rotor, or a held rotor speed */
+    hs_powerplant_out_t pp;
+    hs_powerplant(&m->p, &m->d, m->opt.engine, in->engine_failed, x, w.P_req, tr.power, &pp);
+    xdot[HS_P_SHAFT] = pp.P_shaft_dot;
+
+    /* main rotor, phase 2: body, rotor-speed and blade accelerations in one solve */
+    st = hs_main_rotor_eval(m, x, &w, !pp.governed, pp.torque, F, M, xdot, loads);
     if (st != HS_OK) return st;
 
     if (loads != NULL) {
         loads->P_shaft = pp.P_shaft;
-        loads->Omega_dot = pp.Omega_dot;
+        loads->Omega_dot = xdot[HS_OMEGA];
         loads->engine_mode = pp.mode;
         for (int i = 0; i < 3; ++i) {
             loads->F_TR[i] = tr.F_b[i];

@@ -120,6 +120,21 @@ int hs_params_trex(hs_params_t *p)
     p->mu_skid = 0.5;
     p->v_slip_skid = 0.05;
     p->crash_speed = 2.0;
+    /* a free-wheeling main rotor drives the tail rotor (departure from the
+     * paper's Eq. 72; 0 restores it) */
+    p->tail_rotor_drive = 1;
+    /* not in Table 1 (the paper neglects it, Section 3.1 assumption 3): the parts
+     * that turn with the rotor inboard of the blades, an engineering estimate for a
+     * 700-class electric drive: hub, grips, main gear, the tail rotor and its drive
+     * referred to the main shaft (gear ratio 4.33 squared) ~0.003 kg m^2, and the
+     * motor's rotor (~1.2e-4 kg m^2) through the ~9:1 pinion, ~0.010 kg m^2, the motor
+     * taken as staying geared to the rotor after a failure.  With the rotor free
+     * (engine off or power-limited) the lag damper couples the blades to this
+     * inertia in a fast, heavily damped mode, about -K_D_zeta N_b / (inertia left
+     * when the hub counter-rotates): -1000 1/s here, inside RK4's stability limit at
+     * the default step (1/24 rev: lambda dt = -1.85 > -2.78); with I_hub = 0 it is
+     * -12000 1/s and needs a step below 1/300 rev. */
+    p->I_hub = 0.013;
     return HS_OK;
 }
 
@@ -130,7 +145,8 @@ enum rule {
     R_NONNEG,      /* >= 0 */
     R_FRACTION,    /* 0 < x <= 1 */
     R_SIGN,        /* integer, +1 or -1 */
-    R_BLADES       /* integer, 1..HS_MAX_BLADES */
+    R_BLADES,      /* integer, 1..HS_MAX_BLADES */
+    R_FLAG         /* integer, 0 or 1 */
 };
 
 typedef struct entry {
@@ -239,6 +255,8 @@ static const entry_t TABLE[] = {
     D(mu_skid, "-", "ground", "skid friction coefficient", R_NONNEG),
     D(v_slip_skid, "m/s", "ground", "friction regularisation velocity", R_POS),
     D(crash_speed, "m/s", "ground", "touchdown sink rate flagged as a crash", R_POS),
+    I(tail_rotor_drive, "-", "engine", "1: a free-wheeling or power-limited main rotor also drives the tail rotor (its power loads the rotor-speed equation); 0: main-rotor power only (paper Eq. 72)", R_FLAG),
+    D(I_hub, "kg m^2", "main_rotor", "inertia about the shaft of the rotating parts inboard of the blades (hub, grips, main gear, tail drive referred to the main shaft; 0 in the paper)", R_NONNEG),
 };
 #undef D
 #undef I
@@ -291,6 +309,54 @@ void hs_inertia_matrix(const hs_params_t *p, double I[9])
     I[6] = -p->I_xz; I[7] = -p->I_yz; I[8] = p->I_zz;
 }
 
+/* The blades' share of the vehicle's mass properties about the reference point O
+ * (the vehicle CG of Table 1), with every blade at zero flap, lag and pitch (the
+ * precone kept), averaged over the rotor azimuth.  A blade element at r from the
+ * flap hinge lies at rho = r_H + s e(psi) + h z_HB with s = Delta_e + r cos beta_P,
+ * h = -r sin beta_P and e(psi) a unit vector in the hub plane; the azimuth average
+ * of e e^T is (I - z z^T) / 2 and of e is 0 (for N_b >= 3 the sum over the blades
+ * is the average at every azimuth; for N_b = 2 the roll and pitch inertia of the
+ * blades swings about it at 2/rev, which the dynamics sees through the blades'
+ * actual positions).  First moment S = int rho dm, inertia J = int (rho.rho I -
+ * rho rho^T) dm, both summed over the blades. */
+static void blade_share(const hs_params_t *p, double S[3], double J[9])
+{
+    const double De = p->e_P + p->e_L + p->e_F, Rb = p->R_rot - De;
+    const double M = p->M_bl, C0 = p->M_bl * p->y_G_bl, Ib = p->M_bl * Rb * Rb / 3.0;
+    const double cb = cos(p->beta_P), sb = sin(p->beta_P), nb = (double)p->N_b;
+    const double ss = M * De * De + 2.0 * De * C0 * cb + Ib * cb * cb;   /* int s^2 dm */
+    const double h1 = -C0 * sb, hh = Ib * sb * sb;                       /* int h dm, int h^2 dm */
+    const double rH[3] = {p->x_H, p->y_H, p->z_H};
+    double rr[9];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const int zi = i == 2, zj = j == 2;
+            rr[3 * i + j] = M * rH[i] * rH[j] + h1 * (rH[i] * zj + zi * rH[j]) + hh * zi * zj
+                          + 0.5 * ss * ((i == j) - zi * zj);
+        }
+    const double tr = rr[0] + rr[4] + rr[8];
+    for (int i = 0; i < 9; ++i) J[i] = nb * ((i % 4 == 0 ? tr : 0.0) - rr[i]);
+    for (int i = 0; i < 3; ++i) S[i] = nb * (M * rH[i] + (i == 2 ? h1 : 0.0));
+}
+
+/* The body without the blades: mass, CG wrt O and inertia about O (and, for the
+ * check, about its own CG). */
+static void body_split(const hs_params_t *p, double *mB, double cB[3], double IB[9], double IBG[9])
+{
+    double S[3], J[9], I[9];
+    blade_share(p, S, J);
+    hs_inertia_matrix(p, I);
+    *mB = p->mass - p->N_b * p->M_bl;
+    const double inv = *mB > 0.0 ? 1.0 / *mB : 0.0;
+    for (int i = 0; i < 3; ++i) cB[i] = -S[i] * inv;
+    const double c2 = cB[0] * cB[0] + cB[1] * cB[1] + cB[2] * cB[2];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            IB[3 * i + j] = I[3 * i + j] - J[3 * i + j];
+            IBG[3 * i + j] = IB[3 * i + j] - *mB * ((i == j) * c2 - cB[i] * cB[j]);
+        }
+}
+
 int hs_params_validate(const hs_params_t *p, char *msg, size_t n)
 {
     if (msg != NULL && n > 0) msg[0] = '\0';
@@ -307,6 +373,8 @@ int hs_params_validate(const hs_params_t *p, char *msg, size_t n)
                 return fail(msg, n, "parameter '%s' must be +1 (CCW) or -1 (CW) (got %g)", name, v);
             if (e->rule == R_BLADES && (v < 1 || v > HS_MAX_BLADES))
                 return fail(msg, n, "parameter '%s' must be an integer in 1..8 (got %g)", name, v);
+            if (e->rule == R_FLAG && v != 0 && v != 1)
+                return fail(msg, n, "parameter '%s' must be 0 or 1 (got %g)", name, v);
             continue;
         }
         double v = get_d(p, e->info.offset);
@@ -341,6 +409,22 @@ int hs_params_validate(const hs_params_t *p, char *msg, size_t n)
     if (!(p->R_rot > delta_e))
         return fail(msg, n, "parameter '%s' must exceed the flap-hinge offset e_P + e_L + e_F = %g m",
                     "R_rot", delta_e);
+    {   /* the body without the blades must be a rigid body */
+        double mB, cB[3], IB[9], IBG[9];
+        body_split(p, &mB, cB, IB, IBG);
+        if (!(mB > 0.0))
+            return fail(msg, n, "parameter '%s' must exceed the blades' mass N_b M_bl = %g kg",
+                        "mass", p->N_b * p->M_bl);
+        if (!inertia_pd(IBG)) {
+            if (msg != NULL && n > 0)
+                snprintf(msg, n, "parameters 'I_xx', 'I_yy', 'I_zz' (with 'N_b', 'M_bl'): the inertia of "
+                         "the body without the blades (vehicle inertia minus the blades' share at zero "
+                         "flap and lag) must be positive definite (vehicle I_xx, I_yy, I_zz = %g, %g, %g; "
+                         "blades' share %g, %g, %g kg m^2)", p->I_xx, p->I_yy, p->I_zz,
+                         p->I_xx - IB[0], p->I_yy - IB[4], p->I_zz - IB[8]);
+            return HS_EPARAM;
+        }
+    }
     double R_bl = p->R_rot - delta_e;
     if (!(p->y_G_bl <= R_bl))
         return fail(msg, n, "parameter '%s' must not exceed the blade radius R_rot - e_P - e_L - e_F = %g m",
@@ -385,5 +469,7 @@ int hs_derive(const hs_params_t *p, hs_derived_t *d)
     if (st != HS_OK) return st;
     d->dt_default = 2.0 * pi / (24.0 * p->Omega_nom);
     d->nx = HS_NX(p->N_b);
+    double IBG[9];
+    body_split(p, &d->mass_body, d->c_body, d->inertia_body, IBG);
     return HS_OK;
 }

@@ -192,6 +192,14 @@ typedef struct hs_params {
     double mu_skid;          /* Coulomb friction coefficient [-] */
     double v_slip_skid;      /* friction regularisation velocity [m/s] */
     double crash_speed;      /* touchdown sink rate flagged as a crash [m/s] */
+    /* rotor-body coupling (issue 9) */
+    int tail_rotor_drive;    /* 1: a free (engine-off or power-limited) main rotor also drives the
+                                tail rotor through the gearbox (its power loads the rotor-speed
+                                equation); 0: the paper's Eq. 72, main-rotor power only */
+    double I_hub;            /* inertia about the shaft of the parts that turn with the rotor
+                                inboard of the blades (hub, grips, main gear, the tail drive
+                                referred to the main shaft) [kg m^2]; 0 in the paper (Section
+                                3.1, assumption 3) */
 } hs_params_t;
 
 /* Constants derived from the parameters once, at model creation. */
@@ -209,6 +217,12 @@ typedef struct hs_derived {
     double inertia_inv[9];   /* its inverse, row-major [1/(kg m^2)] */
     double dt_default;       /* 1/24 of a rotor revolution at Omega_nom [s] */
     int nx;                  /* state dimension HS_NX(N_b) */
+    /* the vehicle without its blades (Table 1 gives the whole vehicle: the blades'
+     * share at zero flap, lag and pitch, averaged over the rotor azimuth, removed);
+     * reference point O = the vehicle CG with the blades at zero flap and lag */
+    double mass_body;        /* m - N_b M_bl [kg] */
+    double c_body[3];        /* CG of the body without blades wrt O, body axes [m] */
+    double inertia_body[9];  /* its inertia about O, row-major [kg m^2] */
 } hs_derived_t;
 
 /* Fill p with the built-in Align T-REX values of Table 1. */
@@ -384,6 +398,13 @@ typedef struct hs_loads {
     int crash;                   /* sink rate above params.crash_speed */
     int n_b;                     /* blades filled in below */
     hs_blade_loads_t blade[HS_MAX_BLADES];
+    /* whole vehicle (body + blades at their actual positions), for invariant checks */
+    double momentum_b[3];        /* linear momentum, body axes [kg m/s] */
+    double angmom_b[3];          /* angular momentum about the reference point O, body axes [kg m^2/s] */
+    double kinetic_energy;       /* kinetic energy [J] */
+    double spring_energy;        /* hinge-spring energy sum K_S beta^2/2 + K_S zeta^2/2 [J] */
+    double torque_shaft;         /* torque the drive (engine, minus the tail rotor's load when
+                                    tail_rotor_drive) applies to the main rotor [N m] */
 } hs_loads_t;
 
 /* Kinematics of one blade (paper Eqs. 9, 18-24), all in body axes: every
@@ -391,7 +412,8 @@ typedef struct hs_loads {
  * at r = 0, slope). */
 typedef struct hs_blade_kin {
     double psi, theta;          /* azimuth, pitch at the flap hinge (Eq. 23) [rad] */
-    double beta, zeta, beta_dot, zeta_dot;
+    double beta, zeta, beta_dot, zeta_dot;  /* beta: geometric flap angle, precone beta_P
+                                               included (state + beta_P) [rad] */
     double T_bl[9];             /* blade frame -> body axes, row-major (columns: chord, span, normal) */
     double P0[3], P1[3];        /* position wrt the hub centre: P = P0 + r P1 (Eq. 9) [m, -] */
     double Pd0[3], Pd1[3];      /* velocity relative to the body, dP/dt in F_HB */

@@ -562,6 +562,13 @@ static PyObject *Model_loads(ModelObject *self, PyObject *args, PyObject *kwds)
     if (res == NULL) { Py_DECREF(comps); return NULL; }
     if (PyDict_Update(res, comps) < 0) { Py_DECREF(res); res = NULL; }
     Py_DECREF(comps);
+    if (res != NULL) {   /* whole-vehicle invariants (rotor-body coupling) */
+        PyObject *inv = Py_BuildValue("{s:N,s:N,s:d,s:d,s:d}", "momentum_b", vec3(L.momentum_b),
+                                      "angmom_b", vec3(L.angmom_b), "kinetic_energy", L.kinetic_energy,
+                                      "spring_energy", L.spring_energy, "torque_shaft", L.torque_shaft);
+        if (inv == NULL || PyDict_Update(res, inv) < 0) { Py_DECREF(res); res = NULL; }
+        Py_XDECREF(inv);
+    }
     return res;
 }
 
@@ -729,12 +736,22 @@ static PyObject *Model_get_derived(ModelObject *self, void *closure)
     if (Imat == NULL || Iinv == NULL) { Py_XDECREF(Imat); Py_XDECREF(Iinv); return NULL; }
     memcpy(PyArray_DATA((PyArrayObject *)Imat), d->inertia, sizeof d->inertia);
     memcpy(PyArray_DATA((PyArrayObject *)Iinv), d->inertia_inv, sizeof d->inertia_inv);
-    return Py_BuildValue(
+    PyObject *res = Py_BuildValue(
         "{s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:i,s:N,s:N}",
         "Delta_e", d->Delta_e, "R_bl", d->R_bl, "C0", d->C0, "I_beta", d->I_beta,
         "I_b", d->I_b, "gear_ratio", d->gear_ratio, "sigma", d->sigma,
         "sigma_TR", d->sigma_TR, "speed_of_sound", d->speed_of_sound,
         "dt_default", d->dt_default, "nx", d->nx, "inertia", Imat, "inertia_inv", Iinv);
+    if (res != NULL) {   /* the body without the blades (rotor-body coupling) */
+        PyObject *IB = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+        if (IB == NULL) { Py_DECREF(res); return NULL; }
+        memcpy(PyArray_DATA((PyArrayObject *)IB), d->inertia_body, sizeof d->inertia_body);
+        PyObject *body = Py_BuildValue("{s:d,s:N,s:N}", "mass_body", d->mass_body,
+                                       "c_body", vec3(d->c_body), "inertia_body", IB);
+        if (body == NULL || PyDict_Update(res, body) < 0) { Py_DECREF(res); res = NULL; }
+        Py_XDECREF(body);
+    }
+    return res;
 }
 
 static PyMethodDef Model_methods[] = {
