@@ -34,7 +34,8 @@ def _signal(value, name: str, size: int):
 
 #: Loads recorded by ``simulate(..., record_loads=True)``: scalars and 3-vectors.
 LOAD_KEYS = ("thrust", "torque", "power", "C_T", "mu", "mu_z", "beta_0", "beta_1c", "beta_1s",
-             "F_MR", "M_MR", "F_MR_aero", "M_MR_aero_hub", "lambda", "k_ground")
+             "F_MR", "M_MR", "F_MR_aero", "M_MR_aero_hub", "lambda", "k_ground",
+             "power_TR", "torque_shaft", "kinetic_energy", "spring_energy")
 
 
 @dataclass(frozen=True)

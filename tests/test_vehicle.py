@@ -37,38 +37,55 @@ def test_governed_engine_holds_rotor_speed_exactly():
 
 
 def test_engine_off_initial_deceleration():
-    """Engine off, P_shaft = 0: Omega_dot = -P_req / (N_b I_b Omega) (Eq. 73) from the
-    same state."""
+    """Engine off, P_shaft = 0: the rotor's angular momentum about the shaft changes at
+    the aerodynamic torque plus the tail rotor's load (Eq. 73 written for the angular
+    momentum; the paper's form J Omega_dot = -P_req / Omega applies to the rotor as a
+    whole).  Changed with issue 9: Omega is now the speed of the hub, and on a
+    lag-hinged rotor the hub alone (I_hub) takes the step in torque at the instant of
+    the loss, so Omega_dot is first far faster than -P_req / (J Omega) (the blades
+    follow through the lag hinges within a few ms).  dH/dt is the directional
+    derivative of the loads' angular momentum along the derivative, by central
+    differences (truncation ~eps^2, rounding ~1e-16 H / eps ~ 1e-8 N m)."""
     gov = hs.Helicopter(components=STAND)
     x = hover_state(gov)
     x[S.P_shaft] = 0.0   # instantaneous power loss
     off = hs.Helicopter(components=STAND, engine="off")
-    L = off.loads(x, [4.5 * DEG, 0, 0, 0])
-    xd = off.derivative(x, [4.5 * DEG, 0, 0, 0])
-    J = off.params.N_b * off.derived["I_b"]
-    expected = -L["power"] / (J * x[S.Omega])
-    assert L["power"] > 300.0
-    assert xd[S.Omega] == pytest.approx(expected, rel=1e-12)
-    assert L["Omega_dot"] == pytest.approx(expected, rel=1e-12)
+    u = [4.5 * DEG, 0, 0, 0]
+    L = off.loads(x, u)
+    xd = off.derivative(x, u)
+    eps = 1e-7
+    dH = (off.loads(x + eps * xd, u)["angmom_b"] - off.loads(x - eps * xd, u)["angmom_b"]) / (2 * eps)
+    G = off.params.Gamma
+    # rotation vector of the rotor -Gamma Omega z: -Gamma H_z is the spin momentum
+    expected = -L["torque"] - L["power_TR"] / x[S.Omega]
+    assert L["power"] > 300.0 and L["power_TR"] > 3.0
+    assert -G * dH[2] == pytest.approx(expected, rel=1e-6)
+    assert L["torque_shaft"] == pytest.approx(-L["power_TR"] / x[S.Omega], rel=1e-12)
+    # the hub takes the torque step: far beyond the whole rotor's -P / (J Omega)
+    J = off.params.N_b * off.derived["I_b"] + off.params.I_hub
+    assert xd[S.Omega] < 5 * (-L["power"] / (J * x[S.Omega]))
 
 
 def test_engine_failure_energy_balance():
     """After a failure the rotor's kinetic energy changes by the work of the shaft
-    power minus the aerodynamic power (Eq. 70 integrated): trapezoidal integration of
-    the recorded powers over 0.5 s at 24 steps/rev is accurate to ~1e-4 relative."""
+    power minus the aerodynamic powers of the main and (driven) tail rotors (Eq. 70
+    integrated).  Changed with issue 9: the kinetic energy is the loads' (blades at
+    their actual motion plus the hub), and the tail rotor's power is drawn from the
+    main rotor (tail_rotor_drive).  Trapezoidal integration of the recorded powers
+    over 0.5 s at 24 steps/rev and the lag damper's dissipation (the lag rates stay
+    ~1e-2 rad/s: K_D zeta_dot^2 ~ 1e-3 W) leave ~2e-4 relative; 2e-3 allowed."""
     h = hs.Helicopter(components=STAND)
     x = hover_state(h)
     x[S.P_shaft] = h.loads(x, [4.5 * DEG, 0, 0, 0])["power"]
     hist = hs.simulate(h, x, 0.5, u=[4.5 * DEG, 0, 0, 0], engine_failure_time=0.0, record_loads=True)
-    J = h.params.N_b * h.derived["I_b"]
-    KE = 0.5 * J * hist["Omega"] ** 2
+    KE = hist.loads["kinetic_energy"]
     P_shaft = hist["P_shaft"]
     # exponential decay with tau_p (Eq. 71)
     assert P_shaft[-1] == pytest.approx(P_shaft[0] * math.exp(-hist.t[-1] / h.params.tau_p), rel=1e-6)
-    P_net = P_shaft - hist.loads["power"]
+    P_net = P_shaft - hist.loads["power"] - hist.loads["power_TR"]
     work = np.trapezoid(P_net, hist.t)
     assert KE[-1] - KE[0] == pytest.approx(work, rel=2e-3)
-    # the rotor slows: ~200 J of its 1740 J within 0.5 s -> about 6 % of the speed
+    # the rotor slows: ~180 J of its ~1900 J within 0.5 s -> about 5 % of the speed
     assert hist["Omega"][-1] < 0.97 * hist["Omega"][0]
 
 
