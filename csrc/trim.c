@@ -171,9 +171,11 @@ static int residual(const trim_ctx_t *c, const double *z, double *x_warm, int re
         r[3 + i] = avg->xdot[HS_P + i];
     }
     if (c->n == 7) {
-        /* rotor acceleration with no shaft power (Eq. 73) */
-        const double J = m->p.N_b * m->d.I_b;
-        r[6] = -avg->power / (J * avg->x_start[HS_OMEGA]);
+        /* rotor acceleration with no shaft power (Eq. 73), the driven tail rotor's
+         * power included when params.tail_rotor_drive */
+        const double J = m->p.N_b * m->d.I_b + m->p.I_hub;
+        const double P = avg->power + (m->p.tail_rotor_drive ? avg->power_TR : 0.0);
+        r[6] = -P / (J * avg->x_start[HS_OMEGA]);
     }
     return HS_OK;
 }

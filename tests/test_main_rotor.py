@@ -740,9 +740,18 @@ def lagrange_lhs():
 def test_body_and_blade_accelerations_consistent(lagrange_lhs, inflow, Gamma):
     """Free body, everything on: derivative() and loads() describe one consistent motion.
 
-    (a) Newton-Euler, paper Eqs. 2-3: m (V' + omega x V - g) = F_total and
-        I omega' + omega x I omega = M_total with the derivative's body
-        accelerations and the loads' totals; loads' accel_b equals them.
+    (a) Newton-Euler of the whole vehicle (body + blades at their actual
+        positions; changed with issue 9 from the Table-1 rigid body, Eqs. 2-3):
+        the rates of the loads' linear and angular momentum along the derivative
+        (central differences, ~1e-9 relative) balance the external loads,
+        p' + omega x p = F_ext and H_O' + omega x H_O + V x p = M_ext, with
+        F_ext = F_total - F_MR_inertial + m g and M_ext the same moments plus the
+        weight's moment S x g, S the first moment of body and blades about O
+        (from the blade positions); loads' accel_b equals the accelerations.
+        The balance is exact for a blade pitch constant in time: the kinematics
+        take theta_dot = 0 (paper, after Eq. 24), so (a) is checked with the
+        collective alone (with cyclic the pitch rate of a flapped blade, ~5 rad/s,
+        moves its mass by an amount the model leaves out).
     (b) M_MR = M_aero_hub + M_inertial_hub + r_H x F_MR, F_MR = aero + inertial.
     (c) each blade's flap and lag accelerations satisfy its Lagrange equations
         (SymPy structured form, Eqs. 25-35, body accelerations included) with
@@ -773,14 +782,27 @@ def test_body_and_blade_accelerations_consistent(lagrange_lhs, inflow, Gamma):
         ph, th = x[S.phi], x[S.theta]
         g = p.g * np.array([-math.sin(th), math.cos(th) * math.sin(ph), math.cos(th) * math.cos(ph)])
         acc = xd[BODY_ACC]
-        I = d["inertia"]
         # (a)
         np.testing.assert_allclose(L["accel_b"], acc, rtol=0, atol=1e-12 * np.max(np.abs(acc)))
-        np.testing.assert_allclose(p.mass * (acc[:3] + np.cross(w, V) - g), L["F_total"],
-                                   rtol=0, atol=1e-9 * 100)
-        np.testing.assert_allclose(I @ acc[3:] + np.cross(w, I @ w), L["M_total"], rtol=0, atol=1e-9 * 10)
-        # (b)
         rH = np.array([p.x_H, p.y_H, p.z_H])
+        eps = 1e-6
+        ua = np.array([u[0], 0.0, 0.0, 0.0])
+        xd, L = h.derivative(x, ua), h.loads(x, ua)
+        Lp, Lm = h.loads(x + eps * xd, ua), h.loads(x - eps * xd, ua)
+        pdot = (Lp["momentum_b"] - Lm["momentum_b"]) / (2 * eps)
+        Hdot = (Lp["angmom_b"] - Lm["angmom_b"]) / (2 * eps)
+        Sm = d["mass_body"] * np.asarray(d["c_body"])
+        for k in range(p.N_b):
+            kin = h._model.blade_kinematics(x, ua, k)
+            Sm = Sm + p.M_bl * (rH + kin["P0"]) + d["C0"] * np.asarray(kin["P1"])
+        F_ext = L["F_total"] - L["F_MR_inertial"] + p.mass * g
+        M_ext = (L["M_total"] - L["M_MR_inertial_hub"] - np.cross(rH, L["F_MR_inertial"])
+                 + np.cross(Sm, g))
+        pm, Hm = L["momentum_b"], L["angmom_b"]
+        np.testing.assert_allclose(pdot + np.cross(w, pm), F_ext, rtol=0, atol=1e-6 * 100)
+        np.testing.assert_allclose(Hdot + np.cross(w, Hm) + np.cross(V, pm), M_ext, rtol=0, atol=1e-6 * 10)
+        xd, L = h.derivative(x, u), h.loads(x, u)
+        # (b)
         np.testing.assert_allclose(L["F_MR"], L["F_MR_aero"] + L["F_MR_inertial"], rtol=0, atol=1e-9)
         np.testing.assert_allclose(L["M_MR"], L["M_MR_aero_hub"] + L["M_MR_inertial_hub"]
                                    + np.cross(rH, L["F_MR"]), rtol=0, atol=1e-9)
