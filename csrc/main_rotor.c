@@ -16,26 +16,43 @@
  *  - flap-lag accelerations from the symbolically derived Lagrange equations
  *    (flaplag_gen.c, tools/derive_flaplag.py).
  *
- * Coupling to the body (documented choice).  The Lagrange left-hand sides
- * contain the body accelerations (udot..rdot) linearly, through G1, G2; the
- * body accelerations in turn depend on the blade accelerations through the
- * blade inertial loads on the hub.  Both are linear, so the coupled system is
- * solved exactly in every call: with a_b = body accelerations and b = blade
- * accelerations, b = b0 + K_b a_b and a_b = a0 + K_a (b - b0), hence
- * (I - K_a K_b) a_b = a0, a 6x6 LAPACKE solve.  Omega_dot is known before
- * (the rotor-speed state's own derivative) and enters directly.
+ * Precone beta_P (Eq. 9 with the flap hinge coned): the flap state beta is the
+ * deflection from the preconed position; the hinge spring (Eq. 60) and the
+ * pitch-flap coupling act on it, the geometry (and hs_blade_kin_t.beta, the TPP
+ * fit) on the geometric angle beta_P + beta.  beta_P = 0 is the paper's rotor.
  *
- * Loads on the body (documented choice).  The rigid-body equations use the
- * total vehicle mass and inertia (paper Section 2), blades included as if
- * frozen at the hub.  The main rotor adds the aerodynamic loads (Eq. 66) and
- * the blade inertial reaction of the blade motion relative to the body:
- * -int (P'' + 2 omega x P') dm, with P'' , P' the acceleration and velocity
- * of the element relative to F_HB.  This is the exact counterpart of the
- * paper's approximate inertial and centrifugal forces (Eqs. 67-68); its
- * moment about the hub, plus the aerodynamic moment, carries the hub-spring
- * moment (Eq. 69) of each blade at each instant, so no tip-path-plane fit is
- * needed for it.  The TPP angles (Eq. 38) are reported as diagnostics:
- * least squares on beta_k and beta_dot_k / Omega of all blades.
+ * Rotor-body coupling (issue 9).  The body, the rotor azimuth and the blades are
+ * one mechanical system.  Its equations of motion, linear in the accelerations
+ * z = (udot, vdot, wdot, pdot, qdot, rdot, Omega_dot, beta_ddot_k, zeta_ddot_k), are
+ * solved together in every call (one LAPACKE solve of size 7 + 2 N_b):
+ *  - Newton-Euler of the whole vehicle about the reference point O (the vehicle
+ *    CG of Table 1, blades at zero flap and lag): the body without the blades
+ *    (mass, CG and inertia of hs_derived_t: Table 1 minus the blades' share, see
+ *    params.c) plus every blade at its actual position, int a dm and
+ *    int rho x a dm with a the inertial acceleration of the element
+ *    (hs_blade_inertial_terms: every inertial term, the blades' instantaneous
+ *    inertia included); external loads: aerodynamics, the other components,
+ *    gravity on the whole vehicle (its moment about O through the first moment);
+ *  - the Lagrange equations of each blade (Eqs. 25-35; hs_flaplag_terms, with the
+ *    body accelerations and Omega_dot as unknowns through G1, G2);
+ *  - the Lagrange equation of the rotor azimuth psi, i.e. the rotor's angular
+ *    momentum about the shaft with the shaft's inertial rate:
+ *    sum_k int a . dP/dpsi dm + I_hub (Omega_dot - Gamma rdot) = Q_aero + Q_drive
+ *    + Q_grav, dP/dpsi = -Gamma z_HB x P, Q_aero = -torque (Eq. 72), Q_drive the
+ *    engine torque P_shaft / Omega less the driven tail rotor's P_TR / Omega
+ *    (powerplant.c).  The governed engine replaces this row by Omega_dot = 0
+ *    (it supplies whatever torque that takes, reported as loads.torque_shaft).
+ * Engine torque and the hub bearings are internal: the body feels the rotor only
+ * through the solve.  Blade pitch is held constant in time (theta_dot = 0, paper
+ * after Eq. 24), the only approximation in the mechanics.
+ *
+ * Loads reported: F_MR_inertial, M_MR_inertial_hub are the reaction of the blade
+ * motion relative to the body, -int (P'' + 2 omega x P') dm = -int (a - a_rigid) dm,
+ * at the solved accelerations (a_rigid: the element frozen to the body), so that
+ * F_MR = aero + inertial is the rotor's load on a body that would carry the
+ * blades frozen; momentum_b, angmom_b, kinetic_energy, spring_energy are the whole
+ * vehicle's.  The TPP angles (Eq. 38) are diagnostics: least squares on beta_k and
+ * beta_dot_k / Omega of all blades.
  */
 #include "main_rotor.h"
 

@@ -409,6 +409,13 @@ int hs_params_validate(const hs_params_t *p, char *msg, size_t n)
     if (!(p->R_rot > delta_e))
         return fail(msg, n, "parameter '%s' must exceed the flap-hinge offset e_P + e_L + e_F = %g m",
                     "R_rot", delta_e);
+    double R_bl = p->R_rot - delta_e;
+    if (!(p->y_G_bl <= R_bl))
+        return fail(msg, n, "parameter '%s' must not exceed the blade radius R_rot - e_P - e_L - e_F = %g m",
+                    "y_G_bl", R_bl);
+    if (!(p->r_c < p->B_tip * R_bl))
+        return fail(msg, n, "parameter '%s' must be below the tip-loss radius B_tip * R_bl = %g m",
+                    "r_c", p->B_tip * R_bl);
     {   /* the body without the blades must be a rigid body */
         double mB, cB[3], IB[9], IBG[9];
         body_split(p, &mB, cB, IB, IBG);
@@ -425,13 +432,6 @@ int hs_params_validate(const hs_params_t *p, char *msg, size_t n)
             return HS_EPARAM;
         }
     }
-    double R_bl = p->R_rot - delta_e;
-    if (!(p->y_G_bl <= R_bl))
-        return fail(msg, n, "parameter '%s' must not exceed the blade radius R_rot - e_P - e_L - e_F = %g m",
-                    "y_G_bl", R_bl);
-    if (!(p->r_c < p->B_tip * R_bl))
-        return fail(msg, n, "parameter '%s' must be below the tip-loss radius B_tip * R_bl = %g m",
-                    "r_c", p->B_tip * R_bl);
     const struct { const char *name; double lo, hi; } lim[] = {
         {"theta_0_max", p->theta_0_min, p->theta_0_max},
         {"theta_1c_max", p->theta_1c_min, p->theta_1c_max},

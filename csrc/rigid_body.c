@@ -2,6 +2,10 @@
  * rigid_body.c - the twelve-state rigid-body equations of motion, paper
  * Section 2, Eqs. 1-5: flat, non-rotating earth, constant mass and inertia
  * (including the product E = I_xz), Euler angles in the 3-2-1 sequence.
+ * With the main rotor's loads on, the model uses only its kinematic rates
+ * (Eqs. 1, 4): the accelerations come from the whole-vehicle solve in
+ * main_rotor.c (body without blades + blades at their actual positions).  The
+ * Table-1 rigid body's accelerations here serve a vehicle without rotor loads.
  */
 #include "rigid_body.h"
 #include "frames.h"

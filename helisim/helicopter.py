@@ -136,7 +136,10 @@ class Helicopter:
     def derived(self) -> dict[str, Any]:
         """Derived constants computed once by the C core: Delta_e, R_bl [m], C0 [kg m],
         I_beta, I_b [kg m^2], gear_ratio, sigma, sigma_TR [-], speed_of_sound [m/s],
-        inertia, inertia_inv (3x3), dt_default [s], nx."""
+        inertia, inertia_inv (3x3), dt_default [s], nx; the body without its blades
+        (Table 1 minus the blades' share at zero flap and lag): mass_body [kg],
+        c_body (its CG wrt the vehicle CG) [m], inertia_body (3x3, about the vehicle
+        CG) [kg m^2]."""
         return dict(self._derived)
 
     @property
@@ -296,7 +299,8 @@ class Helicopter:
         Returns a dict with, in body axes (N, N m, moments about the CG unless
         named ``_hub``): ``F_MR``, ``M_MR`` (main rotor on the body),
         ``F_MR_aero``, ``M_MR_aero_hub`` (aerodynamic part, Eq. 66),
-        ``F_MR_inertial``, ``M_MR_inertial_hub`` (blade inertial reaction),
+        ``F_MR_inertial``, ``M_MR_inertial_hub`` (reaction of the blades' motion
+        relative to the body, -int (P'' + 2 omega x P') dm),
         ``F_total``, ``M_total`` (everything but gravity); ``thrust`` [N, up],
         ``torque`` [N m, opposing rotation, Eq. 72], ``power`` [W], ``C_T``,
         ``lambda`` (inflow used), ``mu``, ``mu_z`` (climb positive),
@@ -304,7 +308,12 @@ class Helicopter:
         tip-path-plane ``beta_0``, ``beta_1c``, ``beta_1s`` [rad], ``accel_b``
         (udot..rdot), ``inflow_iterations`` and ``blades``: per blade ``psi``,
         ``theta``, ``F_aero``, ``M_aero_hub``, generalized forces and
-        ``beta_ddot``, ``zeta_ddot``.
+        ``beta_ddot``, ``zeta_ddot``.  Whole vehicle (body + blades at their
+        actual positions): ``momentum_b`` [kg m/s], ``angmom_b`` (about the
+        reference point O, the Table-1 CG) [kg m^2/s], ``kinetic_energy``,
+        ``spring_energy`` (hinge springs) [J]; ``torque_shaft`` [N m]: the drive
+        torque on the main rotor (engine less the driven tail rotor's load, or what
+        the governor supplies).
         """
         return self._model.loads(x, u, t=t, wind=wind, force=force, moment=moment,
                                  engine_failed=engine_failed)

@@ -43,7 +43,9 @@ def test_trim_converges_and_stays_trimmed(heli, case):
     # body does not carry: starting that vibration at zero rate leaves a constant offset
     # of the revolution-averaged rates (~0.015 rad/s in roll); the unstable modes
     # (time to double ~1.1 s) may grow that offset by ~30 % over the 0.4 s of
-    # revolutions 1-9: the averages must stay within 0.008 rad/s of each other
+    # revolutions 1-9: the averages must stay within 0.010 rad/s of each other (0.008
+    # before issue 9; with the blades' instantaneous inertia the body without blades
+    # (roll inertia 0.11 instead of 0.22 kg m^2) vibrates more: 0.0083 measured in climb)
     x = res.state.copy()
     hist = hs.simulate(heli, x, 10 * 2 * math.pi / res.Omega, u=res.controls,
                        engine_failure_time=0.0 if res.engine == "off" else None)
@@ -52,7 +54,7 @@ def test_trim_converges_and_stays_trimmed(heli, case):
     assert np.max(np.abs(V_end - V_ned)) < 0.05
     revs = np.array([hist.x[24 * k:24 * k + 24, [S.p, S.q, S.r]].mean(axis=0) for k in range(1, 10)])
     assert np.max(np.abs(revs)) < 0.03, revs
-    assert np.max(np.ptp(revs, axis=0)) < 0.008, revs
+    assert np.max(np.ptp(revs, axis=0)) < 0.010, revs
     if res.engine == "off":
         assert abs(hist["Omega"][-1] - res.Omega) < 0.5
 
@@ -105,9 +107,11 @@ def test_vrs_collective_and_power_rise_from_3_to_4_m_s_descent(heli, hover):
 def test_steady_autorotation_exists_at_6_m_s_forward_6_m_s_down(heli):
     res = heli.trim(V_N=6.0, V_Z=-6.0, engine="off")
     p = heli.params
-    # a sensible rotor speed (the T-REX's governed speed is 141 rad/s) with no shaft power
+    # a sensible rotor speed (the T-REX's governed speed is 141 rad/s) with no shaft power:
+    # the main rotor extracts the power the geared tail rotor absorbs (issue 9; with
+    # tail_rotor_drive = 0, the paper's choice, the main rotor's power alone is zero)
     assert 0.8 * p.Omega_nom < res.Omega < 1.15 * p.Omega_nom
-    assert abs(res.power) < 1.0
+    assert abs(res.power + res.power_TR) < 1.0 and res.power < 0.0
     # low collective, as in autorotation
     assert res.theta_0 < 2 * DEG
 

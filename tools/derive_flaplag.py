@@ -74,15 +74,20 @@ caller's theta contains pitch-flap / pitch-lag coupling (Eq. 23,
 K_theta_beta beta + K_theta_zeta zeta): the coupling is a kinematic input to
 the geometry, not a generalised-coordinate dependence of the kinetic energy.
 
-Blade inertial load on the hub: Fin = int a dm and Min = int HP x a dm (about
-the hub centre H), both in F_HB, with beta_ddot, zeta_ddot as inputs:
+Blade inertial load: L = (int a dm, int HP x a dm about the hub centre H), both
+in F_HB, exact since HP and a are linear in r:
 
     Fin = M_bl a0 + C0 a1
     Min = M_bl P0 x a0 + C0 (P0 x a1 + P1 x a0) + I_beta P1 x a1
 
-(exact, since both HP and a are linear in r).  The force the blade exerts on
-the hub through its inertia is -Fin, -Min (d'Alembert), to be added to the
-aerodynamic and gravity loads by the caller.
+emitted by hs_blade_inertial_terms as an affine function of every acceleration,
+L = L0 + sum_k acc_k Lacc[k] + beta_ddot Lb + zeta_ddot Lz (L0: the rate terms).
+These coefficients are the blade's columns of the whole vehicle's mass matrix
+(body, rotor azimuth and blades solved together, csrc/main_rotor.c): the
+Newton-Euler rows take L (d'Alembert: the blade applies -L to the hub), and the
+rotor-azimuth row is sum_k int a . dP/dpsi dm = -Gamma z . Min (dP/dpsi =
+-Gamma z_HB x HP), whose acceleration coefficients equal the Omegadot column of
+the blade rows (G1[6], G2[6]) by the symmetry of the mass matrix.
 
 Output is deterministic: fixed symbol order, SymPy CSE, no timestamps.
 """
