@@ -65,6 +65,7 @@ T_GROUND = ("tests/test_ground.py",)
 T_TURB = ("tests/test_turbulence.py",)
 T_ACT = ("tests/test_vehicle.py", "tests/test_inputs.py")
 T_AF = ("tests/test_airfoil.py", "tests/test_main_rotor.py")
+T_RBODY = ("tests/test_rotor_body.py", "tests/test_vehicle.py")
 T_PY = ("tests/test_trim.py", "tests/test_simulate_cli.py", "tests/test_inputs.py")
 
 MUTATIONS: tuple[Mutation, ...] = (
@@ -177,9 +178,25 @@ MUTATIONS: tuple[Mutation, ...] = (
              "Dryden lateral filter with the wrong numerator coefficient", T_TURB),
     # ---------------------------------------------------------------- main rotor
     Mutation("mr-omegadot-lag", "csrc/main_rotor.c",
-             "fi->Omegadot = env->Omega_dot;",
-             "fi->Omegadot = 0.0;",
-             "rotor acceleration not passed to the flap-lag equations", T_ROTOR),
+             "AA(cz, idx[j]) = fo.G2[j];",
+             "AA(cz, idx[j]) = j == 6 ? 0.0 : fo.G2[j];",
+             "rotor acceleration dropped from the lag equations", T_ROTOR + T_RBODY),
+    Mutation("mr-hub-inertia-dropped", "csrc/main_rotor.c",
+             "AA(Z_OMEGA, Z_OMEGA) = p->I_hub;",
+             "AA(Z_OMEGA, Z_OMEGA) = 0.0;",
+             "hub inertia left out of the rotor-speed equation", T_RBODY),
+    Mutation("mr-shaft-rate-dropped", "csrc/main_rotor.c",
+             "AA(Z_OMEGA, idx[c]) += -G * col[c][5];",
+             "AA(Z_OMEGA, idx[c]) += c == 5 ? 0.0 : -G * col[c][5];",
+             "body yaw acceleration left out of the rotor's angular momentum (old Eq. 70)", T_RBODY),
+    Mutation("pp-tail-rotor-drive", "csrc/powerplant.c",
+             "const double P_drive = out->P_shaft - (p->tail_rotor_drive ? P_TR : 0.0);",
+             "const double P_drive = out->P_shaft;",
+             "free rotor does not drive the tail rotor", T_RBODY),
+    Mutation("par-blade-share", "csrc/params.c",
+             "IB[3 * i + j] = I[3 * i + j] - J[3 * i + j];",
+             "IB[3 * i + j] = I[3 * i + j];",
+             "blades' inertia counted twice (body inertia not split)", T_RBODY),
     Mutation("mr-twist-sign", "csrc/main_rotor.c",
              "const double twist = m->p.theta_wash * r / m->d.R_bl;",
              "const double twist = -m->p.theta_wash * r / m->d.R_bl;",
