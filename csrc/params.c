@@ -206,7 +206,7 @@ static const entry_t TABLE[] = {
     D(theta_wash, "rad", "main_rotor", "blade twist at the tip theta_wash", R_FINITE),
     D(y_G_bl, "m", "main_rotor", "blade CG from the flap hinge y_Gbl", R_POS),
     D(psi_PA, "rad", "main_rotor", "swashplate phase angle psi_PA", R_FINITE),
-    D(beta_P, "rad", "main_rotor", "precone beta_P", R_FINITE),
+    D(beta_P, "rad", "main_rotor", "precone beta_P: the flap hinge is coned by it; the flap state and the hinge spring measure the deflection from it", R_FINITE),
     D(K_theta_beta, "-", "main_rotor", "pitch-flap coupling ratio K_theta_beta", R_FINITE),
     D(K_theta_zeta, "-", "main_rotor", "pitch-lag coupling ratio K_theta_zeta", R_FINITE),
     D(B_tip, "-", "main_rotor", "tip-loss factor B", R_FRACTION),
