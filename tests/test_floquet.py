@@ -33,8 +33,9 @@ def lin(heli, hover):
 def test_hover_unstable_mode_time_to_double_vs_averaged_model(lin):
     """One unstable oscillatory pair at hover (the T-REX's low-frequency
     pitch-roll/speed mode).  Its Floquet time to double is reported beside the
-    averaged rigid-body model's: 1.116 s against 1.122 s (the one-azimuth snapshot
-    that the module used to report gave 0.74 s).  The averaged model neglects the
+    averaged rigid-body model's: 1.095 s against 1.098 s with the rotor-body
+    exchange of issue 9 items 1-2 (1.116 against 1.122 s before it; the
+    one-azimuth snapshot that the module used to report gave 0.74 s).  The averaged model neglects the
     rotor's own dynamics (time constants ~0.01-0.07 s against the mode's ~1 s
     period: a few per cent), so they must agree within 5 %; both in the paper's
     0.9-2.3 s (footnote 23)."""
@@ -49,7 +50,7 @@ def test_hover_unstable_mode_time_to_double_vs_averaged_model(lin):
     print(f"time to double: Floquet {t2_f:.3f} s, averaged {t2_a[0]:.3f} s")
     assert 0.9 <= t2_f <= 2.3 and 0.9 <= t2_a[0] <= 2.3
     assert t2_f == pytest.approx(t2_a[0], rel=0.05)
-    # the frequency agrees as well (same mode): 0.869 vs 0.873 rad/s
+    # the frequency agrees as well (same mode): 0.826 vs 0.817 rad/s
     s_a = max(red.modes, key=lambda q: q.eigenvalue.real).eigenvalue
     assert m.exponent.imag == pytest.approx(abs(s_a.imag), rel=0.05)
     # named by body states
@@ -142,10 +143,10 @@ def test_autorotation_floquet_keeps_the_rotor_speed(heli):
     periodic system (free-wheeling rotor) and the period is 2 pi / Omega_trim;
     the system is autonomous, so one multiplier is the orbit's phase (neutral).
     Both models find one slow unstable oscillation (measured: Floquet
-    +0.056 +- 0.314j, averaged +0.066 +- 0.334j 1/s, times to double 12.5 and
-    10.5 s): the same mode, eigenvalues within 10 % of its magnitude (the
+    +0.076 +- 0.347j, averaged +0.085 +- 0.368j 1/s, times to double 9.2 and
+    8.1 s): the same mode, eigenvalues within 10 % of its magnitude (the
     averaged model's quasi-static rotor and its 1e-3 differencing step account
-    for a few per cent; the growth rates differ by 0.01 1/s, 3 % of |s|)."""
+    for a few per cent; measured distance 6 % of |s|)."""
     tr = heli.trim(V_N=6.0, V_Z=-6.0, engine="off")
     lin = heli.linearize(tr)
     fl = lin.floquet
@@ -157,7 +158,7 @@ def test_autorotation_floquet_keeps_the_rotor_speed(heli):
     assert abs(uf[0].exponent - ua[0].eigenvalue) < 0.1 * abs(ua[0].eigenvalue)
     assert uf[0].time_to_double > 5.0
     # the free rotor's phase: one trivial multiplier near 1, reported as neutral
-    # (1 only to the trim's periodicity: measured 1 - 1.2e-3; 5e-3 bounds it)
+    # (1 only to the trim's periodicity: measured 1 + 4e-5; 5e-3 bounds it)
     ph = [m for m in fl.modes if m.dominant[0] == "phase"]
     assert len(ph) == 1 and abs(ph[0].multiplier - 1) < 5e-3
     assert ph[0].time_to_double is None and ph[0].time_to_half is None
