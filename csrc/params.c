@@ -133,7 +133,13 @@ int hs_params_trex(hs_params_t *p)
      * inertia in a fast, heavily damped mode, about -K_D_zeta N_b / (inertia left
      * when the hub counter-rotates): -1000 1/s here, inside RK4's stability limit at
      * the default step (1/24 rev: lambda dt = -1.85 > -2.78); with I_hub = 0 it is
-     * -12000 1/s and needs a step below 1/300 rev. */
+     * -12000 1/s and needs a step below 1/300 rev.  So 0.013 is also about the
+     * smallest hub inertia the paper's 1/24-rev step tolerates: with a one-way
+     * bearing that lets the motor freewheel after a failure, the physical
+     * engine-off value is nearer 0.003, and the model then cuts its default step
+     * (dt_default, below).  Effect: the rotor's polar inertia J = N_b I_b + I_hub
+     * is 7.5 % above the paper's N_b I_b (0.187 against 0.174 kg m^2), which slows
+     * the rotor-speed decay after a failure by as much. */
     p->I_hub = 0.013;
     return HS_OK;
 }
@@ -467,7 +473,33 @@ int hs_derive(const hs_params_t *p, hs_derived_t *d)
     for (int i = 0; i < 9; ++i) d->inertia_inv[i] = (i % 4 == 0) ? 1.0 : 0.0;
     int st = hs_linalg_solve(3, 3, A, d->inertia_inv);
     if (st != HS_OK) return st;
-    d->dt_default = 2.0 * pi / (24.0 * p->Omega_nom);
+    /* The paper's step, 1/24 revolution, unless the free rotor's hub-lag mode
+     * needs a finer one.  With the rotor free (engine off or power-limited) the
+     * lag dampers couple the blades' collective lag to the hub in a fast, heavily
+     * damped mode: for the hub angle phi and the collective lag zeta the mass
+     * matrix is [[I_hub + N_b I_b, N_b (a S_L + I_L)], [., N_b I_L]] (a = e_P + e_L
+     * the lag hinge's radius, S_L = e_F M_bl + C0 and I_L = e_F^2 M_bl + 2 e_F C0 +
+     * I_beta the blade's first and second moments about the lag hinge), so
+     * lambda = -N_b K_D_zeta / (N_b I_L - (N_b (a S_L + I_L))^2 / (I_hub + N_b I_b)).
+     * RK4 is stable for lambda dt > -2.78 on the real axis; the step is cut to
+     * 1/(24 k) revolution with the smallest k giving |lambda| dt <= 2 (the T-REX:
+     * -1040 1/s, |lambda| dt = 1.93, k = 1; four blades: k = 2). */
+    {
+        const double a = p->e_P + p->e_L;
+        const double S_L = p->e_F * p->M_bl + d->C0;
+        const double I_L = p->e_F * p->e_F * p->M_bl + 2.0 * p->e_F * d->C0 + d->I_beta;
+        const double M11 = p->I_hub + p->N_b * d->I_b, M12 = p->N_b * (a * S_L + I_L);
+        const double schur = p->N_b * I_L - (M11 > 0.0 ? M12 * M12 / M11 : 0.0);
+        const double dt24 = 2.0 * pi / (24.0 * p->Omega_nom);
+        double k = 1.0;
+        d->lambda_hub_lag = (schur > 0.0) ? -p->N_b * p->K_D_zeta / schur : 0.0;
+        if (d->lambda_hub_lag < 0.0) {
+            k = ceil(-d->lambda_hub_lag * dt24 / 2.0);
+            if (k < 1.0) k = 1.0;
+            if (k > 64.0) k = 64.0;   /* I_hub ~ 0: a smaller step is the caller's choice */
+        }
+        d->dt_default = dt24 / k;
+    }
     d->nx = HS_NX(p->N_b);
     double IBG[9];
     body_split(p, &d->mass_body, d->c_body, d->inertia_body, IBG);

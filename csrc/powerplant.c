@@ -9,9 +9,10 @@
  * body's rotation about the shaft and the lag motion of the blades enter it.  This
  * file supplies the drive torque of that equation, or says that the speed is held:
  *  - HS_ENGINE_GOVERNED: an ideal governor holds Omega exactly (dOmega/dt = 0)
- *    whatever the torque it takes; the shaft-power state follows the required
- *    power with the engine time constant tau_engine, so that a failure starts the
- *    decay from the power being delivered;
+ *    whatever the torque it takes; the shaft-power state follows the power the
+ *    engine delivers (main rotor, plus the tail rotor when tail_rotor_drive) with
+ *    the engine time constant tau_engine, so that a failure starts the decay from
+ *    the power being delivered;
  *  - HS_ENGINE_LIMITED: a proportional governor commands
  *    P_cmd = P_req + N_b I_b Omega k_gov (Omega_nom - Omega), limited to
  *    [0, P_max]; the shaft power follows P_cmd with tau_engine, and the rotor is
@@ -24,7 +25,7 @@
  * the tail rotor is geared to the main rotor, so when the main rotor is free its
  * power P_TR loads it (torque P_TR / Omega) and, power-limited, the governor
  * commands it too.  tail_rotor_drive = 0 keeps the paper's Eq. 72 (main-rotor
- * power only).  The governed engine supplies both in either case.
+ * power only).
  * Below HS_OMEGA_MIN the rotor is taken as unpowered: the torque divides by Omega.
  */
 #include "powerplant.h"
@@ -46,8 +47,8 @@ void hs_powerplant(const hs_params_t *p, const hs_derived_t *d, int mode, int en
     switch (mode) {
     case HS_ENGINE_GOVERNED:
         out->governed = 1;
-        out->P_shaft = P_req;
-        out->P_shaft_dot = (P_req - P_state) / p->tau_engine;
+        out->P_shaft = P_load;     /* the engine drives the main and (geared) tail rotor */
+        out->P_shaft_dot = (P_load - P_state) / p->tau_engine;
         return;
     case HS_ENGINE_LIMITED: {
         double P_cmd = P_load + J * Omega * p->k_gov * (p->Omega_nom - Omega);

@@ -352,9 +352,11 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     res->theta = z[5];
     res->Omega = c.n == 7 ? z[6] : p->Omega_nom;
     memcpy(res->x, avg.x_start, (size_t)nx * sizeof(double));
-    /* the shaft delivers the trimmed power (engine on), so that a simulation from
+    /* the shaft delivers the trimmed power (engine on: the main rotor's, and the
+     * tail rotor's when it is geared to the main rotor), so that a simulation from
      * the trim with a power-limited governor or an engine failure starts right */
-    res->x[HS_P_SHAFT] = spec->autorotation ? 0.0 : avg.power;
+    res->x[HS_P_SHAFT] = spec->autorotation ? 0.0
+                       : avg.power + (p->tail_rotor_drive ? avg.power_TR : 0.0);
     for (int i = 0; i < c.n; ++i) res->residual[i] = r[i];
     res->residual_norm = rn;
     res->iterations = it;

@@ -43,7 +43,11 @@ class TrimResult:
     engine : str
         "on" or "off" (steady autorotation).
     state : ndarray (nx,)
-        The periodic state to start a simulation from.
+        The state to start a simulation from: the rotor, inflow and actuator
+        states on their periodic orbit with the body held at the trim (as the
+        paper's trim does).  The free body's own N_b/rev vibration (the
+        two-bladed rotor's 2/rev hub moments, ~0.02 rad/s in roll) is not in
+        it, so a free flight from it starts that vibration from zero rates.
     power, power_TR : float
         Revolution-averaged main- and tail-rotor power [W].
     thrust, torque : float
@@ -122,7 +126,7 @@ _UNKNOWNS = ("theta_0", "theta_1c", "theta_1s", "theta_TR", "phi", "theta", "Ome
 
 def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float = 0.0,
          q: float = 0.0, r: float = 0.0, psi: float = 0.0, altitude: float = 30.0,
-         engine: str = "on", wind=None, guess: TrimResult | None = None, tol: float = 1e-4,
+         engine: str | None = None, wind=None, guess: TrimResult | None = None, tol: float = 1e-4,
          max_iter: int = 40, settle_revs: int = 8) -> TrimResult:
     """Trim ``heli`` at the inertial velocity (V_N, V_E, V_Z) [m/s], V_Z positive UP.
 
@@ -134,8 +138,10 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         Heading [rad].
     altitude : float
         CG height above the ground [m].
-    engine : {"on", "off"}
+    engine : {"on", "off"}, optional
         "off": steady autorotation, the rotor speed is solved with dOmega/dt = 0.
+        Default: "off" for a model built with ``engine="off"``, else "on" (the
+        rotor at its nominal speed, the engine supplying the power).
     wind : array_like (3,), optional
         Constant wind in F_E [m/s].
     guess : TrimResult, optional
@@ -153,6 +159,8 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         actuator range); ``err.result`` is the best point found.
     """
     _check_heli(heli)
+    if engine is None:
+        engine = "off" if heli.engine == "off" else "on"
     if engine not in ("on", "off"):
         raise ValueError(f"engine must be 'on' or 'off', got {engine!r}")
     if not heli.components["rigid_body"]:

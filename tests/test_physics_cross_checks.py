@@ -153,13 +153,14 @@ def _rotor_history(N_b, u_fwd=8.0):
     heli = hs.Helicopter(p, components={"rigid_body": False})
     x = heli.initial_state(altitude=30.0, u=u_fwd)
     u = np.radians([6.0, 1.0, -1.0, 0.0])
-    x = heli.step(x, u, n=24 * 20)          # periodic orbit reached
+    dt = 2 * np.pi / (24 * p.Omega_nom)      # 1/24 rev (governed rotor: stable at this step)
+    x = heli.step(x, u, dt, n=24 * 20)      # periodic orbit reached
     F, beta = [], []
     for _ in range(24):                     # one revolution, 24 samples (divisible by 2, 3, 4)
         L = heli.loads(x, u)
         F.append(np.r_[L["F_MR"], L["M_MR"]])
         beta.append([x[S.BLADE0 + 4 * k] for k in range(N_b)])
-        x = heli.step(x, u)
+        x = heli.step(x, u, dt)
     return np.array(F), np.array(beta)
 
 

@@ -149,10 +149,13 @@ def test_free_vehicle_in_vacuum_conserves_energy_and_angular_momentum(n_b):
     16, 8 .. 40 accepted (measured 16 .. 33: with three and four blades the motion is
     chaotic, see below, so the error is not yet in its asymptotic range).
     With the dampers off the three- and four-bladed rotors on the free body are
-    mechanically unstable (the linearization has +0.0009 and +13 1/s at 0.8-1/rev: the
-    lag modes of a soft-inplane rotor coupling with the body, the mechanism of ground
-    and air resonance): energy flows from the rotor's spin into body motion, the
-    invariants hold all the same.  The two-bladed vehicle keeps its body rate (0.6
+    mechanically unstable: an independent Floquet analysis gives +7.7 and +8.6 1/s
+    at about 1.46/rev, dominated by the flap rates (with the default lag damper the
+    three-bladed one keeps +1.5 1/s).  Energy flows from the rotor's spin into body
+    motion while the invariants hold, so the integration is right; whether this is
+    the physical coupled rotor-body instability of a free, undamped vehicle (an
+    air-resonance-like mechanism) has not been checked against an analytic
+    Coleman-type model, which is why only the invariants are asserted here.  The two-bladed vehicle keeps its body rate (0.6
     rad/s after 100 revolutions from 0.7); before issue 9 (constant vehicle inertia)
     it grew from 0.7 to 10.5 rad/s over 60 revolutions, and four blades diverged."""
     eE1, eH1, x1 = vacuum_errors(n_b, 48)
@@ -324,3 +327,86 @@ def test_precone_static_coning(beta_P):
         assert b == pytest.approx(beta_P * p.K_S_beta / (p.K_S_beta + Kc), rel=2e-3)
         L = h.loads(x, np.zeros(4))
         assert L["beta_0"] == pytest.approx(b, rel=1e-9)   # the TPP sees the geometric angle
+
+
+# ------------------------------------------------- the free rotor's hub-lag mode
+def _four_blade_heli(**kw):
+    p4 = vacuum_params(4)
+    return hs.Helicopter(hs.Params.trex(**{**p4.to_dict(), "g": 9.812, "K_D_zeta": 5.0}), **kw)
+
+
+def test_hub_lag_mode_estimate_matches_the_jacobian_and_sets_the_step():
+    """With the rotor free, the lag dampers couple the blades' collective lag to
+    the hub in a fast, heavily damped mode.  The closed-form estimate
+    (``derived['lambda_hub_lag']``, params.c: damping over the Schur complement
+    of the hub/collective-lag mass matrix) must match the most negative real
+    eigenvalue of the numerical Jacobian of the full derivative at hover with
+    the engine failed, within 25 % (the estimate ignores the lag spring, the
+    centrifugal stiffness and the aerodynamic lag damping).  The default step
+    keeps RK4 stable on it (|lambda| dt <= 2 < 2.78): 1/24 rev for the two-bladed
+    T-REX (|lambda| dt = 1.93), 1/48 rev for four blades."""
+    for h, k in ((hs.Helicopter(), 24), (_four_blade_heli(), 48)):
+        d = h.derived
+        lam = d["lambda_hub_lag"]
+        assert d["dt_default"] == pytest.approx(2 * math.pi / (k * h.params.Omega_nom), rel=1e-12)
+        assert abs(lam) * d["dt_default"] <= 2.0
+        tr = h.trim()
+        x0, u = tr.state, tr.controls
+        n = h.nx
+        J = np.zeros((n, n))
+        for j in range(n):
+            e = np.zeros(n)
+            e[j] = 1e-6 * max(1.0, abs(x0[j]))
+            J[:, j] = (h.derivative(x0 + e, u, engine_failed=True)
+                       - h.derivative(x0 - e, u, engine_failed=True)) / (2 * e[j])
+        ev = np.linalg.eigvals(J)
+        fast = ev[np.abs(ev.imag) < 1e-6 * np.abs(ev.real) + 1e-9].real.min()
+        assert fast == pytest.approx(lam, rel=0.25), (fast, lam)
+
+
+def test_four_blades_free_rotor_flies_at_the_default_step():
+    """Engine failure from hover with four blades: at 1/24 rev the hub-lag mode
+    (|lambda| dt = 3.45 > 2.78) made RK4 diverge within half a revolution; at the
+    model's default step (1/48 rev) it flies 20 revolutions and the rotor slows
+    down (no power, the collective held)."""
+    h = _four_blade_heli()
+    tr = h.trim()
+    x = h.step(tr.state, tr.controls, n=48 * 20, engine_failed=True)
+    assert np.all(np.isfinite(x))
+    assert 0.5 * tr.Omega < x[S.Omega] < tr.Omega
+    lim = _four_blade_heli(engine="limited")
+    x = lim.step(tr.state, tr.controls, n=48 * 5)
+    assert np.all(np.isfinite(x))
+
+
+# ------------------------------------------------------ engine power and the trim
+def test_governed_engine_delivers_the_tail_rotor_power_too():
+    """The governed engine drives both rotors (the tail rotor is geared to the
+    main rotor): at the hover trim the shaft-power state equals main- plus
+    tail-rotor power and is in equilibrium, for the governed engine and for the
+    power-limited governor (at Omega_nom it commands exactly the load).
+    Tolerance: the trim's revolution average against one instant (2/rev ripple
+    of the two-bladed rotor's power, ~1 %)."""
+    h = hs.Helicopter()
+    tr = h.trim()
+    P_eng = tr.power + tr.power_TR
+    assert tr.state[S.P_shaft] == pytest.approx(P_eng, rel=1e-12)
+    assert tr.power_TR > 0.03 * tr.power        # ~29 W: not negligible
+    for engine in ("governed", "limited"):
+        he = hs.Helicopter(engine=engine)
+        rates = []
+        x = tr.state.copy()
+        for _ in range(24):                      # average over one revolution
+            rates.append(he.derivative(x, tr.controls)[S.P_shaft])
+            x = he.step(x, tr.controls)
+        tau = h.params.tau_engine
+        assert abs(np.mean(rates)) * tau < 0.02 * P_eng, (engine, np.mean(rates))
+
+
+def test_trim_engine_follows_the_model():
+    """A model built with engine="off" trims in autorotation by default (before,
+    it trimmed with the rotor speed held, a non-equilibrium of that model)."""
+    h = hs.Helicopter(engine="off")
+    tr = h.trim(V_N=6.0, V_Z=-6.0)
+    assert tr.engine == "off" and tr.Omega != h.params.Omega_nom
+    assert hs.Helicopter().trim().engine == "on"

@@ -209,9 +209,10 @@ def test_python_control_state_space(heli, hover):
 
 
 def test_trim_state_carries_the_shaft_power(heli, hover):
-    """The trimmed state's shaft power is the trimmed power: a power-limited governor
-    flying from it holds the rotor speed, and an engine failure starts the decay from it."""
-    assert hover.state[S.P_shaft] == pytest.approx(hover.power, rel=1e-12)
+    """The trimmed state's shaft power is the trimmed power (main rotor plus the geared
+    tail rotor): a power-limited governor flying from it holds the rotor speed, and an
+    engine failure starts the decay from it."""
+    assert hover.state[S.P_shaft] == pytest.approx(hover.power + hover.power_TR, rel=1e-12)
     lim = hs.Helicopter(engine="limited")
     hist = hs.simulate(lim, hover.state, 0.2, u=hover.controls)
     # governor gain 5/s and engine lag 0.05 s: within 0.2 % of the speed over 0.2 s

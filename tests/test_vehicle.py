@@ -30,10 +30,12 @@ def test_governed_engine_holds_rotor_speed_exactly():
     x1 = h.step(x, [6 * DEG, 0, 0, 0], n=240)
     assert x1[S.Omega] == h.params.Omega_nom
     L = h.loads(x1, [6 * DEG, 0, 0, 0])
-    assert L["Omega_dot"] == 0.0 and L["P_shaft"] == pytest.approx(L["power"], rel=1e-12)
+    # the engine drives the main rotor and the geared tail rotor (tail_rotor_drive)
+    P_eng = L["power"] + L["power_TR"]
+    assert L["Omega_dot"] == 0.0 and L["P_shaft"] == pytest.approx(P_eng, rel=1e-12)
     # the shaft-power state tracks the requirement with tau_engine (0.05 s): after
     # 240 steps (0.44 s, ~9 time constants) within 1e-3 of the 2/rev-rippling power
-    assert x1[S.P_shaft] == pytest.approx(L["power"], rel=2e-2)
+    assert x1[S.P_shaft] == pytest.approx(P_eng, rel=2e-2)
 
 
 def test_engine_off_initial_deceleration():

@@ -215,7 +215,8 @@ typedef struct hs_derived {
     double speed_of_sound;   /* sqrt(gamma R T) [m/s] */
     double inertia[9];       /* vehicle inertia matrix, row-major [kg m^2] */
     double inertia_inv[9];   /* its inverse, row-major [1/(kg m^2)] */
-    double dt_default;       /* 1/24 of a rotor revolution at Omega_nom [s] */
+    double dt_default;       /* 1/24 of a rotor revolution at Omega_nom [s], or 1/(24 k)
+                                when the free rotor's hub-lag mode needs it (params.c) */
     int nx;                  /* state dimension HS_NX(N_b) */
     /* the vehicle without its blades (Table 1 gives the whole vehicle: the blades'
      * share at zero flap, lag and pitch, averaged over the rotor azimuth, removed);
@@ -223,6 +224,8 @@ typedef struct hs_derived {
     double mass_body;        /* m - N_b M_bl [kg] */
     double c_body[3];        /* CG of the body without blades wrt O, body axes [m] */
     double inertia_body[9];  /* its inertia about O, row-major [kg m^2] */
+    double lambda_hub_lag;   /* the free rotor's hub-lag mode, -N_b K_D_zeta / inertia [1/s]
+                                (params.c; sets dt_default) */
 } hs_derived_t;
 
 /* Fill p with the built-in Align T-REX values of Table 1. */

@@ -746,8 +746,9 @@ static PyObject *Model_get_derived(ModelObject *self, void *closure)
         PyObject *IB = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
         if (IB == NULL) { Py_DECREF(res); return NULL; }
         memcpy(PyArray_DATA((PyArrayObject *)IB), d->inertia_body, sizeof d->inertia_body);
-        PyObject *body = Py_BuildValue("{s:d,s:N,s:N}", "mass_body", d->mass_body,
-                                       "c_body", vec3(d->c_body), "inertia_body", IB);
+        PyObject *body = Py_BuildValue("{s:d,s:N,s:N,s:d}", "mass_body", d->mass_body,
+                                       "c_body", vec3(d->c_body), "inertia_body", IB,
+                                       "lambda_hub_lag", d->lambda_hub_lag);
         if (body == NULL || PyDict_Update(res, body) < 0) { Py_DECREF(res); res = NULL; }
         Py_XDECREF(body);
     }
