@@ -20,12 +20,16 @@
 #include <string.h>
 #include <unistd.h>
 
-/* One call's arguments, shared read-only by the workers. */
+/* One call's arguments, shared read-only by the workers: a step of the
+ * vehicles, or fn(ctx, i) for i in [0, count) (hs_batch_map). */
 typedef struct batch_job {
     const double *controls, *wind_E, *force_b, *moment_b;
     const int *engine_failed;
     double dt;
     int nsteps;
+    void (*fn)(void *ctx, int i);
+    void *ctx;
+    int count;       /* items of this call (n for a step) */
 } batch_job_t;
 
 typedef struct worker_arg {
@@ -50,6 +54,7 @@ struct hs_batch {
     int quit;
     batch_job_t job;
     int started;               /* workers successfully started */
+    pid_t pid;                 /* the process that started them */
 };
 
 /* Index of the state entry that explains a failure, or -1: the first
@@ -89,10 +94,40 @@ static void batch_run_block(hs_batch_t *b, int lo, int hi)
     }
 }
 
-static void block_range(const hs_batch_t *b, int k, int *lo, int *hi)
+/* Block k of the current call: items [k count / T, (k+1) count / T). */
+static void run_block(hs_batch_t *b, int k)
 {
-    *lo = (int)((long long)k * b->n / b->threads);
-    *hi = (int)((long long)(k + 1) * b->n / b->threads);
+    const int lo = (int)((long long)k * b->job.count / b->threads);
+    const int hi = (int)((long long)(k + 1) * b->job.count / b->threads);
+    if (b->job.fn != NULL) {
+        for (int i = lo; i < hi; ++i) b->job.fn(b->job.ctx, i);
+    } else {
+        batch_run_block(b, lo, hi);
+    }
+}
+
+/* Run the current job on every thread (block 0 on the caller's) and wait.
+ * In a process forked from the creator the workers do not exist: there the
+ * caller runs every block itself (same blocks, same results). */
+static void run_job(hs_batch_t *b)
+{
+    if (b->threads > 1 && getpid() != b->pid) {
+        for (int k = 0; k < b->threads; ++k) run_block(b, k);
+        return;
+    }
+    if (b->threads > 1) {
+        pthread_mutex_lock(&b->mu);
+        b->pending = b->threads - 1;
+        ++b->generation;
+        pthread_cond_broadcast(&b->go);
+        pthread_mutex_unlock(&b->mu);
+    }
+    run_block(b, 0);
+    if (b->threads > 1) {
+        pthread_mutex_lock(&b->mu);
+        while (b->pending > 0) pthread_cond_wait(&b->done, &b->mu);
+        pthread_mutex_unlock(&b->mu);
+    }
 }
 
 static void *batch_worker(void *arg)
@@ -106,9 +141,7 @@ static void *batch_worker(void *arg)
         if (b->quit) break;
         seen = b->generation;
         pthread_mutex_unlock(&b->mu);
-        int lo, hi;
-        block_range(b, k, &lo, &hi);
-        batch_run_block(b, lo, hi);
+        run_block(b, k);
         pthread_mutex_lock(&b->mu);
         if (--b->pending == 0) pthread_cond_signal(&b->done);
     }
@@ -118,6 +151,7 @@ static void *batch_worker(void *arg)
 
 static void batch_stop_workers(hs_batch_t *b)
 {
+    if (getpid() != b->pid) return;   /* a forked copy: its workers are the parent's */
     pthread_mutex_lock(&b->mu);
     b->quit = 1;
     pthread_cond_broadcast(&b->go);
@@ -157,6 +191,7 @@ int hs_batch_create(const hs_model_t *m, int n, int threads, hs_batch_t **out)
         return HS_ENOMEM;
     }
     for (int i = 0; i < n; ++i) b->which[i] = -1;
+    b->pid = getpid();
     b->args = args;
     if (pthread_mutex_init(&b->mu, NULL) != 0) goto fail_mu;
     if (pthread_cond_init(&b->go, NULL) != 0) goto fail_go;
@@ -222,21 +257,10 @@ int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
     b->job.engine_failed = engine_failed;
     b->job.dt = dt;
     b->job.nsteps = nsteps;
-    if (b->threads > 1) {
-        pthread_mutex_lock(&b->mu);
-        b->pending = b->threads - 1;
-        ++b->generation;
-        pthread_cond_broadcast(&b->go);
-        pthread_mutex_unlock(&b->mu);
-    }
-    int lo, hi;
-    block_range(b, 0, &lo, &hi);
-    batch_run_block(b, lo, hi);
-    if (b->threads > 1) {
-        pthread_mutex_lock(&b->mu);
-        while (b->pending > 0) pthread_cond_wait(&b->done, &b->mu);
-        pthread_mutex_unlock(&b->mu);
-    }
+    b->job.fn = NULL;
+    b->job.ctx = NULL;
+    b->job.count = b->n;
+    run_job(b);
     if (n_failed != NULL) {
         int nf = 0;
         for (int i = 0; i < b->n; ++i) nf += b->status[i] != HS_OK;
@@ -257,4 +281,52 @@ int hs_batch_reset(hs_batch_t *b, int i, const double *x, double t)
     b->status[i] = HS_OK;
     b->which[i] = -1;
     return HS_OK;
+}
+
+int hs_batch_map(hs_batch_t *b, int count, void (*fn)(void *ctx, int i), void *ctx)
+{
+    if (b == NULL || fn == NULL || count < 0) return HS_EINVAL;
+    b->job.fn = fn;
+    b->job.ctx = ctx;
+    b->job.count = count;
+    run_job(b);
+    b->job.fn = NULL;
+    return HS_OK;
+}
+
+typedef struct average_job {
+    hs_batch_t *b;
+    const double *controls, *wind_E;
+    const int *engine_failed;
+    int settle_revs, hold_omega;
+    hs_average_t *avg;
+    int *status;
+} average_job_t;
+
+static void average_one(void *ctx, int i)
+{
+    average_job_t *j = ctx;
+    hs_batch_t *b = j->b;
+    if (b->status[i] != HS_OK) {
+        j->status[i] = b->status[i];
+        return;
+    }
+    hs_input_t in;
+    memset(&in, 0, sizeof in);
+    for (int c = 0; c < HS_NU; ++c) in.controls[c] = j->controls[(size_t)i * HS_NU + c];
+    if (j->wind_E)
+        for (int c = 0; c < 3; ++c) in.wind_E[c] = j->wind_E[(size_t)i * 3 + c];
+    in.engine_failed = j->engine_failed ? (j->engine_failed[i] != 0) : 0;
+    j->status[i] = hs_periodic_average(b->m, b->x + (size_t)i * (size_t)b->nx, &in, j->settle_revs,
+                                       j->hold_omega, &j->avg[i]);
+}
+
+int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const double *wind_E,
+                              const int *engine_failed, int settle_revs, int hold_omega,
+                              hs_average_t *avg, int *status)
+{
+    if (b == NULL || controls == NULL || avg == NULL || status == NULL || settle_revs < 0)
+        return HS_EINVAL;
+    average_job_t j = {b, controls, wind_E, engine_failed, settle_revs, hold_omega, avg, status};
+    return hs_batch_map(b, b->n, average_one, &j);
 }

@@ -17,7 +17,8 @@
  * for the periodic response up to the 23rd harmonic).
  *
  * Newton iteration on the averaged residual: forward-difference Jacobian
- * (each column re-settles the rotor from the base point's periodic state),
+ * (each column re-settles the rotor from the base point's periodic state;
+ * the columns run concurrently on a batch's thread pool, hs_batch_map),
  * LAPACKE solve, a step limited to a few degrees, backtracking when the
  * residual grows, Levenberg-Marquardt steps when the backtracked Newton
  * direction still fails, controls clipped to the actuator limits.
@@ -178,6 +179,31 @@ static int residual(const trim_ctx_t *c, const double *z, double *x_warm, int re
     return HS_OK;
 }
 
+/* One forward-difference column of the trim Jacobian; the columns are
+ * independent, so hs_trim computes them concurrently on a batch's threads. */
+typedef struct jac_job {
+    const trim_ctx_t *c;
+    const double *z, *xw, *r, *h;
+    int revs;
+    double *J;
+    int st[7];
+} jac_job_t;
+
+static void jac_column(void *ctx, int j)
+{
+    jac_job_t *jj = ctx;
+    const trim_ctx_t *c = jj->c;
+    double zj[7], rj[7], xj[HS_NX_MAX];
+    memcpy(zj, jj->z, sizeof zj);
+    memcpy(xj, jj->xw, sizeof xj);
+    zj[j] += jj->h[j];
+    hs_average_t aj;
+    jj->st[j] = residual(c, zj, xj, jj->revs, rj, &aj);
+    if (jj->st[j] != HS_OK) return;
+    /* the base point re-settled for as long, so that the settling error cancels */
+    for (int i = 0; i < c->n; ++i) jj->J[c->n * i + j] = (rj[i] - jj->r[i]) / jj->h[j];
+}
+
 static double norm_inf(const double *r, int n)
 {
     double v = 0.0;
@@ -257,25 +283,23 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     rn = norm_inf(r, c.n);
     int it = 0, ok = 0;
     const int fd_revs = spec->settle_revs > 3 ? spec->settle_revs / 2 : 2;
+    hs_batch_t *pool = NULL;   /* threads for the Jacobian columns */
+    if ((st = hs_batch_create(m, c.n, 0, &pool)) != HS_OK) return st;
     for (; it < spec->max_iter; ++it) {
         if (rn < spec->tol) {
             ok = 1;
             break;
         }
-        /* Jacobian by forward differences */
+        /* Jacobian by forward differences, the columns on the pool's threads */
         double J[49], Jt[49];
         const double h[7] = {1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-2};
-        for (int j = 0; j < c.n; ++j) {
-            double zj[7], rj[7], xj[HS_NX_MAX];
-            memcpy(zj, z, sizeof zj);
-            memcpy(xj, xw, sizeof xj);
-            zj[j] += h[j];
-            hs_average_t aj;
-            st = residual(&c, zj, xj, fd_revs, rj, &aj);
-            if (st != HS_OK) return st;
-            /* the base point re-settled for as long, so that the settling error cancels */
-            for (int i = 0; i < c.n; ++i) J[c.n * i + j] = (rj[i] - r[i]) / h[j];
-        }
+        jac_job_t jj = {&c, z, xw, r, h, fd_revs, J, {0}};
+        hs_batch_map(pool, c.n, jac_column, &jj);
+        for (int j = 0; j < c.n; ++j)
+            if (jj.st[j] != HS_OK) {
+                hs_batch_free(pool);
+                return jj.st[j];
+            }
         memcpy(Jt, J, sizeof J);
         double dz[7];
         for (int i = 0; i < c.n; ++i) dz[i] = -r[i];
@@ -340,6 +364,7 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
         avg = an;
         rn = rnn;
     }
+    hs_batch_free(pool);
     /* result: the best point */
     for (int i = 0; i < 4; ++i) res->controls[i] = z[i];
     res->phi = z[4];

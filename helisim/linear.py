@@ -161,14 +161,20 @@ def linearize(heli, trim_result, *, full: bool = True, reduced: bool = True,
         idx = np.array(idx)
         # Euler-angle rates come from the kinematics (Eq. 4), averaged with the rest
 
-        def avg(z, u):
-            x = x0.copy()
-            x[idx] = z
-            a = heli._model.periodic_average(x, u, settle_revs, not failed, engine_failed=failed)
-            return a["xdot"][idx]
+        # central differences of the revolution averages: the 2 (n_z + 4) perturbed
+        # averages are independent, so one helisim.Batch evaluates them concurrently
+        from .batch import periodic_averages
 
-        z0 = x0[idx]
-        A = _central(lambda z: avg(z, u0), z0, np.full(idx.size, 1e-3))
-        B = _central(lambda u: avg(z0, u), u0, np.full(4, 1e-3))
+        nz, h = idx.size, 1e-3
+        X, U = np.tile(x0, (2 * (nz + 4), 1)), np.tile(u0, (2 * (nz + 4), 1))
+        for j in range(nz):
+            X[2 * j, idx[j]] += h
+            X[2 * j + 1, idx[j]] -= h
+        for j in range(4):
+            U[2 * nz + 2 * j, j] += h
+            U[2 * nz + 2 * j + 1, j] -= h
+        F = periodic_averages(heli, X, U, settle_revs, hold_omega=not failed, engine_failed=failed)[:, idx]
+        A = (F[0:2 * nz:2] - F[1:2 * nz:2]).T / (2 * h)
+        B = (F[2 * nz::2] - F[2 * nz + 1::2]).T / (2 * h)
         lin_red = LinearModel(A, B, tuple(names), CONTROL_NAMES)
     return Linearization(lin_full, lin_red, trim_result)

@@ -328,17 +328,22 @@ def _need_compiler():
         pytest.skip("no C compiler on this machine (set $CC)")
 
 
-def test_c_batch_program(tmp_path):
+@pytest.fixture(scope="module")
+def c_batch_exe(tmp_path_factory):
+    _need_compiler()
+    return _c_batch_program(tmp_path_factory.mktemp("cbatch"), "test_batch")
+
+
+def test_c_batch_program(c_batch_exe):
     import subprocess
 
-    _need_compiler()
-    exe = _c_batch_program(tmp_path, "test_batch")
+    exe = c_batch_exe
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     _check_c_output(proc)
     assert "alloc counter: absent" in proc.stdout
 
 
-def test_no_allocation_inside_a_step(tmp_path):
+def test_no_allocation_inside_a_step(tmp_path, c_batch_exe):
     """hs_batch_step and hs_step under an LD_PRELOAD malloc counter (tests/c/alloc_count.c):
     zero allocations by any thread, LAPACKE included (its row-major driver used to make
     two per derivative)."""
@@ -348,15 +353,13 @@ def test_no_allocation_inside_a_step(tmp_path):
 
     from cbuild import ROOT, build
 
-    _need_compiler()
     if platform.system() != "Linux":
         pytest.skip(f"the allocation counter interposes glibc's allocator; this is {platform.system()}")
     try:
         shim = build(tmp_path / "alloc_count.so", [ROOT / "tests" / "c" / "alloc_count.c"], shared=True)
     except RuntimeError as e:
         pytest.skip(f"the allocation counter does not build here (not glibc?): {e}")
-    exe = _c_batch_program(tmp_path, "test_batch")
-    proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120,
+    proc = subprocess.run([str(c_batch_exe)], capture_output=True, text=True, timeout=120,
                           env={**os.environ, "LD_PRELOAD": str(shim)})
     _check_c_output(proc)
     assert "allocations in steps: 0" in proc.stdout, proc.stdout
@@ -396,3 +399,63 @@ def test_linsolve_matches_numpy():
         assert np.allclose(x, np.linalg.solve(A, b), rtol=1e-12, atol=1e-12)
     with pytest.raises(ValueError, match="singular"):
         hs._core.linsolve(np.zeros((6, 6)), np.ones(6))
+
+
+def test_periodic_averages_equal_one_by_one(heli):
+    """The batched revolution averages behind linearize() (and, in C, the trim Jacobian's
+    columns) are the single hs_periodic_average calls, bit for bit."""
+    from helisim.batch import periodic_averages
+
+    n = 5
+    x, u, *_ = _scatter(heli, n, seed=21)
+    got = periodic_averages(heli, x, u, 2)
+    for i in range(n):
+        ref = heli._model.periodic_average(x[i], u[i], 2, True)["xdot"]
+        assert np.array_equal(got[i], ref)
+    got_off = periodic_averages(heli, x, u, 1, hold_omega=False, engine_failed=True)
+    ref = heli._model.periodic_average(x[3], u[3], 1, False, engine_failed=True)["xdot"]
+    assert np.array_equal(got_off[3], ref)
+    bad = x.copy()
+    bad[2, S.Omega] = -1.0  # the average needs a turning rotor
+    with pytest.raises(hs.SimulationError, match="row 2"):
+        periodic_averages(heli, bad, u, 1)
+
+
+@pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="no os.fork on this platform")
+def test_a_forked_process_steps_its_copy_without_the_workers(heli):
+    """After fork() the child has none of the parent's worker threads: its copy of a
+    2-thread batch must still step (on the calling thread), with the same results."""
+    import os
+    import pickle
+
+    n = 4
+    x, u, *_ = _scatter(heli, n, seed=23)
+    b = hs.Batch(heli, n, threads=2)
+    b.state[:] = x
+    rfd, wfd = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # child: step, send the states, leave without cleanup handlers
+        try:
+            b.step(u, 3)
+            os.write(wfd, pickle.dumps(b.state.copy()))
+        finally:
+            os._exit(0)
+    import select
+    import signal
+
+    os.close(wfd)
+    data = b""
+    while True:
+        ready, _, _ = select.select([rfd], [], [], 120.0)
+        if not ready:  # the child hangs (waiting for workers it does not have)
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            pytest.fail("the forked child did not finish its step within 120 s")
+        chunk = os.read(rfd, 65536)
+        if not chunk:
+            break
+        data += chunk
+    os.close(rfd)
+    os.waitpid(pid, 0)
+    b.step(u, 3)
+    assert np.array_equal(pickle.loads(data), b.state)

@@ -621,6 +621,22 @@ int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
  * non-finite x or t (nothing changed then). */
 int hs_batch_reset(hs_batch_t *b, int i, const double *x, double t);
 
+/* Run fn(ctx, i) for i = 0..count-1 on the batch's threads (contiguous
+ * blocks, the caller's thread included) and return when all are done: for
+ * independent evaluations such as the columns of a finite-difference
+ * Jacobian.  fn must be safe to call concurrently for different i.  The
+ * batch's vehicles are not touched.  HS_EINVAL for b or fn NULL, count < 0. */
+int hs_batch_map(hs_batch_t *b, int count, void (*fn)(void *ctx, int i), void *ctx);
+
+/* hs_periodic_average() of every vehicle of b (its row of the state block,
+ * advanced as that function does), concurrently: controls (n, HS_NU),
+ * wind_E (n, 3) or NULL, engine_failed (n) or NULL; avg[i] and status[i]
+ * receive vehicle i's average and status (a stopped vehicle is skipped and
+ * keeps its status).  Vehicle statuses and times are not changed. */
+int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const double *wind_E,
+                              const int *engine_failed, int settle_revs, int hold_omega,
+                              hs_average_t *avg, int *status);
+
 /* ------------------------------------------------------------ frames, maths */
 /* T_ob of Eq. 5 (body -> F_o), row-major. */
 void hs_T_ob(double phi, double theta, double psi, double T[9]);

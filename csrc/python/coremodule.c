@@ -1158,6 +1158,67 @@ done:
     return result;
 }
 
+/* periodic_average(controls, settle_revs, hold_omega=True, *, wind=None,
+ * engine_failed=None) -> (xdot (n, nx), power (n,), status (n,)): the
+ * revolution averages of every vehicle (hs_batch_periodic_average), its state
+ * advanced to the end of the averaged revolution. */
+static PyObject *Batch_periodic_average(BatchObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"controls", "settle_revs", "hold_omega", "wind", "engine_failed", NULL};
+    PyObject *uo, *wo = NULL, *eo = NULL;
+    int revs, hold = 1;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "Oi|p$OO:periodic_average", kwlist, &uo, &revs, &hold,
+                                     &wo, &eo))
+        return NULL;
+    if (batch_ready(self) < 0) return NULL;
+    if (revs < 0) {
+        PyErr_SetString(PyExc_ValueError, "argument 'settle_revs' must be >= 0");
+        return NULL;
+    }
+    const npy_intp n = self->n;
+    PyArrayObject *u = NULL, *w = NULL, *e = NULL;
+    PyObject *xd = NULL, *pw = NULL, *so = NULL, *result = NULL;
+    hs_average_t *avg = NULL;
+    u = get_rows(uo, "controls", NPY_DOUBLE, n, HS_NU, CONTROL_NAMES);
+    if (u == NULL) goto done;
+    if (wo != NULL && wo != Py_None && (w = get_rows(wo, "wind", NPY_DOUBLE, n, 3, XYZ)) == NULL) goto done;
+    if (eo != NULL && eo != Py_None && (e = get_rows(eo, "engine_failed", NPY_INT, n, 0, NULL)) == NULL)
+        goto done;
+    npy_intp dims[2] = {n, self->nx};
+    xd = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    pw = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    so = PyArray_SimpleNew(1, dims, NPY_INT);
+    avg = PyMem_Malloc((size_t)n * sizeof *avg);
+    if (xd == NULL || pw == NULL || so == NULL || avg == NULL) {
+        if (avg == NULL) PyErr_NoMemory();
+        goto done;
+    }
+    int st;
+    self->busy = 1;
+    Py_BEGIN_ALLOW_THREADS
+    st = hs_batch_periodic_average(self->batch, (const double *)PyArray_DATA(u),
+                                   w ? (const double *)PyArray_DATA(w) : NULL,
+                                   e ? (const int *)PyArray_DATA(e) : NULL, revs, hold, avg,
+                                   (int *)PyArray_DATA((PyArrayObject *)so));
+    Py_END_ALLOW_THREADS
+    self->busy = 0;
+    if (st != HS_OK) {
+        raise_status(self->module, st, "batch periodic_average");
+        goto done;
+    }
+    for (npy_intp i = 0; i < n; ++i) {
+        memcpy((double *)PyArray_DATA((PyArrayObject *)xd) + i * self->nx, avg[i].xdot,
+               (size_t)self->nx * sizeof(double));
+        ((double *)PyArray_DATA((PyArrayObject *)pw))[i] = avg[i].power;
+    }
+    result = Py_BuildValue("(OOO)", xd, pw, so);
+done:
+    PyMem_Free(avg);
+    Py_XDECREF(u); Py_XDECREF(w); Py_XDECREF(e);
+    Py_XDECREF(xd); Py_XDECREF(pw); Py_XDECREF(so);
+    return result;
+}
+
 /* A view of batch memory (1-d (n,) or 2-d (n, nx)) that keeps self alive. */
 static PyObject *batch_view(BatchObject *self, void *data, int type, int ndim, int writable)
 {
@@ -1212,6 +1273,9 @@ static PyMethodDef Batch_methods[] = {
      "number of stopped vehicles"},
     {"reset", (PyCFunction)(void (*)(void))Batch_reset, METH_VARARGS | METH_KEYWORDS,
      "reset(index, states=None, t=None): restart the vehicles index with status OK"},
+    {"periodic_average", (PyCFunction)(void (*)(void))Batch_periodic_average, METH_VARARGS | METH_KEYWORDS,
+     "periodic_average(controls, settle_revs, hold_omega=True, *, wind=None, engine_failed=None) -> "
+     "(xdot (n, nx), power (n,), status (n,)): revolution averages of every vehicle, concurrently"},
     {NULL, NULL, 0, NULL}
 };
 

@@ -101,6 +101,13 @@ static int rows_equal(const double *a, const double *b, int nx, int i)
     return memcmp(a + i * nx, b + i * nx, (size_t)nx * sizeof *a) == 0;
 }
 
+/* hs_batch_map item: out[i] = i * i (each item written by exactly one thread). */
+static void square(void *ctx, int i)
+{
+    double *out = ctx;
+    out[i] += (double)i * (double)i;
+}
+
 int main(void)
 {
     hs_params_t p;
@@ -204,6 +211,41 @@ int main(void)
         CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, NAN, 1, NULL) == HS_ENONFINITE, "step: NaN dt");
         CHECK(hs_batch_step(NULL, in.u, NULL, NULL, NULL, NULL, 0.0, 1, NULL) == HS_EINVAL, "step: NULL batch");
         hs_batch_free(b);
+        vehicle_inputs(2, in.u + 2 * HS_NU, in.wind + 6, in.force + 6, in.moment + 6, &in.ef[2]);
+    }
+    /* hs_batch_map: every item exactly once, whatever the count and thread count */
+    for (int c = 0; c < 3; ++c) {
+        hs_batch_t *pool = NULL;
+        CHECK(hs_batch_create(m, 4, thread_counts[c], &pool) == HS_OK, "create pool");
+        double out[37];
+        memset(out, 0, sizeof out);
+        CHECK(hs_batch_map(pool, 37, square, out) == HS_OK, "map 37 items");
+        int ok = 1;
+        for (int i = 0; i < 37; ++i) ok &= out[i] == (double)i * (double)i;
+        CHECK(ok, "each item once");
+        CHECK(hs_batch_map(pool, 0, square, out) == HS_OK, "map no item");
+        CHECK(hs_batch_map(pool, -1, square, out) == HS_EINVAL, "map: count < 0");
+        CHECK(hs_batch_map(pool, 3, NULL, out) == HS_EINVAL, "map: NULL fn");
+        /* batched periodic averages == hs_periodic_average one by one, bit for bit */
+        double *xs = hs_batch_state(pool);
+        for (int i = 0; i < 4; ++i) vehicle_state(m, i, xs + i * nx);
+        hs_average_t avg[4], ref;
+        int st4[4];
+        CHECK(hs_batch_periodic_average(pool, in.u, in.wind, NULL, 2, 1, avg, st4) == HS_OK, "averages");
+        int same = 1;
+        for (int i = 0; i < 4; ++i) {
+            double x[HS_NX_MAX];
+            vehicle_state(m, i, x);
+            hs_input_t hin;
+            memset(&hin, 0, sizeof hin);
+            memcpy(hin.controls, in.u + i * HS_NU, sizeof hin.controls);
+            memcpy(hin.wind_E, in.wind + 3 * i, sizeof hin.wind_E);
+            same &= hs_periodic_average(m, x, &hin, 2, 1, &ref) == HS_OK && st4[i] == HS_OK;
+            same &= memcmp(ref.xdot, avg[i].xdot, (size_t)nx * sizeof(double)) == 0;
+            same &= memcmp(x, xs + i * nx, (size_t)nx * sizeof(double)) == 0;
+        }
+        CHECK(same, "batched periodic averages == one by one");
+        hs_batch_free(pool);
     }
     hs_batch_t *b = (hs_batch_t *)&passed;
     CHECK(hs_batch_create(m, 0, 1, &b) == HS_EINVAL && b == NULL, "create: n = 0");
