@@ -29,6 +29,8 @@ STATUS_NAMES = {
     5: "no convergence",
     6: "out of memory",
     7: "LAPACKE error",
+    8: "left the envelope",
+    9: "crashed",
 }
 
 
@@ -60,6 +62,9 @@ class Batch:
     (:attr:`bytes_per_vehicle`).  One :meth:`step` at a time per batch: a call
     from a second Python thread while one runs raises ``RuntimeError``.
     """
+
+    #: Short names of the status codes (see :func:`status_name`, :meth:`explain`).
+    status_names = STATUS_NAMES
 
     def __init__(self, heli, n: int, threads: int | None = None) -> None:
         from .helicopter import Helicopter
