@@ -459,3 +459,26 @@ def test_a_forked_process_steps_its_copy_without_the_workers(heli):
     os.waitpid(pid, 0)
     b.step(u, 3)
     assert np.array_equal(pickle.loads(data), b.state)
+
+
+def test_the_gil_is_released_and_a_concurrent_call_is_refused(heli):
+    """While one Python thread steps a batch, another runs Python code and finds the
+    batch busy (RuntimeError), which it can only see if the GIL is released during the
+    C call; the stepping thread's result is the undisturbed one."""
+    n = 64
+    x, u, *_ = _scatter(heli, n, seed=29)
+    ref = _run(heli, x, u, 60, threads=1).state.copy()
+    b = hs.Batch(heli, n, threads=1)
+    b.state[:] = x
+    th = threading.Thread(target=b.step, args=(u, 60))
+    seen_busy = False
+    th.start()
+    while th.is_alive() and not seen_busy:
+        try:
+            b.step(u, 0)
+        except RuntimeError as e:
+            assert "busy" in str(e)
+            seen_busy = True
+    th.join()
+    assert seen_busy
+    assert np.array_equal(b.state, ref)
