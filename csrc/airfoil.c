@@ -39,6 +39,8 @@ int hs_airfoil_check(const hs_airfoil_t *af)
             return 1;
         if (r > 0 && !(af->re[r] > af->re[r - 1]))
             return 1;
+        if (af->log_re != NULL && !(af->log_re[r] == log(af->re[r])))
+            return 1;
     }
     const size_t n_alpha = (size_t)af->n_alpha;
     const double *tabs[3] = {af->cl, af->cd, af->cm};
@@ -115,7 +117,10 @@ void hs_airfoil_eval(const hs_airfoil_t *af, double alpha, double re,
         } else {
             while (j < n_re - 2 && af->re[j + 1] < re)
                 ++j;
-            w = log(re / af->re[j]) / log(af->re[j + 1] / af->re[j]);
+            /* one log per lookup with the table's log(re) (else three, same result) */
+            const double l0 = af->log_re != NULL ? af->log_re[j] : log(af->re[j]);
+            const double l1 = af->log_re != NULL ? af->log_re[j + 1] : log(af->re[j + 1]);
+            w = (log(re) - l0) / (l1 - l0);
         }
     }
 

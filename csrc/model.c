@@ -44,9 +44,11 @@ static int set_msg(char *msg, size_t n, const char *text)
 static int copy_airfoil(hs_model_t *m, const hs_airfoil_t *src)
 {
     const size_t na = (size_t)src->n_alpha, nr = (size_t)src->n_re;
-    m->af_data = malloc((nr + 3 * nr * na) * sizeof(double));
+    m->af_data = malloc((2 * nr + 3 * nr * na) * sizeof(double));
     if (m->af_data == NULL) return HS_ENOMEM;
     double *re = m->af_data, *cl = re + nr, *cd = cl + nr * na, *cm = cd + nr * na;
+    double *log_re = cm + nr * na;   /* one log per airfoil lookup */
+    for (size_t r = 0; r < nr; ++r) log_re[r] = log(src->re[r]);
     memcpy(re, src->re, nr * sizeof(double));
     memcpy(cl, src->cl, nr * na * sizeof(double));
     memcpy(cd, src->cd, nr * na * sizeof(double));
@@ -56,6 +58,7 @@ static int copy_airfoil(hs_model_t *m, const hs_airfoil_t *src)
     m->af.cl = cl;
     m->af.cd = cd;
     m->af.cm = cm;
+    m->af.log_re = log_re;
     return HS_OK;
 }
 

@@ -18,7 +18,7 @@ struct hs_model {
     hs_derived_t d;     /* derived constants */
     hs_options_t opt;   /* options; opt.airfoil points at af below */
     hs_airfoil_t af;    /* main-rotor airfoil, arrays owned by the model */
-    double *af_data;    /* storage of af.re, af.cl, af.cd, af.cm */
+    double *af_data;    /* storage of af.re, af.cl, af.cd, af.cm, af.log_re */
     hs_quadrature_t q_lift;  /* r_c .. B R_bl */
     hs_quadrature_t q_drag;  /* r_c .. R_bl */
     hs_fuselage_table_t fus; /* fuselage table, arrays owned by the model */

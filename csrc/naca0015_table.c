@@ -2007,7 +2007,7 @@ static const double CM[3971] = {
 };
 
 static const hs_airfoil_t NACA0015 = {
-    361, -3.141592653589793, 0.017453292519943295, 11, RE, CL, CD, CM
+    361, -3.141592653589793, 0.017453292519943295, 11, RE, CL, CD, CM, NULL
 };
 
 const hs_airfoil_t *hs_airfoil_naca0015(void) { return &NACA0015; }

@@ -400,7 +400,8 @@ class AirfoilTable:
             hi = r >= g.re[-1]
             j = np.clip(np.searchsorted(g.re, r, side="left") - 1, 0, g.n_re - 2)
             rr = np.where(lo | hi, g.re[j], r)  # keep log() finite where it is not used
-            w = np.log(rr / g.re[j]) / np.log(g.re[j + 1] / g.re[j])
+            l0, l1 = np.log(g.re[j]), np.log(g.re[j + 1])
+            w = (np.log(rr) - l0) / (l1 - l0)
             w = np.where(lo, 0.0, np.where(hi, 1.0, w))
             j1 = j + 1
         else:

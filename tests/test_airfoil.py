@@ -63,7 +63,8 @@ class HsAirfoil(ctypes.Structure):
                 ("re", ctypes.POINTER(ctypes.c_double)),
                 ("cl", ctypes.POINTER(ctypes.c_double)),
                 ("cd", ctypes.POINTER(ctypes.c_double)),
-                ("cm", ctypes.POINTER(ctypes.c_double))]
+                ("cm", ctypes.POINTER(ctypes.c_double)),
+                ("log_re", ctypes.POINTER(ctypes.c_double))]
 
 
 def _ptr(a):
@@ -570,3 +571,25 @@ def test_module_is_standalone():
             continue
         for n in names:
             assert n.split(".")[0] not in ("helisim", "_core"), n
+
+
+def test_c_prepared_log_re_gives_the_same_bits(clib, table):
+    """With the table's log(re) given (as hs_model_create prepares its copy: one log per
+    lookup instead of three), every coefficient is bit for bit the unprepared one; a
+    wrong log_re table is refused by the check."""
+    g = table.grid()
+    plain = CTable.from_grid(clib, g)
+    prepared = CTable.from_grid(clib, g)
+    # math.log is libm's log, as in the model (NumPy's may differ by an ulp)
+    log_re = np.array([math.log(v) for v in g.re])
+    prepared.arrays.append(log_re)
+    prepared.s.log_re = _ptr(log_re)
+    assert prepared.check() == 0
+    rng = np.random.default_rng(7)
+    alpha = rng.uniform(-4.0, 4.0, 500)
+    re = np.exp(rng.uniform(np.log(g.re[0] / 2), np.log(g.re[-1] * 2), alpha.size))
+    re[:g.n_re] = g.re  # the rows themselves
+    for a, r in zip(alpha, re):
+        assert plain.eval(a, r) == prepared.eval(a, r)
+    log_re[3] = np.nextafter(log_re[3], 0.0)
+    assert prepared.check() != 0

@@ -53,7 +53,7 @@ def render() -> str:
         arr("CD", g.cd.ravel()),
         arr("CM", g.cm.ravel()),
         "static const hs_airfoil_t NACA0015 = {",
-        f"    {g.n_alpha}, {g.alpha0!r}, {g.dalpha!r}, {g.n_re}, RE, CL, CD, CM",
+        f"    {g.n_alpha}, {g.alpha0!r}, {g.dalpha!r}, {g.n_re}, RE, CL, CD, CM, NULL",
         "};",
         "",
         "const hs_airfoil_t *hs_airfoil_naca0015(void) { return &NACA0015; }",

@@ -246,6 +246,9 @@ typedef struct hs_airfoil {
     int n_re;                 /* number of Reynolds-number rows (>= 1) */
     const double *re;         /* [n_re], positive, strictly ascending */
     const double *cl, *cd, *cm; /* [n_re * n_alpha], row = one Re */
+    const double *log_re;     /* optional [n_re]: log(re[r]), exactly as libm's log gives it,
+                                 so that a lookup takes one log; NULL: computed per lookup
+                                 (same result).  hs_model_create fills its own copy's. */
 } hs_airfoil_t;
 
 /* The built-in NACA 0015 table (Sheldahl & Klimas 1981; static, read-only). */

@@ -301,6 +301,7 @@ static int parse_airfoil(PyObject *obj, hs_airfoil_t *af, PyObject *keep[4])
     af->cl = (const double *)PyArray_DATA((PyArrayObject *)keep[1]);
     af->cd = (const double *)PyArray_DATA((PyArrayObject *)keep[2]);
     af->cm = (const double *)PyArray_DATA((PyArrayObject *)keep[3]);
+    af->log_re = NULL;   /* the model computes its own */
     if (hs_airfoil_check(af) != HS_OK) {
         PyErr_SetString(PyExc_ValueError, "airfoil table is inconsistent (uniform grid over [-pi, pi], "
                         "ascending positive Re, finite values, cd >= 0, equal values at +-pi)");
