@@ -489,7 +489,10 @@ typedef struct hs_trim_result {
 void hs_trim_spec_default(hs_trim_spec_t *spec);
 
 /* Newton trim.  HS_OK when the residual is below spec->tol; HS_ENOCONV with
- * the best point found (and its residuals) in res otherwise. */
+ * the best point found (and its residuals) in res otherwise.  The Jacobian's
+ * columns run concurrently on a batch thread pool made for the call (one
+ * thread per CPU, at most one per unknown; results do not depend on it);
+ * HS_ENOMEM when it cannot be made. */
 int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *res);
 
 /* ------------------------------------------------------------- turbulence
