@@ -25,6 +25,7 @@
 typedef struct batch_job {
     const double *controls, *wind_E, *force_b, *moment_b;
     const int *engine_failed;
+    const int *active;   /* NULL: all */
     double dt;
     int nsteps;
     void (*fn)(void *ctx, int i);
@@ -76,6 +77,7 @@ static void batch_run_block(hs_batch_t *b, int lo, int hi)
     const int nx = b->nx;
     for (int i = lo; i < hi; ++i) {
         if (b->status[i] != HS_OK) continue;   /* frozen until reset */
+        if (j->active != NULL && j->active[i] == 0) continue;
         hs_input_t in;
         memset(&in, 0, sizeof in);
         for (int c = 0; c < HS_NU; ++c) in.controls[c] = j->controls[(size_t)i * HS_NU + c];
@@ -246,7 +248,7 @@ const int *hs_batch_which(const hs_batch_t *b) { return b ? b->which : NULL; }
 
 int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
                   const double *force_b, const double *moment_b, const int *engine_failed,
-                  double dt, int nsteps, int *n_failed)
+                  const int *active, double dt, int nsteps, int *n_failed)
 {
     if (b == NULL || controls == NULL || nsteps < 0) return HS_EINVAL;
     if (!isfinite(dt)) return HS_ENONFINITE;
@@ -255,6 +257,7 @@ int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
     b->job.force_b = force_b;
     b->job.moment_b = moment_b;
     b->job.engine_failed = engine_failed;
+    b->job.active = active;
     b->job.dt = dt;
     b->job.nsteps = nsteps;
     b->job.fn = NULL;

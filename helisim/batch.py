@@ -171,7 +171,7 @@ class Batch:
 
     # --------------------------------------------------------------- stepping
     def step(self, controls, n: int = 1, *, dt: float | None = None, wind=None,
-             engine_failed=None, force=None, moment=None) -> np.ndarray:
+             engine_failed=None, force=None, moment=None, active=None) -> np.ndarray:
         """Advance every running vehicle by ``n`` RK4 steps of ``dt`` [s].
 
         Parameters
@@ -189,6 +189,9 @@ class Batch:
             Vehicles whose engine has failed (Eq. 71 decay).
         force, moment : array_like (n_vehicles, 3), optional
             External force [N] and moment about the CG [N m] in body axes.
+        active : array_like of bool (n_vehicles,), optional
+            Step only these vehicles; the others keep their state, time and
+            status (e.g. environments waiting for an autoreset).  All by default.
 
         Returns
         -------
@@ -210,7 +213,8 @@ class Batch:
         ef = engine_failed
         if ef is not None and np.ndim(ef) == 0:
             ef = np.full(self.n, bool(ef))
-        self._b.step(c, int(n), dt=dt, wind=wind, force=force, moment=moment, engine_failed=ef)
+        self._b.step(c, int(n), dt=dt, wind=wind, force=force, moment=moment, engine_failed=ef,
+                     active=active)
         return self._b.status
 
     def reset(self, mask, states=None, t=None) -> None:

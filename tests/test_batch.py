@@ -482,3 +482,21 @@ def test_the_gil_is_released_and_a_concurrent_call_is_refused(heli):
     th.join()
     assert seen_busy
     assert np.array_equal(b.state, ref)
+
+
+def test_active_mask_steps_only_the_selected_vehicles(heli):
+    n = 6
+    x, u, *_ = _scatter(heli, n, seed=31)
+    b = hs.Batch(heli, n, threads=2)
+    b.state[:] = x
+    active = np.array([True, False, True, True, False, True])
+    b.step(u, 3, active=active)
+    for i in range(n):
+        if active[i]:
+            assert np.array_equal(b.state[i], heli.step(x[i], u[i], n=3)) and b.time[i] > 0
+        else:
+            assert np.array_equal(b.state[i], x[i]) and b.time[i] == 0.0
+    with pytest.raises(ValueError, match=r"'active' must have shape \(6,\)"):
+        b.step(u, active=np.ones(5, bool))
+    with pytest.raises(TypeError, match="'active'"):
+        b.step(u, active=np.ones(6))

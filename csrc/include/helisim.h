@@ -635,14 +635,16 @@ const int *hs_batch_which(const hs_batch_t *b);  /* (n) failing state index or -
  * the model's dt_default) with its inputs held over the call.  Inputs, row i
  * for vehicle i, row-major: controls (n, HS_NU) [rad], required; wind_E
  * (n, 3) [m/s] in F_E, force_b (n, 3) [N] and moment_b (n, 3) [N m] in body
- * axes, engine_failed (n) (nonzero: failed): each may be NULL (zero).
+ * axes, engine_failed (n) (nonzero: failed): each may be NULL (zero);
+ * active (n) or NULL (all): vehicles with active[i] == 0 are left as they are
+ * (state, time and status).
  * Returns HS_EINVAL for bad arguments (nothing stepped), HS_ENONFINITE for a
  * non-finite dt, else HS_OK; the per-vehicle outcome is in
  * hs_batch_status().  n_failed (may be NULL) receives the number of vehicles
  * that are stopped after the call. */
 int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
                   const double *force_b, const double *moment_b, const int *engine_failed,
-                  double dt, int nsteps, int *n_failed);
+                  const int *active, double dt, int nsteps, int *n_failed);
 
 /* Restart vehicle i: copy x (nx entries; NULL keeps the state) into its row,
  * set its time to t and its status to HS_OK.  HS_EINVAL for a bad index or a

@@ -1085,11 +1085,12 @@ static PyArrayObject *get_rows(PyObject *obj, const char *arg, int type, npy_int
 
 static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
 {
-    static char *kwlist[] = {"controls", "n", "dt", "wind", "force", "moment", "engine_failed", NULL};
-    PyObject *uo, *dto = NULL, *wo = NULL, *fo = NULL, *mo = NULL, *eo = NULL;
+    static char *kwlist[] = {"controls", "n", "dt", "wind", "force", "moment", "engine_failed", "active",
+                             NULL};
+    PyObject *uo, *dto = NULL, *wo = NULL, *fo = NULL, *mo = NULL, *eo = NULL, *ao = NULL;
     Py_ssize_t nsteps = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O|n$OOOOO:step", kwlist,
-                                     &uo, &nsteps, &dto, &wo, &fo, &mo, &eo))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O|n$OOOOOO:step", kwlist,
+                                     &uo, &nsteps, &dto, &wo, &fo, &mo, &eo, &ao))
         return NULL;
     if (batch_ready(self) < 0) return NULL;
     if (nsteps < 0 || nsteps > 1000000000) {
@@ -1104,7 +1105,7 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
         return NULL;
     }
     const npy_intp n = self->n;
-    PyArrayObject *u = NULL, *w = NULL, *f = NULL, *m = NULL, *e = NULL;
+    PyArrayObject *u = NULL, *w = NULL, *f = NULL, *m = NULL, *e = NULL, *a = NULL;
     PyObject *result = NULL;
     u = get_rows(uo, "controls", NPY_DOUBLE, n, HS_NU, CONTROL_NAMES);
     if (u == NULL) goto done;
@@ -1113,6 +1114,8 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
     if (mo != NULL && mo != Py_None && (m = get_rows(mo, "moment", NPY_DOUBLE, n, 3, XYZ)) == NULL) goto done;
     if (eo != NULL && eo != Py_None && (e = get_rows(eo, "engine_failed", NPY_INT, n, 0, NULL)) == NULL)
         goto done;
+    if (ao != NULL && ao != Py_None && (a = get_rows(ao, "active", NPY_INT, n, 0, NULL)) == NULL)
+        goto done;
     int st, nfail = 0;
     self->busy = 1;
     Py_BEGIN_ALLOW_THREADS
@@ -1120,7 +1123,8 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
                        w ? (const double *)PyArray_DATA(w) : NULL,
                        f ? (const double *)PyArray_DATA(f) : NULL,
                        m ? (const double *)PyArray_DATA(m) : NULL,
-                       e ? (const int *)PyArray_DATA(e) : NULL, dt, (int)nsteps, &nfail);
+                       e ? (const int *)PyArray_DATA(e) : NULL,
+                       a ? (const int *)PyArray_DATA(a) : NULL, dt, (int)nsteps, &nfail);
     Py_END_ALLOW_THREADS
     self->busy = 0;
     if (st != HS_OK) {
@@ -1129,7 +1133,7 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
     }
     result = PyLong_FromLong(nfail);
 done:
-    Py_XDECREF(u); Py_XDECREF(w); Py_XDECREF(f); Py_XDECREF(m); Py_XDECREF(e);
+    Py_XDECREF(u); Py_XDECREF(w); Py_XDECREF(f); Py_XDECREF(m); Py_XDECREF(e); Py_XDECREF(a);
     return result;
 }
 
@@ -1287,7 +1291,7 @@ static PyObject *Batch_get_threads(BatchObject *self, void *c)
 
 static PyMethodDef Batch_methods[] = {
     {"step", (PyCFunction)(void (*)(void))Batch_step, METH_VARARGS | METH_KEYWORDS,
-     "step(controls, n=1, *, dt=None, wind=None, force=None, moment=None, engine_failed=None) -> "
+     "step(controls, n=1, *, dt=None, wind=None, force=None, moment=None, engine_failed=None, active=None) -> "
      "number of stopped vehicles"},
     {"reset", (PyCFunction)(void (*)(void))Batch_reset, METH_VARARGS | METH_KEYWORDS,
      "reset(index, states=None, t=None): restart the vehicles index with status OK"},

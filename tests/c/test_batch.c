@@ -135,17 +135,17 @@ int main(void)
         int nf = -1;
         if (hs_test_alloc_arm != NULL && hs_test_alloc_count != NULL) {
             /* one warm-up call (first-use initialisation inside libraries), then count */
-            CHECK(hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, 0.0, 0, &nf) == HS_OK,
+            CHECK(hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, NULL, 0.0, 0, &nf) == HS_OK,
                   "zero steps");
             const long before = hs_test_alloc_count();
             hs_test_alloc_arm(1);
-            int st = hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, 0.0, NSTEP, &nf);
+            int st = hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, NULL, 0.0, NSTEP, &nf);
             hs_test_alloc_arm(0);
             const long k = hs_test_alloc_count() - before;
             allocs = k > allocs ? k : allocs;
             CHECK(st == HS_OK, "step");
         } else {
-            CHECK(hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, 0.0, NSTEP, &nf) == HS_OK,
+            CHECK(hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, NULL, 0.0, NSTEP, &nf) == HS_OK,
                   "step");
         }
         CHECK(nf == 0, "nobody failed");
@@ -155,6 +155,26 @@ int main(void)
         int ok = 1;
         for (int i = 0; i < NV; ++i) ok &= hs_batch_status(b)[i] == HS_OK && hs_batch_which(b)[i] == -1;
         CHECK(ok, "all statuses OK");
+        hs_batch_free(b);
+    }
+
+    /* active mask: the inactive vehicles are left exactly as they are */
+    {
+        hs_batch_t *b = NULL;
+        CHECK(hs_batch_create(m, NV, 2, &b) == HS_OK, "create");
+        memcpy(hs_batch_state(b), x0, (size_t)NV * (size_t)nx * sizeof(double));
+        int active[NV];
+        for (int i = 0; i < NV; ++i) active[i] = i % 3 != 1;
+        int nf = -1;
+        CHECK(hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, active, 0.0, NSTEP, &nf) == HS_OK
+              && nf == 0, "step with an active mask");
+        int ok = 1;
+        for (int i = 0; i < NV; ++i) {
+            const double *ref = active[i] ? xref : x0;
+            ok &= rows_equal(hs_batch_state(b), ref, nx, i);
+            ok &= hs_batch_time(b)[i] == (active[i] ? tref[i] : 0.0);
+        }
+        CHECK(ok, "active vehicles stepped, inactive ones untouched");
         hs_batch_free(b);
     }
 
@@ -171,7 +191,7 @@ int main(void)
         memcpy(bad4, x + 4 * nx, (size_t)nx * sizeof(double));
         memcpy(bad2, x + 2 * nx, (size_t)nx * sizeof(double));
         int nf = -1;
-        CHECK(hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, 0.0, NSTEP, &nf) == HS_OK,
+        CHECK(hs_batch_step(b, in.u, in.wind, in.force, in.moment, in.ef, NULL, 0.0, NSTEP, &nf) == HS_OK,
               "step with failing vehicles");
         CHECK(nf == 3, "three vehicles stopped");
         const int *st = hs_batch_status(b);
@@ -190,12 +210,12 @@ int main(void)
         CHECK(same, "neighbours bit for bit unchanged");
         /* skipped on the next call, until reset */
         double t4 = hs_batch_time(b)[4];
-        CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, 0.0, 1, &nf) == HS_OK && nf == 3, "next call");
+        CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, NULL, 0.0, 1, &nf) == HS_OK && nf == 3, "next call");
         CHECK(hs_batch_time(b)[4] == t4 && memcmp(x + 4 * nx, bad4, (size_t)nx * sizeof(double)) == 0,
               "a frozen vehicle is skipped");
         CHECK(hs_batch_reset(b, 4, x0 + 4 * nx, 0.5) == HS_OK, "reset");
         CHECK(st[4] == HS_OK && hs_batch_which(b)[4] == -1 && hs_batch_time(b)[4] == 0.5, "reset clears");
-        CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, 0.0, 1, &nf) == HS_OK && nf == 2, "runs again");
+        CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, NULL, 0.0, 1, &nf) == HS_OK && nf == 2, "runs again");
         CHECK(hs_batch_time(b)[4] > 0.5, "the reset vehicle advanced");
         /* error paths */
         CHECK(hs_batch_reset(b, -1, NULL, 0.0) == HS_EINVAL, "reset: negative index");
@@ -206,10 +226,10 @@ int main(void)
         xn[HS_U] = INFINITY;
         double keep = x[HS_U];
         CHECK(hs_batch_reset(b, 0, xn, 0.0) == HS_EINVAL && x[HS_U] == keep, "reset: Inf state refused");
-        CHECK(hs_batch_step(b, NULL, NULL, NULL, NULL, NULL, 0.0, 1, NULL) == HS_EINVAL, "step: NULL controls");
-        CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, 0.0, -1, NULL) == HS_EINVAL, "step: nsteps < 0");
-        CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, NAN, 1, NULL) == HS_ENONFINITE, "step: NaN dt");
-        CHECK(hs_batch_step(NULL, in.u, NULL, NULL, NULL, NULL, 0.0, 1, NULL) == HS_EINVAL, "step: NULL batch");
+        CHECK(hs_batch_step(b, NULL, NULL, NULL, NULL, NULL, NULL, 0.0, 1, NULL) == HS_EINVAL, "step: NULL controls");
+        CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, NULL, 0.0, -1, NULL) == HS_EINVAL, "step: nsteps < 0");
+        CHECK(hs_batch_step(b, in.u, NULL, NULL, NULL, NULL, NULL, NAN, 1, NULL) == HS_ENONFINITE, "step: NaN dt");
+        CHECK(hs_batch_step(NULL, in.u, NULL, NULL, NULL, NULL, NULL, 0.0, 1, NULL) == HS_EINVAL, "step: NULL batch");
         hs_batch_free(b);
         vehicle_inputs(2, in.u + 2 * HS_NU, in.wind + 6, in.force + 6, in.moment + 6, &in.ef[2]);
     }
