@@ -500,3 +500,26 @@ def test_active_mask_steps_only_the_selected_vehicles(heli):
         b.step(u, active=np.ones(5, bool))
     with pytest.raises(TypeError, match="'active'"):
         b.step(u, active=np.ones(6))
+
+
+def test_c_batch_program_under_thread_sanitizer(tmp_path):
+    """The C batch program (pools of 2 and 4 threads, hs_batch_map, the trim's pool not
+    included) built with ThreadSanitizer: no data race between the caller and the
+    workers."""
+    import os
+    import subprocess
+
+    from cbuild import compiler
+
+    _need_compiler()
+    src = tmp_path / "probe.c"
+    src.write_text("int main(void) { return 0; }\n")
+    probe = subprocess.run([compiler(), "-fsanitize=thread", str(src), "-o", str(tmp_path / "probe")],
+                           capture_output=True, text=True)
+    if probe.returncode != 0 or subprocess.run([str(tmp_path / "probe")]).returncode != 0:
+        pytest.skip(f"the compiler {compiler()} cannot build and run -fsanitize=thread here")
+    exe = _c_batch_program(tmp_path, "test_batch_tsan", ["-fsanitize=thread", "-g"])
+    proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "TSAN_OPTIONS": "halt_on_error=1"})
+    _check_c_output(proc)
+    assert "ThreadSanitizer" not in proc.stderr, proc.stderr
