@@ -29,8 +29,6 @@ STATUS_NAMES = {
     5: "no convergence",
     6: "out of memory",
     7: "LAPACKE error",
-    8: "left the envelope",
-    9: "crashed",
 }
 
 
