@@ -38,6 +38,33 @@ def status_name(code: int) -> str:
     return STATUS_NAMES.get(code) or _core.strerror(code)
 
 
+def periodic_averages(heli, states, controls, settle_revs: int, *, hold_omega: bool = True,
+                      engine_failed: bool = False) -> np.ndarray:
+    """Revolution-averaged derivatives of many independent conditions at once.
+
+    For each row ``i``: the body of ``states[i]`` is held while the rotor,
+    inflow and actuator states settle for ``settle_revs`` revolutions under
+    ``controls[i]``, then the free vehicle's derivative is averaged over one
+    more revolution (the C ``hs_periodic_average``, as in trim).  The rows run
+    concurrently on a :class:`Batch`'s threads (for finite-difference
+    Jacobians).  Returns the ``(k, nx)`` averaged derivatives; raises
+    :class:`helisim.SimulationError` naming the first row that failed.
+    """
+    X = np.asarray(states, dtype=float)
+    if X.ndim != 2:
+        raise ValueError(f"argument 'states' must have shape (k, nx), got {X.shape}")
+    b = Batch(heli, X.shape[0])
+    b.state[:] = X
+    xdot, _, st = b._b.periodic_average(controls, int(settle_revs), bool(hold_omega),
+                                        engine_failed=np.full(b.n, bool(engine_failed)))
+    bad = np.flatnonzero(st != 0)
+    if bad.size:
+        i = int(bad[0])
+        raise _core.SimulationError(f"periodic average of row {i} failed: {_core.strerror(int(st[i]))} "
+                                    f"(status {int(st[i])})")
+    return xdot
+
+
 class Batch:
     """``n`` vehicles on one helicopter model, stepped in C by a thread pool.
 
@@ -264,31 +291,4 @@ class Batch:
                 f"running={int(np.count_nonzero(self.running))})")
 
 
-def periodic_averages(heli, states, controls, settle_revs: int, *, hold_omega: bool = True,
-                      engine_failed: bool = False) -> np.ndarray:
-    """Revolution-averaged derivatives of many independent conditions at once.
-
-    For each row ``i``: the body of ``states[i]`` is held while the rotor,
-    inflow and actuator states settle for ``settle_revs`` revolutions under
-    ``controls[i]``, then the free vehicle's derivative is averaged over one
-    more revolution (the C ``hs_periodic_average``, as in trim).  The rows run
-    concurrently on a :class:`Batch`'s threads (for finite-difference
-    Jacobians).  Returns the ``(k, nx)`` averaged derivatives; raises
-    :class:`helisim.SimulationError` naming the first row that failed.
-    """
-    X = np.asarray(states, dtype=float)
-    if X.ndim != 2:
-        raise ValueError(f"argument 'states' must have shape (k, nx), got {X.shape}")
-    b = Batch(heli, X.shape[0])
-    b.state[:] = X
-    xdot, _, st = b._b.periodic_average(controls, int(settle_revs), bool(hold_omega),
-                                        engine_failed=np.full(b.n, bool(engine_failed)))
-    bad = np.flatnonzero(st != 0)
-    if bad.size:
-        i = int(bad[0])
-        raise _core.SimulationError(f"periodic average of row {i} failed: {_core.strerror(int(st[i]))} "
-                                    f"(status {int(st[i])})")
-    return xdot
-
-
-__all__ = ["Batch", "STATUS_NAMES", "periodic_averages", "status_name"]
+__all__ = ["Batch", "STATUS_NAMES", "status_name"]
