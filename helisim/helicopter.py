@@ -6,6 +6,8 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from . import linear as _linear
+from . import trim as _trim
 from .params import Params
 from .state import StateIndex
 
@@ -136,7 +138,10 @@ class Helicopter:
     def derived(self) -> dict[str, Any]:
         """Derived constants computed once by the C core: Delta_e, R_bl [m], C0 [kg m],
         I_beta, I_b [kg m^2], gear_ratio, sigma, sigma_TR [-], speed_of_sound [m/s],
-        inertia, inertia_inv (3x3), dt_default [s], nx."""
+        inertia, inertia_inv (3x3), dt_default [s], nx; the body without its blades
+        (Table 1 minus the blades' share at zero flap and lag): mass_body [kg],
+        c_body (its CG wrt the vehicle CG) [m], inertia_body (3x3, about the vehicle
+        CG) [kg m^2]."""
         return dict(self._derived)
 
     @property
@@ -296,7 +301,8 @@ class Helicopter:
         Returns a dict with, in body axes (N, N m, moments about the CG unless
         named ``_hub``): ``F_MR``, ``M_MR`` (main rotor on the body),
         ``F_MR_aero``, ``M_MR_aero_hub`` (aerodynamic part, Eq. 66),
-        ``F_MR_inertial``, ``M_MR_inertial_hub`` (blade inertial reaction),
+        ``F_MR_inertial``, ``M_MR_inertial_hub`` (reaction of the blades' motion
+        relative to the body, -int (P'' + 2 omega x P') dm),
         ``F_total``, ``M_total`` (everything but gravity); ``thrust`` [N, up],
         ``torque`` [N m, opposing rotation, Eq. 72], ``power`` [W], ``C_T``,
         ``lambda`` (inflow used), ``mu``, ``mu_z`` (climb positive),
@@ -304,7 +310,12 @@ class Helicopter:
         tip-path-plane ``beta_0``, ``beta_1c``, ``beta_1s`` [rad], ``accel_b``
         (udot..rdot), ``inflow_iterations`` and ``blades``: per blade ``psi``,
         ``theta``, ``F_aero``, ``M_aero_hub``, generalized forces and
-        ``beta_ddot``, ``zeta_ddot``.
+        ``beta_ddot``, ``zeta_ddot``.  Whole vehicle (body + blades at their
+        actual positions): ``momentum_b`` [kg m/s], ``angmom_b`` (about the
+        reference point O, the Table-1 CG) [kg m^2/s], ``kinetic_energy``,
+        ``spring_energy`` (hinge springs) [J]; ``torque_shaft`` [N m]: the drive
+        torque on the main rotor (engine less the driven tail rotor's load, or what
+        the governor supplies).
         """
         return self._model.loads(x, u, t=t, wind=wind, force=force, moment=moment,
                                  engine_failed=engine_failed)
@@ -313,15 +324,17 @@ class Helicopter:
         """Trim at the inertial velocity (V_N, V_E, V_Z) [m/s], **V_Z positive UP**
         (paper's convention); see :func:`helisim.trim.trim` for the options
         (``engine="off"`` for steady autorotation) and the result."""
-        from .trim import trim
-
-        return trim(self, V_N, V_E, V_Z, **kwargs)
+        return _trim.trim(self, V_N, V_E, V_Z, **kwargs)
 
     def linearize(self, trim_result, **kwargs):
-        """Linear models about a trim point; see :func:`helisim.linear.linearize`."""
-        from .linear import linearize
+        """Linear models about a trim point (Floquet analysis of the periodic system and
+        the revolution-averaged rigid-body model); see :func:`helisim.linear.linearize`."""
+        return _linear.linearize(self, trim_result, **kwargs)
 
-        return linearize(self, trim_result, **kwargs)
+    def floquet(self, x0, u, **kwargs):
+        """Floquet analysis along the periodic orbit through ``x0``; see
+        :func:`helisim.linear.floquet`."""
+        return _linear.floquet(self, x0, u, **kwargs)
 
     def __repr__(self) -> str:
         p = self.params

@@ -7,11 +7,12 @@ revolution-averaged accelerations, Newton iteration with LAPACKE.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
+from . import _core
 from ._core import HelisimError
 
 DEG = np.pi / 180.0
@@ -42,7 +43,11 @@ class TrimResult:
     engine : str
         "on" or "off" (steady autorotation).
     state : ndarray (nx,)
-        The periodic state to start a simulation from.
+        The state to start a simulation from: the rotor, inflow and actuator
+        states on their periodic orbit with the body held at the trim (as the
+        paper's trim does).  The free body's own N_b/rev vibration (the
+        two-bladed rotor's 2/rev hub moments, ~0.02 rad/s in roll) is not in
+        it, so a free flight from it starts that vibration from zero rates.
     power, power_TR : float
         Revolution-averaged main- and tail-rotor power [W].
     thrust, torque : float
@@ -109,12 +114,19 @@ class TrimResult:
                 f"P_MR {self.power:.1f} W; residual {self.residual_norm:.2e} in {self.iterations} it")
 
 
+def _check_heli(heli) -> None:
+    """A helisim.Helicopter (duck-typed on its C model, so that this module does not
+    import helicopter.py, which imports it: one-way layering)."""
+    if not isinstance(getattr(heli, "_model", None), _core.Model):
+        raise TypeError("heli must be a helisim.Helicopter")
+
+
 _UNKNOWNS = ("theta_0", "theta_1c", "theta_1s", "theta_TR", "phi", "theta", "Omega")
 
 
 def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float = 0.0,
          q: float = 0.0, r: float = 0.0, psi: float = 0.0, altitude: float = 30.0,
-         engine: str = "on", wind=None, guess: TrimResult | None = None, tol: float = 1e-4,
+         engine: str | None = None, wind=None, guess: TrimResult | None = None, tol: float = 1e-4,
          max_iter: int = 40, settle_revs: int = 8) -> TrimResult:
     """Trim ``heli`` at the inertial velocity (V_N, V_E, V_Z) [m/s], V_Z positive UP.
 
@@ -126,8 +138,10 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         Heading [rad].
     altitude : float
         CG height above the ground [m].
-    engine : {"on", "off"}
+    engine : {"on", "off"}, optional
         "off": steady autorotation, the rotor speed is solved with dOmega/dt = 0.
+        Default: "off" for a model built with ``engine="off"``, else "on" (the
+        rotor at its nominal speed, the engine supplying the power).
     wind : array_like (3,), optional
         Constant wind in F_E [m/s].
     guess : TrimResult, optional
@@ -144,10 +158,9 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         When the residual stays above ``tol`` (e.g. a condition beyond the
         actuator range); ``err.result`` is the best point found.
     """
-    from .helicopter import Helicopter
-
-    if not isinstance(heli, Helicopter):
-        raise TypeError("heli must be a helisim.Helicopter")
+    _check_heli(heli)
+    if engine is None:
+        engine = "off" if heli.engine == "off" else "on"
     if engine not in ("on", "off"):
         raise ValueError(f"engine must be 'on' or 'off', got {engine!r}")
     if not heli.components["rigid_body"]:
@@ -228,13 +241,45 @@ class TrimSweep:
         return fig
 
 
-def trim_sweep(heli, axis: str, values, *, progress: bool = True, **kwargs) -> TrimSweep:
+def _predict(hist, axis: str, v: float):
+    """Secant predictor: the trim unknowns (controls, attitude, rotor speed)
+    extrapolated linearly from the last two converged points to ``v``, with the
+    last point's periodic rotor state; the last point itself when there is one."""
+    if not hist:
+        return None
+    v1, r1 = hist[-1]
+    if len(hist) < 2:
+        return r1
+    v0, r0 = hist[-2]
+    if v1 == v0:
+        return r1
+    s = (v - v1) / (v1 - v0)
+    return replace(r1, controls=r1.controls + s * (r1.controls - r0.controls),
+                   phi=r1.phi + s * (r1.phi - r0.phi), theta=r1.theta + s * (r1.theta - r0.theta),
+                   Omega=r1.Omega + s * (r1.Omega - r0.Omega))
+
+
+def trim_sweep(heli, axis: str, values, *, progress: bool = True, max_halvings: int = 4,
+               **kwargs) -> TrimSweep:
     """Trim at each of ``values`` of one velocity (``axis`` = "V_N", "V_E" or "V_Z"),
-    the others zero (or as given in ``kwargs``), each starting from the previous
-    point (continuation).  Shows a tqdm progress bar unless ``progress=False``.
-    Raises :class:`TrimError` at the first point that does not trim."""
+    the others zero (or as given in ``kwargs``), by continuation.
+
+    Each point starts from a secant predictor (the unknowns extrapolated linearly
+    from the two previous converged points) and the previous point's periodic
+    rotor state.  When a point does not converge, the step from the last
+    converged point is halved (up to ``max_halvings`` times, the intermediate
+    points solved and dropped) so that the predictor follows the branch through
+    its steep parts: at the end of the vortex-ring state, where the net flow
+    through the rotor crosses zero (V_Z = -6.25 .. -6.45 m/s for the T-REX),
+    the collective falls by ~1.5 deg in 0.25 m/s and the averaged thrust is not
+    monotonic in collective, so a Newton start at the previous point's
+    collective stalls at a local minimum of the residual.  Shows a tqdm progress
+    bar unless ``progress=False``.  Raises :class:`TrimError` at the first point
+    that does not trim even so."""
     if axis not in ("V_N", "V_E", "V_Z"):
         raise ValueError(f"axis must be 'V_N', 'V_E' or 'V_Z', got {axis!r}")
+    if isinstance(max_halvings, bool) or not isinstance(max_halvings, int) or max_halvings < 0:
+        raise ValueError(f"max_halvings must be an int >= 0, got {max_halvings!r}")
     values = np.asarray(values, dtype=float)
     if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
         raise ValueError("values must be a non-empty 1-D array of finite velocities [m/s]")
@@ -243,9 +288,23 @@ def trim_sweep(heli, axis: str, values, *, progress: bool = True, **kwargs) -> T
         from tqdm.auto import tqdm
 
         it = tqdm(values, desc=f"trim sweep {axis}", unit="pt")
-    results, guess = [], kwargs.pop("guess", None)
+    guess = kwargs.pop("guess", None)
+    hist = [(getattr(guess, axis), guess)] if guess is not None else []
+
+    def solve(v, depth):
+        try:
+            res = trim(heli, **{axis: float(v)}, guess=_predict(hist, axis, v), **kwargs)
+        except TrimError:
+            if depth >= max_halvings or not hist:
+                raise
+            mid = 0.5 * (hist[-1][0] + v)
+            solve(mid, depth + 1)                  # appends the midpoint to hist
+            return solve(v, depth + 1)
+        hist.append((float(v), res))
+        return res
+
+    results = []
     for v in it:
-        res = trim(heli, **{axis: float(v)}, guess=guess, **kwargs)
-        results.append(res)
-        guess = res
+        results.append(solve(float(v), 0))
+        del hist[:-2]                              # the predictor needs two points
     return TrimSweep(axis, values, tuple(results))
