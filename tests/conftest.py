@@ -9,17 +9,19 @@ import pytest
 TESTS = Path(__file__).resolve().parent
 sys.path.insert(0, str(TESTS))
 
-#: Public reference data beside the repository (not shipped with the package).
-REFERENCE = TESTS.parent.parent / "shared" / "reference"
+#: The public reference data shipped inside the package (helisim/data/reference, copied
+#: from ../shared/reference by tools/sync_reference_data.py), so every clone has it.
+REFERENCE = TESTS.parent / "helisim" / "data" / "reference"
 
 
 @pytest.fixture(scope="session")
 def reference_dir() -> Path:
-    """The shared reference-data folder; skips (with the reason) when it is absent."""
-    if not REFERENCE.is_dir():
-        pytest.skip(f"reference data folder {REFERENCE} is absent (it sits beside the "
-                    "repository in the developers' workspace, not in a user's clone)")
-    return REFERENCE
+    """The reference-data folder shipped in the package (never skips: it is in every clone)."""
+    from helisim import data
+
+    folder = data.reference_path("SOURCES.md").parent
+    assert folder.is_dir(), folder
+    return folder
 
 
 @pytest.fixture(scope="session")

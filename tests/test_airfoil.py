@@ -30,7 +30,7 @@ from tablefile_helpers import (assert_load_error, build_clib, header_error_cases
 # helisim.airfoil, or (package not built or not importable yet) the module loaded from its file
 AirfoilTable = load_table_module("airfoil").AirfoilTable
 
-REFERENCE = ROOT.parent / "shared" / "reference"
+REFERENCE = ROOT / "helisim" / "data" / "reference"  # shipped copy of ../shared/reference
 RAW_CSV = REFERENCE / "naca0015_sheldahl_klimas_allRe.csv"
 TOOL = ROOT / "tools" / "make_airfoil_table.py"
 TOL = 1e-12
@@ -45,11 +45,10 @@ def table():
 
 @pytest.fixture(scope="module")
 def raw():
-    """{Re: (alpha_deg, cl, cd)} straight from the reference CSV."""
-    if not RAW_CSV.is_file():
-        pytest.skip(f"reference data folder is absent ({REFERENCE}); "
-                    "tests against the raw Sheldahl & Klimas data are skipped")
-    d = np.loadtxt(RAW_CSV, delimiter=",", comments="#", skiprows=2)
+    """{Re: (alpha_deg, cl, cd)} straight from the reference CSV (shipped in helisim.data)."""
+    from helisim import data
+
+    d = np.loadtxt(data.reference_path(RAW_CSV.name), delimiter=",", comments="#", skiprows=2)
     out = {}
     for re in np.unique(d[:, 0]):
         b = d[d[:, 0] == re]
@@ -112,16 +111,11 @@ def ctable(clib, table):
 
 # ------------------------------------------------------------ the table file
 def test_shipped_file_is_current():
-    if not REFERENCE.is_dir():
-        pytest.skip(f"reference data folder is absent ({REFERENCE}); "
-                    "cannot regenerate helisim/data/naca0015.csv to compare")
     proc = subprocess.run([sys.executable, str(TOOL), "--check"], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
 def test_check_detects_a_stale_file(tmp_path):
-    if not REFERENCE.is_dir():
-        pytest.skip(f"reference data folder is absent ({REFERENCE})")
     stale = tmp_path / "naca0015.csv"
     text = (ROOT / "helisim" / "data" / "naca0015.csv").read_text(encoding="utf-8")
     stale.write_text(text.replace("\n10000,0,0,", "\n10000,0,0.001,", 1), encoding="utf-8")

@@ -39,7 +39,7 @@ from tablefile_helpers import (assert_load_error, build_clib, header_error_cases
 fus = load_table_module("fuselage")
 FuselageTable = fus.FuselageTable
 
-REFERENCE = ROOT.parent / "shared" / "reference"
+REFERENCE = ROOT / "helisim" / "data" / "reference"  # shipped copy of ../shared/reference
 TOOL_TABLE = ROOT / "tools" / "make_fuselage_table.py"
 TOOL_C = ROOT / "tools" / "make_fuselage_c.py"
 DATA = ROOT / "helisim" / "data" / "fuselage_bo105.csv"
@@ -53,9 +53,7 @@ Q_REF = 0.5 * RHO * V_REF ** 2
 
 
 def _need_reference():
-    if not REFERENCE.is_dir():
-        pytest.skip(f"reference data folder is absent ({REFERENCE}); the tests against the raw "
-                    "Padfield / HEROES Bo-105 data and the --check of the data file are skipped")
+    assert REFERENCE.is_dir(), f"the shipped reference data folder {REFERENCE} is missing"
 
 
 def _tool():
@@ -76,9 +74,8 @@ def tool():
 
 
 @pytest.fixture(scope="module")
-def sources(tool):
-    _need_reference()
-    return tool.read_sources(REFERENCE)
+def sources(tool, reference_dir):
+    return tool.read_sources(reference_dir)   # the copy shipped in helisim.data
 
 
 @pytest.fixture(scope="module")

@@ -28,7 +28,9 @@ if str(TOOLS) not in sys.path:  # tools/_gen.py, also when this file is loaded b
 import _gen  # noqa: E402
 
 REPO = TOOLS.parent
-REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
+# The package copy of the shared reference data (tools/sync_reference_data.py keeps it
+# identical to ../shared/reference), so the generator runs in any clone.
+REFERENCE = REPO / "helisim" / "data" / "reference"
 SOURCE_NAME = "naca0015_sheldahl_klimas_allRe.csv"
 DEFAULT_SOURCE = REFERENCE / SOURCE_NAME
 DEFAULT_OUTPUT = REPO / "helisim" / "data" / "naca0015.csv"

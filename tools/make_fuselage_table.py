@@ -77,7 +77,9 @@ if str(TOOLS) not in sys.path:  # tools/_gen.py, also when this file is loaded b
 import _gen  # noqa: E402
 
 REPO = TOOLS.parent
-REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
+# The package copy of the shared reference data (tools/sync_reference_data.py keeps it
+# identical to ../shared/reference), so the generator runs in any clone.
+REFERENCE = REPO / "helisim" / "data" / "reference"
 POLY_NAME = "bo105_fuselage_padfield_smallangle_poly.csv"
 TABLE_NAME = "bo105_fuselage_heroes_largeangle.csv"
 DEFAULT_OUTPUT = REPO / "helisim" / "data" / "fuselage_bo105.csv"
