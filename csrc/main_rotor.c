@@ -36,6 +36,14 @@
  * moment (Eq. 69) of each blade at each instant, so no tip-path-plane fit is
  * needed for it.  The TPP angles (Eq. 38) are reported as diagnostics:
  * least squares on beta_k and beta_dot_k / Omega of all blades.
+ *
+ * Shaft tilt.  F_HB is body axes turned nose-down by gamma_s about y_b
+ * (C_SB below; the identity for the T-REX).  The rotor's view of the body
+ * (velocity, rates, wind, gravity, hub position) is turned into F_HB where it
+ * is formed (rotor_env), the sensitivities to the body accelerations are
+ * turned back once, and hub loads are turned back to body axes in hub_to_cg;
+ * everything in between is unchanged.  F_MR_aero, M_MR_aero_hub,
+ * F_MR_inertial and M_MR_inertial_hub are reported in F_HB.
  */
 #include "main_rotor.h"
 
@@ -60,6 +68,15 @@ static const double GL_X[5] = {-0.9061798459386639927976, -0.5384693101056830910
 static const double GL_W[5] = {0.2369268850561890875143, 0.4786286704993664680413,
                                0.5688888888888888888889, 0.4786286704993664680413,
                                0.2369268850561890875143};
+
+/* Body axes -> F_HB: C_SB = Ry(gamma_s) (forward tilt, the shaft axis leans ahead). */
+static void shaft_rotation(const hs_params_t *p, double C[9])
+{
+    const double c = cos(p->gamma_s), s = sin(p->gamma_s);
+    C[0] = c;    C[1] = 0.0; C[2] = s;
+    C[3] = 0.0;  C[4] = 1.0; C[5] = 0.0;
+    C[6] = -s;   C[7] = 0.0; C[8] = c;
+}
 
 static void mat3_mul(const double A[9], const double B[9], double C[9])
 {
@@ -136,7 +153,8 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
     hs_mat3_vec(dT6yz, eb, dpsi1);
 
     const double Om = env->Omega;
-    double wxr[3], rH[3] = {p->x_H + kin->P0[0], p->y_H + kin->P0[1], p->z_H + kin->P0[2]};
+    double wxr[3], rH[3] = {env->r_H[0] + kin->P0[0], env->r_H[1] + kin->P0[1],
+                            env->r_H[2] + kin->P0[2]};
     for (int i = 0; i < 3; ++i) {
         kin->Pd0[i] = Om * dpsi0[i] + zd * kin->dzeta0[i];
         kin->Pd1[i] = Om * dpsi1[i] + bd * kin->dbeta1[i] + zd * kin->dzeta1[i];
@@ -319,9 +337,9 @@ static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
     fi->C0 = m->d.C0;
     fi->I_beta = m->d.I_beta;
     fi->Gamma = (double)p->Gamma;
-    fi->x_H = p->x_H;
-    fi->y_H = p->y_H;
-    fi->z_H = p->z_H;
+    fi->x_H = env->r_H[0];
+    fi->y_H = env->r_H[1];
+    fi->z_H = env->r_H[2];
     fi->psi = kin->psi;
     fi->theta = kin->theta;
     fi->beta = kin->beta;
@@ -388,12 +406,15 @@ static void relative_inertial_load(const hs_model_t *m, const hs_rotor_env_t *en
     for (int i = 0; i < 3; ++i) L0[3 + i] -= 2.0 * Ib * a[i];
 }
 
-/* Add a hub load (force F, moment about the hub M) to the CG totals. */
-static void hub_to_cg(const hs_params_t *p, const double F[3], const double M[3],
+/* Add a hub load (force F, moment about the hub M, both in F_HB) to the CG totals (body axes). */
+static void hub_to_cg(const hs_params_t *p, const double F_HB[3], const double M_HB[3],
                       double Fcg[3], double Mcg[3])
 {
     const double rH[3] = {p->x_H, p->y_H, p->z_H};
-    double rxF[3];
+    double C[9], F[3], M[3], rxF[3];
+    shaft_rotation(p, C);
+    hs_mat3T_vec(C, F_HB, F);
+    hs_mat3T_vec(C, M_HB, M);
     hs_cross(rH, F, rxF);
     for (int i = 0; i < 3; ++i) {
         Fcg[i] += F[i];
@@ -406,14 +427,17 @@ static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in
 {
     memset(env, 0, sizeof *env);
     env->Omega = x[HS_OMEGA];
-    for (int i = 0; i < 3; ++i) {
-        env->V_b[i] = x[HS_U + i];
-        env->omega[i] = x[HS_P + i];
-    }
-    double T[9];
+    double C[9], T[9], wind_b[3], g_b[3];
+    const double rH_b[3] = {m->p.x_H, m->p.y_H, m->p.z_H};
+    shaft_rotation(&m->p, C);
+    hs_mat3_vec(C, x + HS_U, env->V_b);
+    hs_mat3_vec(C, x + HS_P, env->omega);
+    hs_mat3_vec(C, rH_b, env->r_H);
     hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
-    hs_mat3T_vec(T, in->wind_E, env->wind_HB);
-    for (int i = 0; i < 3; ++i) env->g_HB[i] = m->p.g * T[6 + i];
+    hs_mat3T_vec(T, in->wind_E, wind_b);
+    hs_mat3_vec(C, wind_b, env->wind_HB);
+    for (int i = 0; i < 3; ++i) g_b[i] = m->p.g * T[6 + i];
+    hs_mat3_vec(C, g_b, env->g_HB);
 }
 
 void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_input_t *in,
@@ -440,9 +464,8 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
     for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &kin[k]);
 
     /* hub velocity relative to the air, advance ratio and axial inflow ratio */
-    const double rH[3] = {p->x_H, p->y_H, p->z_H};
     double wxr[3];
-    hs_cross(env.omega, rH, wxr);
+    hs_cross(env.omega, env.r_H, wxr);
     for (int i = 0; i < 3; ++i) w->Vh[i] = env.V_b[i] + wxr[i] - env.wind_HB[i];
     w->ORv = env.Omega * p->R_rot;
     w->mu = w->mu_z = 0.0;
@@ -526,6 +549,16 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
                 Kb[2 * k + 1][j] = -(i21 * fo.G1[j] + i22 * fo.G2[j]);
             }
             relative_inertial_load(m, &env, &kin[k], L0[k], Lb[k], Lz[k]);
+            if (p->gamma_s != 0.0) {   /* sensitivities to F_HB accelerations -> body axes */
+                double C[9];
+                shaft_rotation(p, C);
+                for (int c = 2 * k; c < 2 * k + 2; ++c)
+                    for (int blk = 0; blk < 6; blk += 3) {
+                        double v[3];
+                        hs_mat3T_vec(C, Kb[c] + blk, v);
+                        for (int i = 0; i < 3; ++i) Kb[c][blk + i] = v[i];
+                    }
+            }
         } else {
             b0[2 * k] = b0[2 * k + 1] = 0.0;
             memset(Kb[2 * k], 0, sizeof Kb[2 * k]);

@@ -11,11 +11,12 @@
 typedef struct hs_rotor_env {
     double Omega;               /* rotor speed [rad/s] */
     double Omega_dot;           /* rotor acceleration [rad/s^2] */
-    double V_b[3], omega[3];    /* body velocity, rates (body axes) */
+    double V_b[3], omega[3];    /* body velocity, rates (in F_HB: body axes turned by gamma_s) */
     double wind_HB[3];          /* wind velocity in F_HB [m/s] */
     double g_HB[3];             /* gravity acceleration in F_HB [m/s^2] */
     double lambda[3];           /* inflow (lambda_0, lambda_s, lambda_c) in hub axes [-] */
     const double *controls;     /* theta_0, theta_1c, theta_1s (theta_TR unused) [rad] */
+    double r_H[3];              /* hub position wrt the CG in F_HB [m] */
 } hs_rotor_env_t;
 
 /* Aerodynamic loads of one blade (Eqs. 51-59, 66). */

@@ -77,9 +77,13 @@ static int copy_fuselage(hs_model_t *m, const hs_fuselage_table_t *src)
 static void build_components(hs_model_t *m)
 {
     const hs_params_t *p = &m->p;
-    const hs_tail_surface_t ht = {p->S_HT, p->x_HT, p->y_HT, p->z_HT, {0.0, 0.0, 1.0},
+    /* plate normals turned by the incidences: the tailplane's (down) nose-up by i_HT,
+     * the fin's (starboard) so that forward flight gives alpha = -i_VT (force to +y) */
+    const hs_tail_surface_t ht = {p->S_HT, p->x_HT, p->y_HT, p->z_HT,
+                                  {sin(p->i_HT), 0.0, cos(p->i_HT)},
                                   p->cd0_tail, p->cd90_tail, p->cl_alpha_HT};
-    const hs_tail_surface_t vt = {p->S_VT, p->x_VT, p->y_VT, p->z_VT, {0.0, 1.0, 0.0},
+    const hs_tail_surface_t vt = {p->S_VT, p->x_VT, p->y_VT, p->z_VT,
+                                  {-sin(p->i_VT), cos(p->i_VT), 0.0},
                                   p->cd0_tail, p->cd90_tail, p->cl_alpha_VT};
     m->ht = ht;
     m->vt = vt;

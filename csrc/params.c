@@ -120,6 +120,10 @@ int hs_params_trex(hs_params_t *p)
     p->mu_skid = 0.5;
     p->v_slip_skid = 0.05;
     p->crash_speed = 2.0;
+    /* no shaft tilt, tails at zero incidence (Table 1 gives none) */
+    p->gamma_s = 0.0;
+    p->i_HT = 0.0;
+    p->i_VT = 0.0;
     return HS_OK;
 }
 
@@ -239,6 +243,9 @@ static const entry_t TABLE[] = {
     D(mu_skid, "-", "ground", "skid friction coefficient", R_NONNEG),
     D(v_slip_skid, "m/s", "ground", "friction regularisation velocity", R_POS),
     D(crash_speed, "m/s", "ground", "touchdown sink rate flagged as a crash", R_POS),
+    D(gamma_s, "rad", "main_rotor", "forward shaft tilt: hub axes turned nose-down about y_b (0 for the T-REX)", R_FINITE),
+    D(i_HT, "rad", "tails", "horizontal-tail incidence, leading edge up", R_FINITE),
+    D(i_VT, "rad", "tails", "vertical-tail incidence, positive: side force to starboard at zero sideslip", R_FINITE),
 };
 #undef D
 #undef I

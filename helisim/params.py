@@ -73,6 +73,27 @@ class _ParamsMethods:
         _unknown(overrides)
         return cls(**{**_TREX, **overrides})
 
+    @classmethod
+    def bo105(cls, **overrides: Any) -> "Params":
+        """The MBB Bo-105 from Padfield's configuration data (bo105_params_padfield.csv in
+        :mod:`helisim.data`), with keyword overrides.
+
+        Every value cites its row of the file or states its assumption:
+        ``print(helisim.bo105.describe())``; the modelling choices (centre-spring
+        hingeless rotor, assumed lag, section model) are in :mod:`helisim.bo105`.
+
+        >>> Params.bo105().N_b, Params.bo105().Gamma
+        (4, 1)
+        """
+        from . import bo105
+
+        _unknown(overrides)
+        vals = {k: v for k, (v, _src) in bo105.values().items()}
+        missing = [n for n in _NAMES if n not in vals]
+        if missing:   # a parameter appended to the C table needs its Bo-105 value in helisim/bo105.py
+            raise ParameterError(f"helisim.bo105 gives no value for {', '.join(missing)}")
+        return cls(**{**vals, **overrides})
+
     def replace(self, **changes: Any) -> "Params":
         """A copy with some parameters changed (validated)."""
         _unknown(changes)

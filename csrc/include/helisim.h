@@ -192,6 +192,12 @@ typedef struct hs_params {
     double mu_skid;          /* Coulomb friction coefficient [-] */
     double v_slip_skid;      /* friction regularisation velocity [m/s] */
     double crash_speed;      /* touchdown sink rate flagged as a crash [m/s] */
+    /* geometry the T-REX does not need (0 there; the Bo-105 preset sets them) */
+    double gamma_s;          /* forward shaft tilt: the hub axes F_HB are body axes turned
+                              * nose-down by gamma_s about y_b [rad] */
+    double i_HT;             /* horizontal-tail incidence, leading edge up [rad] */
+    double i_VT;             /* vertical-tail incidence, positive: side force to starboard
+                              * in forward flight at zero sideslip [rad] */
 } hs_params_t;
 
 /* Constants derived from the parameters once, at model creation. */
