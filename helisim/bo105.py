@@ -265,3 +265,118 @@ def helicopter(**kwargs):
     kwargs.setdefault("airfoil", airfoil())
     kwargs.setdefault("fuselage", FuselageTable.bo105())
     return Helicopter(Params.bo105(), **kwargs)
+
+
+# ------------------------------------------------------------ trim vs flight test
+KNOT = 0.514444   # m/s
+#: Flight-test quantity -> (model quantity, unit).  Angles in deg, power in kW.
+TRIM_CHANNELS = {
+    "theta0_collective": ("theta_0", "deg"),
+    "theta1s_long_cyclic": ("theta_1s", "deg"),
+    "theta1c_lat_cyclic": ("theta_1c", "deg"),
+    "theta0tr_tail_collective": ("theta_TR", "deg"),
+    "Theta_fuselage_pitch": ("theta", "deg"),
+    "power_total": ("power_total", "kW"),
+}
+#: The aims of issue 12: max |deviation| [deg] of collective, cyclics, pitch; power [% of flight test].
+AIMS = {"theta0_collective": 1.5, "theta1s_long_cyclic": 1.5, "theta1c_lat_cyclic": 1.5,
+        "Theta_fuselage_pitch": 1.5, "power_total": 10.0}
+
+
+def total_power(trim_result, rows=None) -> float:
+    """Engine power [W] of a trim: main- and tail-rotor power plus the transmission losses of
+    rows transmission_loss_fraction_main_rotor (12 %) and ..._tail_rotor (7 %) (HEROES values)."""
+    from . import data
+
+    rows = rows or data.bo105_params_table()
+    e_mr = rows["transmission_loss_fraction_main_rotor"].value
+    e_tr = rows["transmission_loss_fraction_tail_rotor"].value
+    return (1.0 + e_mr) * trim_result.power + (1.0 + e_tr) * trim_result.power_TR
+
+
+def trim_sweep(speeds_kn=None, *, heli=None, altitude: float = 500.0, progress: bool = False):
+    """Level-flight trims of the Bo-105 at ``speeds_kn`` (default 0..120 kn every 5 kn),
+    out of ground effect (``altitude`` [m]); a :class:`helisim.TrimSweep` along V_N [m/s]."""
+    import numpy as np
+
+    from .trim import trim_sweep as _sweep
+
+    speeds = np.arange(0.0, 120.0 + 1e-9, 5.0) if speeds_kn is None else np.asarray(speeds_kn, float)
+    heli = heli or helicopter()
+    return _sweep(heli, "V_N", speeds * KNOT, progress=progress, altitude=altitude)
+
+
+def model_channels(sweep) -> dict:
+    """{flight-test quantity: (airspeed [kn], model value [deg or kW])} of a Bo-105 trim sweep."""
+    import numpy as np
+
+    from . import data
+
+    rows = data.bo105_params_table()
+    v = sweep.values / KNOT
+    out = {}
+    for q, (name, unit) in TRIM_CHANNELS.items():
+        if name == "power_total":
+            y = np.array([total_power(r, rows) for r in sweep.results]) / 1e3
+        else:
+            y = sweep[name] / DEG
+        out[q] = (v, y)
+    return out
+
+
+def actuator_ranges(params=None) -> dict:
+    """Actuator range [deg] of each control channel (the ASSUMED Bo-105 limits, see :func:`values`)."""
+    from .params import Params
+
+    p = params or Params.bo105()
+    return {"theta0_collective": (p.theta_0_max - p.theta_0_min) / DEG,
+            "theta1s_long_cyclic": (p.theta_1s_max - p.theta_1s_min) / DEG,
+            "theta1c_lat_cyclic": (p.theta_1c_max - p.theta_1c_min) / DEG,
+            "theta0tr_tail_collective": (p.theta_TR_max - p.theta_TR_min) / DEG}
+
+
+def trim_comparison(sweep=None, **kwargs):
+    """The Bo-105 trims against Padfield's flight tests: a :class:`helisim.validation.TrimComparison`
+    (deviations in deg or kW; percent of the actuator range, or of the flight-test power).
+    ``sweep``: a :func:`trim_sweep` result (computed with ``kwargs`` when omitted)."""
+    from . import data
+    from .validation import trim_deviations
+
+    sweep = sweep if sweep is not None else trim_sweep(**kwargs)
+    ft = data.bo105_flight_test()
+    ref = {q: (ft[q].airspeed_kn, ft[q].value) for q in TRIM_CHANNELS}
+    return trim_deviations(model_channels(sweep), ref, ranges=actuator_ranges(),
+                           relative=("power_total",), units={q: u for q, (_, u) in TRIM_CHANNELS.items()},
+                           x_name="airspeed [kn]")
+
+
+def plot_trim_comparison(comparison, sweep, path=None):
+    """One panel per channel: model trims (line) and flight test (markers) against airspeed [kn]."""
+    import matplotlib
+
+    if path is not None:
+        matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    from . import data
+
+    ft = data.bo105_flight_test()
+    model = model_channels(sweep)
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7.5), sharex=True)
+    for ax, q in zip(axes.ravel(), TRIM_CHANNELS):
+        c = comparison[q]
+        ax.plot(*model[q], "-", color="C0", label="helisim")
+        ax.plot(ft[q].airspeed_kn, ft[q].value, "o", color="C3", mfc="none",
+                label=f"flight test ({ft[q].figure.split(' p.')[0]})")
+        pct = f"{c.max_pct:.1f} %" if c.max_pct is not None else "-"
+        ax.set_title(f"{q}: max |dev| {c.max_abs:.2f} {c.unit} ({pct})", fontsize=9)
+        ax.set_ylabel(f"{TRIM_CHANNELS[q][0]} [{c.unit}]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("airspeed [kn]")
+    fig.suptitle("Bo-105 level-flight trim: helisim vs Padfield's flight tests")
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig
