@@ -90,13 +90,15 @@ def vaf_table(reference, model, names, *, dt: float | None = None) -> dict[str, 
     return {n: vaf(ya[n], yb[n]) for n in names}
 
 
-def format_vaf_table(values: dict[str, float], min_vaf: float | None = None) -> str:
-    """A printable per-channel VAF table (with a pass/FAIL column against ``min_vaf``)."""
-    lines = [f"{'channel':<16} {'VAF [%]':>8}" + ("  min [%]  ok" if min_vaf is not None else "")]
+def format_vaf_table(values: dict[str, float], min_vaf=None) -> str:
+    """A printable per-channel VAF table; with ``min_vaf`` (a number or {channel: number})
+    a minimum and an ok/FAIL column."""
+    lines = [f"{'channel':<16} {'VAF [%]':>8}" + (f" {'min [%]':>8}  ok" if min_vaf is not None else "")]
     for n, v in values.items():
         row = f"{n:<16} {v:8.2f}"
         if min_vaf is not None:
-            row += f"  {min_vaf:7.2f}  {'ok' if v >= min_vaf else 'FAIL'}"
+            m = float(min_vaf[n] if isinstance(min_vaf, dict) else min_vaf)
+            row += f" {m:8.2f}  {'ok' if v >= m else 'FAIL'}"
         lines.append(row)
     return "\n".join(lines)
 
