@@ -1,4 +1,12 @@
-"""Command line: ``helisim simulate`` (also ``python -m helisim``)."""
+"""Command line (also ``python -m helisim``).
+
+``helisim simulate`` (the paper's sine sweeps or the rotor stand), ``helisim trim``,
+``helisim sweep``, ``helisim linearize``, ``helisim validate bo105`` and
+``helisim --version``.  ``--model trex|bo105`` picks a built-in vehicle (or
+``--params FILE``); ``--output FILE.csv|.json`` writes the results.  Bad
+arguments, a missing file or a failed trim print one line ``helisim: error: ...``
+and exit with status 2.
+"""
 from __future__ import annotations
 
 import argparse
@@ -196,9 +204,159 @@ def cmd_simulate(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (``helisim: error: ...``, exit status 2)."""
+
+    def error(self, message):
+        print(f"helisim: error: {message} (see {self.prog} --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _vehicle(args):
+    """The Helicopter of --model / --params."""
+    if getattr(args, "params", None):
+        path = Path(args.params)
+        if not path.is_file():
+            raise ValueError(f"parameter file not found: {path}")
+        return Helicopter(Params.from_file(path))
+    if args.model == "bo105":
+        from . import bo105
+
+        return bo105.helicopter()
+    return Helicopter()
+
+
+def _write_rows(path: str, rows: list[dict], meta: dict | None = None) -> None:
+    """Rows of {column: value} as CSV (header from the first row) or JSON (with meta)."""
+    p = Path(path)
+    if p.suffix == ".json":
+        p.write_text(json.dumps({**(meta or {}), "rows": rows}, indent=2) + "\n")
+    elif p.suffix == ".csv":
+        import csv
+
+        with open(p, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    else:
+        raise ValueError(f"--output must end in .csv or .json, got {p.name!r}")
+    print(f"  written to {p}")
+
+
+def _trim_row(tr) -> dict:
+    c = tr.controls / DEG
+    return {"V_N": tr.V_N, "V_E": tr.V_E, "V_Z": tr.V_Z, "theta_0_deg": c[0], "theta_1c_deg": c[1],
+            "theta_1s_deg": c[2], "theta_TR_deg": c[3], "phi_deg": tr.phi / DEG, "theta_deg": tr.theta / DEG,
+            "Omega": tr.Omega, "power_W": tr.power, "power_TR_W": tr.power_TR,
+            "residual": tr.residual_norm, "iterations": tr.iterations}
+
+
+def cmd_trim(args) -> int:
+    heli = _vehicle(args)
+    tr = heli.trim(V_N=args.V_N, V_E=args.V_E, V_Z=args.V_Z, altitude=args.altitude, engine=args.engine)
+    print(f"helisim: {args.model if not args.params else args.params} {tr.summary()}")
+    if args.output:
+        _write_rows(args.output, [_trim_row(tr)], {"model": repr(heli)})
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from .trim import trim_sweep
+
+    heli = _vehicle(args)
+    if not args.step > 0:
+        raise ValueError(f"--step must be > 0, got {args.step}")
+    values = np.arange(args.start, args.stop + 0.5 * args.step, args.step)
+    sw = trim_sweep(heli, args.axis, values, progress=args.progress, altitude=args.altitude,
+                    engine=args.engine)
+    rows = [_trim_row(r) for r in sw.results]
+    print(f"helisim: trim sweep along {args.axis}, {len(rows)} points")
+    print(f"  {args.axis:>7} {'theta_0':>8} {'theta_1c':>8} {'theta_1s':>8} {'theta_TR':>8} "
+          f"{'phi':>7} {'theta':>7} {'P [W]':>10}")
+    for r in rows:
+        print(f"  {r[args.axis]:7.2f} {r['theta_0_deg']:8.3f} {r['theta_1c_deg']:8.3f} {r['theta_1s_deg']:8.3f} "
+              f"{r['theta_TR_deg']:8.3f} {r['phi_deg']:7.3f} {r['theta_deg']:7.3f} {r['power_W']:10.1f}")
+    if args.plot:
+        sw.plot(args.plot)
+        print(f"  plot written to {args.plot}")
+    if args.output:
+        _write_rows(args.output, rows, {"model": repr(heli), "axis": args.axis})
+    return 0
+
+
+def cmd_linearize(args) -> int:
+    heli = _vehicle(args)
+    tr = heli.trim(V_N=args.V_N, V_Z=args.V_Z, altitude=args.altitude)
+    lin = heli.linearize(tr, full=False).reduced
+    print(f"helisim: rigid-body linear model at {tr.summary()}")
+    print("  modes (eigenvalue, natural frequency, damping, time to double/half):")
+    for m in lin.modes:
+        print(f"  {m}")
+    if args.output:
+        rows = [{"real": m.eigenvalue.real, "imag": m.eigenvalue.imag, "frequency_rad_s": m.frequency,
+                 "damping": m.damping, "time_to_double_s": m.time_to_double,
+                 "time_to_half_s": m.time_to_half, "dominant": " ".join(m.dominant)} for m in lin.modes]
+        meta = {"model": repr(heli), "states": list(lin.states), "inputs": list(lin.inputs),
+                "A": lin.A.tolist(), "B": lin.B.tolist()}
+        _write_rows(args.output, rows, meta)
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from . import bo105
+
+    sw = bo105.trim_sweep(progress=args.progress)
+    cmp = bo105.trim_comparison(sw)
+    print("helisim: Bo-105 level-flight trims vs Padfield's flight tests (deviation = model - flight test)")
+    print(cmp.table(bo105.AIMS))
+    if args.plot:
+        bo105.plot_trim_comparison(cmp, sw, args.plot)
+        print(f"  figure written to {args.plot}")
+    if args.output:
+        rows = [{"channel": n, "unit": c.unit, "points": int(c.x.size), "max_abs": c.max_abs, "rms": c.rms,
+                 "max_pct": c.max_pct, "rms_pct": c.rms_pct} for n, c in cmp.channels.items()]
+        _write_rows(args.output, rows, {"comparison": cmp.to_dict()})
+    return 0
+
+
+def _common(p, model=True):
+    if model:
+        p.add_argument("--model", choices=("trex", "bo105"), default="trex", help="built-in vehicle (default trex)")
+        p.add_argument("--params", type=str, default=None, help="parameter file (.json or .toml) instead")
+    p.add_argument("--altitude", type=float, default=30.0, help="altitude [m] (default 30)")
+    p.add_argument("--output", type=str, default=None, help="write the results to FILE.csv or FILE.json")
+
+
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="helisim", description="helisim flight-dynamics simulator")
-    sub = ap.add_subparsers(dest="command", required=True)
+    from . import __version__
+
+    ap = _Parser(prog="helisim", description="helisim flight-dynamics simulator")
+    ap.add_argument("--version", action="version", version=f"helisim {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    t = sub.add_parser("trim", help="trim one flight condition")
+    _common(t)
+    t.add_argument("--V-N", dest="V_N", type=float, default=0.0, help="north speed [m/s]")
+    t.add_argument("--V-E", dest="V_E", type=float, default=0.0, help="east speed [m/s]")
+    t.add_argument("--V-Z", dest="V_Z", type=float, default=0.0, help="climb rate [m/s], up positive")
+    t.add_argument("--engine", choices=("on", "off"), default="on", help="off: steady autorotation")
+    w = sub.add_parser("sweep", help="trim along one velocity axis (paper Figs. 6-11)")
+    _common(w)
+    w.add_argument("--axis", choices=("V_N", "V_E", "V_Z"), default="V_N")
+    w.add_argument("--start", type=float, default=0.0, help="first value [m/s]")
+    w.add_argument("--stop", type=float, default=10.0, help="last value [m/s]")
+    w.add_argument("--step", type=float, default=2.0, help="step [m/s]")
+    w.add_argument("--engine", choices=("on", "off"), default="on")
+    w.add_argument("--plot", type=str, default=None, help="figure file")
+    w.add_argument("--progress", action="store_true")
+    li = sub.add_parser("linearize", help="rigid-body linear model and modes at a trim")
+    _common(li)
+    li.add_argument("--V-N", dest="V_N", type=float, default=0.0)
+    li.add_argument("--V-Z", dest="V_Z", type=float, default=0.0)
+    v = sub.add_parser("validate", help="compare a built-in model with flight test")
+    v.add_argument("vehicle", choices=("bo105",), help="vehicle with reference data")
+    v.add_argument("--plot", type=str, default="bo105_trim_validation.png", help="figure ('' for none)")
+    v.add_argument("--output", type=str, default=None, help="FILE.csv or FILE.json")
+    v.add_argument("--progress", action="store_true")
     s = sub.add_parser("simulate", help="simulate the built-in T-REX and plot the response")
     s.add_argument("--scenario", choices=("sine-sweep", "rotor-stand"), default="sine-sweep",
                    help="sine-sweep: trim, then the paper's 0-2 Hz sweeps on all controls (default); "
@@ -218,12 +376,21 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--json", type=str, default=None, help="write the summary as JSON here")
     s.add_argument("--progress", action="store_true", help="show a progress bar")
     args = ap.parse_args(argv)
-    if args.t_end is None:
-        args.t_end = 3.25 if args.scenario == "sine-sweep" else 1.5
+    out = getattr(args, "output", None)
+    if out and Path(out).suffix not in (".csv", ".json"):
+        ap.error(f"argument --output: must end in .csv or .json, got {Path(out).name!r}")
     try:
-        return cmd_simulate(args)
-    except (ValueError, TypeError, HelisimError) as e:
-        print(f"helisim: error: {e}", file=sys.stderr)
+        if args.command == "simulate":
+            if args.t_end is None:
+                args.t_end = 3.25 if args.scenario == "sine-sweep" else 1.5
+            if args.params and not Path(args.params).is_file():
+                raise ValueError(f"parameter file not found: {args.params}")
+            return cmd_simulate(args)
+        return {"trim": cmd_trim, "sweep": cmd_sweep, "linearize": cmd_linearize,
+                "validate": cmd_validate}[args.command](args)
+    except (ValueError, TypeError, OSError, HelisimError) as e:
+        msg = " ".join(str(e).split())   # one line
+        print(f"helisim: error: {msg}", file=sys.stderr)
         return 2
 
 
