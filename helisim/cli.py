@@ -19,6 +19,7 @@ import numpy as np
 from ._core import HelisimError
 from .helicopter import Helicopter
 from .params import Params
+from .scenarios import sine_sweep
 from .simulate import TimeHistory, simulate
 
 DEG = np.pi / 180.0
@@ -67,14 +68,6 @@ def plot_rotor_stand(hist: TimeHistory, heli: Helicopter, path: str, title: str)
     ax[2, 1].plot(hist.t, L["beta_1s"] / DEG, label="beta_1s")
     ax[2, 1].set_ylabel("tip-path plane [deg]")
     _finish(fig, ax, title, path)
-
-
-def sine_sweep(t: float, t0: float, T: float, f1: float = 2.0) -> float:
-    """Linear frequency sweep from 0 to f1 [Hz] over [t0, t0 + T] (0 outside)."""
-    if t < t0 or t > t0 + T:
-        return 0.0
-    tau = t - t0
-    return float(np.sin(np.pi * f1 * tau * tau / T))
 
 
 def plot_flight(hist: TimeHistory, path: str, title: str):

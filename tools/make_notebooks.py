@@ -186,6 +186,233 @@ print("time to double [s]:", lin.reduced.time_to_double())"""),
 NOTEBOOKS = {"01_rigid_body.ipynb": RIGID_BODY, "02_main_rotor.ipynb": MAIN_ROTOR,
              "03_trim_and_linear_models.ipynb": TRIM}
 
+AUTOROTATION = [
+    ("markdown", """# Autorotation: engine failure, rotor-speed decay, steady autorotation, flare
+
+The paper's engine model (Section 3.7, Eqs. 70-73): after a failure the shaft
+power decays with the time constant tau_p (Eq. 71) and the rotor speed follows
+from the torque balance. We fly the T-REX open loop (no pilot but the collective
+input stated) through
+
+1. an engine failure from hover and from V_N = 10 m/s, with the collective held
+   and with the collective lowered to the autorotation value 0.3 s after the failure;
+2. the steady autorotation at (V_N, V_Z) = (6, -6) m/s (the paper's third case);
+3. a collective flare near the ground from that autorotation, with the skids
+   on and the run stopped at ground contact."""),
+    ("code", """import numpy as np
+import matplotlib.pyplot as plt
+import helisim as hs
+from helisim import scenarios as sc
+from helisim import StateIndex as S
+
+DEG = np.pi / 180
+heli = hs.Helicopter()
+runs = {}
+for V in (0.0, 10.0):
+    for delay in (None, 0.3):
+        runs[(V, delay)] = sc.engine_failure(heli, V_N=V, t_fail=0.5, t_end=2.5, collective_delay=delay)[1]
+fig, ax = plt.subplots(1, 2, figsize=(12, 4))
+for (V, delay), h in runs.items():
+    lab = f"V_N = {V:g} m/s, " + ("collective held" if delay is None else f"collective down after {delay} s")
+    ax[0].plot(h.t, h["Omega"], label=lab)
+    ax[1].plot(h.t, h.altitude, label=lab)
+ax[0].set_ylabel("rotor speed [rad/s]"); ax[1].set_ylabel("altitude [m]")
+for a in ax:
+    a.axvline(0.5, color="k", lw=0.8, ls="--"); a.set_xlabel("t [s]"); a.grid(alpha=0.3); a.legend(fontsize=7)
+fig.tight_layout()
+for V in (0.0, 10.0):
+    held, lowered = runs[(V, None)]["Omega"][-1], runs[(V, 0.3)]["Omega"][-1]
+    print(f"V_N = {V:g} m/s: Omega after 2 s: {held:.1f} rad/s (held), {lowered:.1f} rad/s (lowered)")
+    # the rotor decays after the failure, and lowering the collective saves rotor speed
+    assert held < 0.85 * heli.params.Omega_nom and lowered > held + 5.0"""),
+    ("markdown", """## Steady autorotation and flare
+
+The autorotation trim solves the rotor speed with dOmega/dt = 0 (engine off).
+From it, at 12 m, we pull 4 deg of collective below 5 m: the rotor's kinetic
+energy buys thrust, the touchdown sink rate drops, and the rotor speed with it.
+Open loop, the collective pull also rolls the vehicle (tail-rotor and torque
+coupling; no pilot corrects it)."""),
+    ("code", """hg = hs.Helicopter(components={"ground_contact": True})
+auto = hg.trim(V_N=6.0, V_Z=-6.0, engine="off", altitude=12.0)
+print(auto.summary())
+assert auto.converged and 0.8 < auto.Omega / hg.params.Omega_nom < 1.2
+touch = {}
+fig, ax = plt.subplots(1, 3, figsize=(14, 3.8))
+for pull in (0.0, 4.0):
+    def u(t, x, pull=pull):
+        c = auto.controls.copy()
+        if -x[S.x_Z] < 5.0:
+            c[0] += pull * DEG
+        return c
+    h = hs.simulate(hg, auto.state, 4.0, u=u, engine_failure_time=0.0, stop_on="ground_contact")
+    touch[pull] = (h.ground["contact_sink_rate"][-1], h["Omega"][-1])
+    lab = "no flare" if pull == 0 else f"{pull:g} deg collective below 5 m"
+    ax[0].plot(h.t, h.altitude, label=lab); ax[1].plot(h.t, h.sink_rate, label=lab); ax[2].plot(h.t, h["Omega"], label=lab)
+    print(f"{lab}: touchdown after {h.t[-1]:.2f} s ({h.stop_reason}), sink rate {touch[pull][0]:.2f} m/s, "
+          f"Omega {touch[pull][1]:.1f} rad/s, crash {h.crashed}")
+for a, lab in zip(ax, ("altitude [m]", "sink rate [m/s]", "rotor speed [rad/s]")):
+    a.set_ylabel(lab); a.set_xlabel("t [s]"); a.grid(alpha=0.3); a.legend(fontsize=8)
+fig.tight_layout()
+assert touch[4.0][0] < touch[0.0][0] - 1.0 and touch[4.0][1] < touch[0.0][1]"""),
+]
+
+LINEAR = [
+    ("markdown", """# Linear models: modes and Bode plots (paper Section 7.1)
+
+`Helicopter.linearize` gives the full model (every blade and inflow state) and
+the revolution-averaged rigid-body model (u, v, w, p, q, r, phi, theta, psi)
+about a trim. Here: the T-REX hover and 10 m/s modes, and the frequency
+response of the rigid-body model from the cyclics to the body rates, compared
+with the nonlinear model's response to a small cyclic doublet."""),
+    ("code", """import numpy as np
+import matplotlib.pyplot as plt
+import helisim as hs
+from helisim import scenarios as sc
+
+heli = hs.Helicopter()
+lins = {V: heli.linearize(heli.trim(V_N=V), full=False).reduced for V in (0.0, 10.0)}
+for V, lin in lins.items():
+    print(f"V_N = {V:g} m/s")
+    print(lin.mode_table())
+T2 = lins[0.0].time_to_double()
+print("hover time to double [s]:", T2)
+assert any(0.5 < t < 3.0 for t in T2)   # the paper: 0.9-2.3 s"""),
+    ("code", """lin = lins[0.0]
+w = np.logspace(-1, 2, 200)          # rad/s
+I = np.eye(lin.A.shape[0])
+G = np.array([np.linalg.solve(1j * wk * I - lin.A, lin.B) for wk in w])   # (n_w, n_x, n_u)
+ip, iq = lin.states.index("p"), lin.states.index("q")
+i1c, i1s = lin.inputs.index("theta_1c"), lin.inputs.index("theta_1s")
+fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+for (i, j, lab) in ((ip, i1c, "p / theta_1c"), (iq, i1s, "q / theta_1s")):
+    ax[0].semilogx(w, 20 * np.log10(np.abs(G[:, i, j])), label=lab)
+    ax[1].semilogx(w, np.degrees(np.unwrap(np.angle(G[:, i, j]))), label=lab)
+ax[0].set_ylabel("magnitude [dB]"); ax[1].set_ylabel("phase [deg]"); ax[1].set_xlabel("frequency [rad/s]")
+for a in ax:
+    a.grid(alpha=0.3, which="both"); a.legend()
+fig.suptitle("T-REX hover: rigid-body model, cyclic to body rates")
+fig.tight_layout()
+# on-axis roll response dominates the off-axis pitch response to lateral cyclic at 10 rad/s
+k = np.argmin(np.abs(w - 10.0))
+assert abs(G[k, ip, i1c]) > abs(G[k, iq, i1c])"""),
+    ("markdown", """## Linear vs nonlinear: a small lateral-cyclic doublet
+
+The linear model's response (deviations from trim, RK4 on x' = A x + B u) is
+compared with the nonlinear model's over one second, by the VAF of the roll rate.
+The linear model is revolution-averaged, so both are averaged over one rotor
+revolution (24 steps) before the VAF: the two-bladed rotor's 2/rev hub moments
+(about 1 deg/s in p) are not in the averaged model."""),
+    ("code", """tr = heli.trim()
+amp = 0.2 * np.pi / 180
+def u(t, x):
+    return tr.controls + np.array([0, amp, 0, 0]) * sc.doublet(t, 0.1, 0.15)
+hist = hs.simulate(heli, tr.state, 1.0, u=u)
+dt = hist.t[1] - hist.t[0]
+z = np.zeros(lin.A.shape[0]); zs = [z]
+for k in range(len(hist.t) - 1):
+    du = hist.u[k] - tr.controls
+    f = lambda z: lin.A @ z + lin.B @ du
+    k1 = f(z); k2 = f(z + dt / 2 * k1); k3 = f(z + dt / 2 * k2); k4 = f(z + dt * k3)
+    z = z + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4); zs.append(z)
+zs = np.array(zs)
+p_nl = hist["p"] - tr.state[hs.StateIndex.p]
+plt.figure(figsize=(8, 3.5))
+plt.plot(hist.t, np.degrees(p_nl), label="nonlinear"); plt.plot(hist.t, np.degrees(zs[:, ip]), "--", label="linear")
+plt.xlabel("t [s]"); plt.ylabel("p [deg/s]"); plt.legend(); plt.grid(alpha=0.3)
+rev = np.ones(24) / 24
+v = hs.validation.vaf(np.convolve(p_nl, rev, "valid"), np.convolve(zs[:, ip], rev, "valid"))
+print(f"VAF of the linear roll rate (revolution averages): {v:.1f} %")
+assert v > 80.0"""),
+]
+
+BO105 = [
+    ("markdown", """# Bo-105 validation against Padfield's flight tests
+
+`helisim.bo105` builds the MBB Bo-105 from Padfield's configuration data (the
+rows of `bo105_params_padfield.csv`, shipped in `helisim.data`; every value
+cites its row or states its assumption). The level-flight trims from hover to
+120 kn are compared with the flight-test points digitised from Padfield's
+Figs. 4.6 and 4.10-4.11: the table gives the max and RMS deviation per channel,
+in degrees (kW) and in percent of the (assumed) actuator range or of the
+flight-test power, as the paper's Tables 2-3 do."""),
+    ("code", """import numpy as np
+import helisim as hs
+from helisim import bo105
+
+print(bo105.describe())"""),
+    ("code", """sweep = bo105.trim_sweep()
+cmp = bo105.trim_comparison(sweep)
+print(cmp.table(bo105.AIMS))
+fig = bo105.plot_trim_comparison(cmp, sweep)
+assert cmp["theta1c_lat_cyclic"].max_abs <= 1.5
+assert cmp["theta0_collective"].max_abs <= 1.65 and cmp["power_total"].max_pct <= 32"""),
+    ("markdown", """## Where the model misses, and why
+
+- **Power above 60 kn** (-10 % at 59 kn to -30 % at 99 kn) and with it the
+  **collective at 100 kn** (1.55 deg low) and the **longitudinal cyclic at
+  105 kn** (1.8 deg short): the model's power bucket is too deep. Missing
+  physics: compressibility (the advancing tip reaches Mach 0.8; the section
+  model has no drag rise) and the rotor-hub and tail-boom drag, which
+  Padfield's fuselage polynomials (flat-plate area about 1.0 m^2) do not hold.
+- **Pitch attitude and longitudinal cyclic at low speed** (about 1 deg): the
+  main-rotor wake on the fuselage and tailplane is not modelled (the paper's
+  Section 6.1 neglects downwash on the tails); the flight test shows the pitch
+  rise of the wake passing the tailplane between 15 and 30 kn.
+- **Lateral cyclic** (up to 1.4 deg low at 20-30 kn): the inflow's lateral
+  gradient in transition and the precone of the real hub (not in the source).
+- **Tail-rotor collective** (2.2 deg low in hover): no fin blockage, no tip
+  loss (B_TR = 1, the source gives none), no main-rotor wake interaction.
+
+No parameter was tuned: the values are the source's, and the assumptions are
+listed by `bo105.describe()`."""),
+]
+
+SWEEPS = [
+    ("markdown", """# Fig. 12's sine sweeps and VAF between model variants
+
+The paper validates with simultaneous 0-2 Hz sine sweeps on the four controls
+from hover, from V_N = 10 m/s and in steady autorotation at (6, -6) m/s, and
+scores the responses by the Variance-Accounted-For (Section 7.2). Here the VAF
+compares model variants a user would choose between, against the default
+model (dynamic Pitt-Peters inflow, soft lag hinge): quasi-steady uniform inflow,
+and the lag motion stiffened to 2/rev (`scenarios.lag_locked`)."""),
+    ("code", """import numpy as np
+import matplotlib.pyplot as plt
+import helisim as hs
+from helisim import scenarios as sc
+
+ref = hs.Helicopter()
+variants = {"uniform inflow": hs.Helicopter(inflow="uniform"),
+            "lag stiffened": hs.Helicopter(sc.lag_locked(ref.params)),
+            "default (check)": hs.Helicopter()}
+table = {case: sc.variant_vaf(ref, variants, case) for case in sc.FIG12_CASES}
+names = ("u", "v", "w", "p", "q", "r", "phi", "theta")
+print(f"{'case':<14} {'variant':<16} " + " ".join(f"{n:>6}" for n in names))
+for case, res in table.items():
+    for lab, v in res.items():
+        print(f"{case:<14} {lab:<16} " + " ".join(f"{v[n]:6.1f}" for n in names))
+for case in sc.FIG12_CASES:
+    assert all(v == 100.0 for v in (table[case]["default (check)"][n] for n in names))
+    # the lag stiffening changes little; the inflow model matters more
+    assert np.mean([table[case]["lag stiffened"][n] for n in names]) > np.mean(
+        [table[case]["uniform inflow"][n] for n in names])"""),
+    ("code", """fig, ax = plt.subplots(3, 2, figsize=(12, 9), sharex=True)
+for row, case in enumerate(sc.FIG12_CASES):
+    for lab, h in (("dynamic inflow", ref), ("uniform inflow", variants["uniform inflow"])):
+        hist = sc.sweep_response(h, case)
+        ax[row, 0].plot(hist.t, np.degrees(hist["p"]), label=lab)
+        ax[row, 1].plot(hist.t, np.degrees(hist["q"]), label=lab)
+    ax[row, 0].set_ylabel(f"{case}\\np [deg/s]"); ax[row, 1].set_ylabel("q [deg/s]")
+for a in ax.ravel():
+    a.grid(alpha=0.3); a.legend(fontsize=8)
+for a in ax[-1]:
+    a.set_xlabel("t [s]")
+fig.tight_layout()"""),
+]
+
+NOTEBOOKS.update({"04_autorotation.ipynb": AUTOROTATION, "05_linear_models.ipynb": LINEAR,
+                  "06_bo105_validation.ipynb": BO105, "07_sweeps_and_model_variants.ipynb": SWEEPS})
+
 
 def render(cells) -> str:
     nb = build(cells)
