@@ -30,6 +30,7 @@ from .turbulence import Dryden  # noqa: E402
 from .trim import TrimError, TrimResult, TrimSweep, trim, trim_sweep  # noqa: E402
 from .linear import LinearModel, Linearization, linearize  # noqa: E402
 from . import validation  # noqa: E402
+from . import bo105, data, scenarios  # noqa: E402  (Bo-105 preset, shipped data, paper scenarios)
 from .batch import Batch  # noqa: E402
 
 __version__ = "0.1.0"
@@ -47,6 +48,9 @@ __all__ = [
     "trim",
     "trim_sweep",
     "validation",
+    "bo105",
+    "data",
+    "scenarios",
     "HelisimError",
     "Helicopter",
     "ParameterError",

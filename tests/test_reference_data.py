@@ -142,3 +142,22 @@ def test_read_csv_quoted_fields_and_na(tmp_path):
     t = data.read_csv(p, numeric=("value",), allow_na=True)
     assert t["note"] == ("a, b", "c") and np.isnan(t["value"][0]) and t["value"][1] == 2.0
     assert t.where(1, "value").endswith("line 3 (data row 2, column 'value')")
+
+
+def test_a_clone_without_shared_skips_nothing_for_lack_of_data(tmp_path):
+    """Copy the repository (no .git, .venv or build outputs) to a folder with no
+    ../shared beside it and run the tests that read reference data there: they pass
+    and skip nothing."""
+    clone = tmp_path / "clone" / "helisim-repo"
+    ignore = shutil.ignore_patterns(".git", ".venv", "build", "__pycache__", "*.so", ".pytest_cache")
+    shutil.copytree(ROOT, clone, ignore=ignore)
+    assert not (clone.parent / "shared").exists()
+    pytest_exe = Path(sys.executable).with_name("pytest")
+    files = ["tests/test_reference_data.py::test_shipped_files_match_their_manifest",
+             "tests/test_reference_data.py::test_package_copy_is_current_with_the_workspace",
+             "tests/test_airfoil.py", "tests/test_fuselage.py"]
+    proc = subprocess.run([str(pytest_exe), "-q", "-rs", "-p", "no:randomly", "-p", "no:cacheprovider",
+                           "-o", "addopts=", *files], capture_output=True, text=True, cwd=clone)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-3000:]
+    assert "skipped" not in out.lower() and "SKIP" not in out, out[-3000:]
