@@ -130,8 +130,8 @@ MUTATIONS: tuple[Mutation, ...] = (
              "angle of attack wrapped by pi instead of 2 pi", T_AF),
     # ----------------------------------------------------------------- empennage
     Mutation("tail-vt-normal", "csrc/model.c",
-             "const hs_tail_surface_t vt = {p->S_VT, p->x_VT, p->y_VT, p->z_VT, {0.0, 1.0, 0.0},",
-             "const hs_tail_surface_t vt = {p->S_VT, p->x_VT, p->y_VT, p->z_VT, {0.0, 0.0, 1.0},",
+             "{-sin(p->i_VT), cos(p->i_VT), 0.0},",
+             "{sin(p->i_VT), 0.0, cos(p->i_VT)},",
              "vertical tail given the horizontal tail's normal", T_TAIL),
     Mutation("tail-rate-term", "csrc/empennage.c",
              "V_air_b[1] + w[2] * r[0] - w[0] * r[2],",
