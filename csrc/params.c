@@ -124,6 +124,7 @@ int hs_params_trex(hs_params_t *p)
     p->gamma_s = 0.0;
     p->i_HT = 0.0;
     p->i_VT = 0.0;
+    p->cant_TR = 0.0;
     return HS_OK;
 }
 
@@ -246,6 +247,7 @@ static const entry_t TABLE[] = {
     D(gamma_s, "rad", "main_rotor", "forward shaft tilt: hub axes turned nose-down about y_b (0 for the T-REX)", R_FINITE),
     D(i_HT, "rad", "tails", "horizontal-tail incidence, leading edge up", R_FINITE),
     D(i_VT, "rad", "tails", "vertical-tail incidence, positive: side force to starboard at zero sideslip", R_FINITE),
+    D(cant_TR, "rad", "tail_rotor", "tail-rotor cant about x_b, positive: thrust tilted up (0 for the T-REX)", R_FINITE),
 };
 #undef D
 #undef I

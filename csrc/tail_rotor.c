@@ -94,10 +94,14 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
         V_air_b[1] + omega_b[2] * r[0] - omega_b[0] * r[2],
         V_air_b[2] + omega_b[0] * r[1] - omega_b[1] * r[0],
     };
-    const double mu_x = Vh[0] / tip, mu_zz = Vh[2] / tip;     /* in-plane components */
+    /* thrust axis t = (0, G cos c, -sin c) for the cant c; in-plane axes x_b and
+     * (0, sin c, G cos c) (c = 0: t = G y_b, the paper's Eq. 78) */
+    const double cc = cos(p->cant_TR), sc = sin(p->cant_TR);
+    const double tax[3] = {0.0, G * cc, -sc};
+    const double mu_x = Vh[0] / tip, mu_zz = (sc * Vh[1] + G * cc * Vh[2]) / tip;   /* in-plane */
     const double mu2 = mu_x * mu_x + mu_zz * mu_zz;
     const double mu_xy = sqrt(mu2);
-    const double mu_z = -G * Vh[1] / tip;                      /* -(V_hub . t)/(Omega R) */
+    const double mu_z = -(tax[1] * Vh[1] + tax[2] * Vh[2]) / tip;   /* -(V_hub . t)/(Omega R) */
     out->mu_xy = mu_xy;
     out->mu_z = mu_z;
 
@@ -182,12 +186,12 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     const double Q = (CQi + CQ0) * A * R;
 
     out->F_b[0] = 0.0;
-    out->F_b[1] = G * T;                                           /* Eq. 78 */
-    out->F_b[2] = 0.0;
-    /* r_TR x F_b + (0, Q, 0)  (Eq. 80) */
+    out->F_b[1] = tax[1] * T;                                      /* Eq. 78: T along t */
+    out->F_b[2] = tax[2] * T;
+    /* r_TR x F_b + Q G t  (Eq. 80: (0, Q, 0) without cant) */
     out->M_b[0] = r[1] * out->F_b[2] - r[2] * out->F_b[1];
-    out->M_b[1] = r[2] * out->F_b[0] - r[0] * out->F_b[2] + Q;
-    out->M_b[2] = r[0] * out->F_b[1] - r[1] * out->F_b[0];
+    out->M_b[1] = r[2] * out->F_b[0] - r[0] * out->F_b[2] + Q * cc;
+    out->M_b[2] = r[0] * out->F_b[1] - r[1] * out->F_b[0] - G * sc * Q;
     out->thrust = T;
     out->torque = Q;
     out->power = Q * Om;

@@ -173,6 +173,7 @@ def _spec():
         "gamma_s": (_row("shaft_forward_tilt"), None),
         "i_HT": (_row("tailplane_incidence"), None),
         "i_VT": (_row("fin_incidence"), None),
+        "cant_TR": (_row("tail_rotor_cant_angle"), None),
     }
 
 

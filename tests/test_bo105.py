@@ -210,3 +210,22 @@ def test_table_and_figure(comparison, sweep, tmp_path):
     assert "max |dev|" in text and "RMS %" in text
     fig = bo105.plot_trim_comparison(comparison, sweep, tmp_path / "t.png")
     assert (tmp_path / "t.png").stat().st_size > 10_000 and len(fig.axes) == 6
+
+
+def test_tail_rotor_cant_tilts_the_thrust_axis():
+    """With cant c the tail-rotor thrust lies along (0, Gamma cos c, -sin c); in hover
+    (body at rest, no wind) the inflow does not depend on the axis direction, so the
+    thrust magnitude and torque are those without cant (to rounding, 1e-12 relative)."""
+    c = 10 * DEG
+    only = {"rotor_aero": False, "rotor_loads": False, "fuselage": False, "empennage": False}
+    for p0 in (hs.Params.trex(), hs.Params.bo105()):
+        h0 = hs.Helicopter(p0, components=only)
+        h1 = hs.Helicopter(p0.replace(cant_TR=c), components=only)
+        x = h0.initial_state(altitude=50.0)
+        u = [0.0, 0.0, 0.0, 8 * DEG]
+        F0, F1 = h0.loads(x, u)["F_TR"], h1.loads(x, u)["F_TR"]
+        G = p0.Gamma
+        T = np.linalg.norm(F0)
+        np.testing.assert_allclose(F1, T * np.array([0.0, G * math.cos(c), -math.sin(c)]), rtol=1e-12,
+                                   atol=1e-12 * T)
+        assert F1[2] < 0   # positive cant: thrust tilted up

@@ -198,6 +198,8 @@ typedef struct hs_params {
     double i_HT;             /* horizontal-tail incidence, leading edge up [rad] */
     double i_VT;             /* vertical-tail incidence, positive: side force to starboard
                               * in forward flight at zero sideslip [rad] */
+    double cant_TR;          /* tail-rotor cant about x_b, positive: thrust tilted up; the
+                              * thrust axis is (0, Gamma cos, -sin) [rad] */
 } hs_params_t;
 
 /* Constants derived from the parameters once, at model creation. */
