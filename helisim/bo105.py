@@ -174,6 +174,11 @@ def _spec():
         "i_HT": (_row("tailplane_incidence"), None),
         "i_VT": (_row("fin_incidence"), None),
         "cant_TR": (_row("tail_rotor_cant_angle"), None),
+        # rotor-body coupling (issue 9)
+        "tail_rotor_drive": (_assume("1: the main rotor drives the tail rotor through the gearbox"), 1),
+        "I_hub": (_assume("100 kg m^2: hub, main gear and the two turbines' power sections referred "
+                          "to the rotor shaft (gear ratio 6016/424 rpm, row engine_output_shaft_speed), "
+                          "not in the source"), 100.0),
     }
 
 
@@ -212,7 +217,7 @@ def values() -> dict:
     }
     for k, v in derived.items():
         out[k] = (v, out[k][1])
-    for k in ("Gamma", "N_b", "N_b_TR"):
+    for k in ("Gamma", "N_b", "N_b_TR", "tail_rotor_drive"):
         out[k] = (int(out[k][0]), out[k][1])
     return out
 
