@@ -118,12 +118,13 @@ def variant_vaf(reference: Helicopter, variants: dict, case="hover", *, names=CO
 
 
 def lag_locked(params, frequency: float = 2.0):
-    """``params`` with the lag motion stiffened (a lag spring for about ``frequency``/rev,
-    critically damped): the "lag dynamics off" variant, a stiff-in-plane blade instead of
-    the soft lag hinge.  2/rev: with the lag-body (yaw) coupling of the T-REX, stiffer
-    springs (3/rev and more) make the fixed-step trim and RK4 at 24 steps/rev fail."""
+    """``params`` with the lag motion stiffened (a lag spring for about ``frequency``/rev;
+    the lag damper kept): the "lag dynamics off" variant, a stiff-in-plane blade instead
+    of the soft lag hinge.  2/rev: with the lag-body (yaw) coupling of the T-REX, stiffer
+    springs (3/rev and more) make the fixed-step trim and RK4 at 24 steps/rev fail, and
+    so does a larger damper when the rotor turns freely (its fast rotor-hub mode, about
+    -K_D_zeta N_b / I_hub, must stay inside RK4's stability limit)."""
     from .helicopter import Helicopter as _H
 
     d = _H(params).derived
-    Ib, Om = d["I_beta"], params.Omega_nom
-    return params.replace(K_S_zeta=frequency ** 2 * Ib * Om ** 2, K_D_zeta=2.0 * frequency * Om * Ib)
+    return params.replace(K_S_zeta=frequency ** 2 * d["I_beta"] * params.Omega_nom ** 2)

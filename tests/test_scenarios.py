@@ -36,8 +36,9 @@ def test_variant_vaf_of_the_model_itself_is_100(heli):
 def test_lag_locked_raises_the_lag_stiffness(heli):
     p = sc.lag_locked(heli.params, 2.0)
     Ib, Om = heli.derived["I_beta"], heli.params.Omega_nom
-    assert p.K_S_zeta == pytest.approx(4.0 * Ib * Om ** 2) and p.K_D_zeta == pytest.approx(4.0 * Om * Ib)
-    assert hs.Helicopter(p).trim().converged
+    assert p.K_S_zeta == pytest.approx(4.0 * Ib * Om ** 2) and p.K_D_zeta == heli.params.K_D_zeta
+    h = hs.Helicopter(p)
+    assert h.trim().converged and h.trim(V_N=6.0, V_Z=-6.0, engine="off").converged
 
 
 def test_engine_failure_rotor_decay(heli):
