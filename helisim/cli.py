@@ -103,7 +103,7 @@ def cmd_flight(args, params) -> int:
     heli = Helicopter(params)
     engine = "off" if args.autorotation else "on"
     tr = heli.trim(V_N=args.V_N, V_Z=args.V_Z, altitude=args.altitude, engine=engine)
-    lin = heli.linearize(tr, full=False).reduced
+    lin = heli.linearize(tr, floquet_model=False).reduced
     amp = np.array([0.5, 0.5, 0.5, 1.0]) * args.amplitude * DEG
     t0 = 0.25
 
@@ -280,7 +280,7 @@ def cmd_sweep(args) -> int:
 def cmd_linearize(args) -> int:
     heli = _vehicle(args)
     tr = heli.trim(V_N=args.V_N, V_Z=args.V_Z, altitude=args.altitude)
-    lin = heli.linearize(tr, full=False).reduced
+    lin = heli.linearize(tr, floquet_model=False).reduced
     print(f"helisim: rigid-body linear model at {tr.summary()}")
     print("  modes (eigenvalue, natural frequency, damping, time to double/half):")
     for m in lin.modes:
