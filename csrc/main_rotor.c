@@ -53,6 +53,15 @@
  * blades frozen; momentum_b, angmom_b, kinetic_energy, spring_energy are the whole
  * vehicle's.  The TPP angles (Eq. 38) are diagnostics: least squares on beta_k and
  * beta_dot_k / Omega of all blades.
+ *
+ * Shaft tilt.  F_HB is body axes turned nose-down by gamma_s about y_b (C_SB =
+ * Ry(gamma_s), the identity for the T-REX).  The rotor's view of the body
+ * (velocity, rates, wind, gravity, hub position) is turned into F_HB where it is
+ * formed (rotor_env), and the coupled solve is written in F_HB: the body data
+ * (CG and inertia of the body without blades, the other components' loads, the
+ * held-body accelerations) are turned in, the solved accelerations and the
+ * momenta turned back.  F_MR_aero, M_MR_aero_hub, F_MR_inertial and
+ * M_MR_inertial_hub are reported in F_HB, the other loads in body axes.
  */
 #include "main_rotor.h"
 
@@ -77,6 +86,15 @@ static const double GL_X[5] = {-0.9061798459386639927976, -0.5384693101056830910
 static const double GL_W[5] = {0.2369268850561890875143, 0.4786286704993664680413,
                                0.5688888888888888888889, 0.4786286704993664680413,
                                0.2369268850561890875143};
+
+/* Body axes -> F_HB: C_SB = Ry(gamma_s) (forward tilt, the shaft axis leans ahead). */
+static void shaft_rotation(const hs_params_t *p, double C[9])
+{
+    const double c = cos(p->gamma_s), s = sin(p->gamma_s);
+    C[0] = c;    C[1] = 0.0; C[2] = s;
+    C[3] = 0.0;  C[4] = 1.0; C[5] = 0.0;
+    C[6] = -s;   C[7] = 0.0; C[8] = c;
+}
 
 static void mat3_mul(const double A[9], const double B[9], double C[9])
 {
@@ -157,7 +175,8 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
     hs_mat3_vec(dT6yz, eb, dpsi1);
 
     const double Om = env->Omega;
-    double wxr[3], rH[3] = {p->x_H + kin->P0[0], p->y_H + kin->P0[1], p->z_H + kin->P0[2]};
+    double wxr[3], rH[3] = {env->r_H[0] + kin->P0[0], env->r_H[1] + kin->P0[1],
+                            env->r_H[2] + kin->P0[2]};
     for (int i = 0; i < 3; ++i) {
         kin->Pd0[i] = Om * dpsi0[i] + zd * kin->dzeta0[i];
         kin->Pd1[i] = Om * dpsi1[i] + bd * kin->dbeta1[i] + zd * kin->dzeta1[i];
@@ -343,9 +362,9 @@ static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
     fi->C0 = m->d.C0;
     fi->I_beta = m->d.I_beta;
     fi->Gamma = (double)p->Gamma;
-    fi->x_H = p->x_H;
-    fi->y_H = p->y_H;
-    fi->z_H = p->z_H;
+    fi->x_H = env->r_H[0];
+    fi->y_H = env->r_H[1];
+    fi->z_H = env->r_H[2];
     fi->psi = kin->psi;
     fi->theta = kin->theta;
     fi->beta = kin->beta;
@@ -362,11 +381,15 @@ static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
 }
 
 /* Add a hub load (force F, moment about the hub M) to the CG totals. */
-static void hub_to_cg(const hs_params_t *p, const double F[3], const double M[3],
+static void hub_to_cg(const hs_params_t *p, const double F_HB[3], const double M_HB[3],
                       double Fcg[3], double Mcg[3])
 {
+    /* F, M in F_HB: turned to body axes, moment about the CG added */
     const double rH[3] = {p->x_H, p->y_H, p->z_H};
-    double rxF[3];
+    double C[9], F[3], M[3], rxF[3];
+    shaft_rotation(p, C);
+    hs_mat3T_vec(C, F_HB, F);
+    hs_mat3T_vec(C, M_HB, M);
     hs_cross(rH, F, rxF);
     for (int i = 0; i < 3; ++i) {
         Fcg[i] += F[i];
@@ -379,14 +402,17 @@ static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in
 {
     memset(env, 0, sizeof *env);
     env->Omega = x[HS_OMEGA];
-    for (int i = 0; i < 3; ++i) {
-        env->V_b[i] = x[HS_U + i];
-        env->omega[i] = x[HS_P + i];
-    }
-    double T[9];
+    double C[9], T[9], wind_b[3], g_b[3];
+    const double rH_b[3] = {m->p.x_H, m->p.y_H, m->p.z_H};
+    shaft_rotation(&m->p, C);
+    hs_mat3_vec(C, x + HS_U, env->V_b);
+    hs_mat3_vec(C, x + HS_P, env->omega);
+    hs_mat3_vec(C, rH_b, env->r_H);
     hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
-    hs_mat3T_vec(T, in->wind_E, env->wind_HB);
-    for (int i = 0; i < 3; ++i) env->g_HB[i] = m->p.g * T[6 + i];
+    hs_mat3T_vec(T, in->wind_E, wind_b);
+    hs_mat3_vec(C, wind_b, env->wind_HB);
+    for (int i = 0; i < 3; ++i) g_b[i] = m->p.g * T[6 + i];
+    hs_mat3_vec(C, g_b, env->g_HB);
 }
 
 void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_input_t *in,
@@ -413,9 +439,8 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
     for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &kin[k]);
 
     /* hub velocity relative to the air, advance ratio and axial inflow ratio */
-    const double rH[3] = {p->x_H, p->y_H, p->z_H};
     double wxr[3];
-    hs_cross(env.omega, rH, wxr);
+    hs_cross(env.omega, env.r_H, wxr);
     for (int i = 0; i < 3; ++i) w->Vh[i] = env.V_b[i] + wxr[i] - env.wind_HB[i];
     w->ORv = env.Omega * p->R_rot;
     w->mu = w->mu_z = 0.0;
@@ -469,11 +494,11 @@ static void moment_about_O(const double rH[3], const double L[6], double out[3])
 /* int a_rigid dm and int HP x a_rigid dm of a blade, a_rigid being the
  * acceleration of the element if it were frozen to the body at its place:
  * a_O + omega_dot x rho + omega x (omega x rho), rho = r_H + P0 + r P1. */
-static void rigid_load(const hs_model_t *m, const hs_blade_kin_t *kin, const double aO[3],
-                       const double om[3], const double omd[3], double L[6])
+static void rigid_load(const hs_model_t *m, const double rH[3], const hs_blade_kin_t *kin,
+                       const double aO[3], const double om[3], const double omd[3], double L[6])
 {
     const double Mb = m->p.M_bl, C0 = m->d.C0, Ib = m->d.I_beta;
-    const double rho0[3] = {m->p.x_H + kin->P0[0], m->p.y_H + kin->P0[1], m->p.z_H + kin->P0[2]};
+    const double rho0[3] = {rH[0] + kin->P0[0], rH[1] + kin->P0[1], rH[2] + kin->P0[2]};
     double A0[3], A1[3], t[3], u[3];
     hs_cross(omd, rho0, t);
     hs_cross(om, rho0, u);
@@ -495,16 +520,18 @@ static void rigid_load(const hs_model_t *m, const hs_blade_kin_t *kin, const dou
 }
 
 /* Momentum, angular momentum about O and kinetic energy of the whole vehicle. */
-static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_blade_kin_t *kin,
-                             hs_loads_t *loads)
+static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_rotor_env_t *env,
+                             const double c_body[3], const double I_body[9],
+                             const hs_blade_kin_t *kin, hs_loads_t *loads)
 {
+    /* in F_HB (body data c_body, I_body given there); momenta turned to body axes at the end */
     const hs_derived_t *d = &m->d;
     const double Mb = m->p.M_bl, C0 = d->C0, Ib = d->I_beta, mB = d->mass_body;
-    const double V[3] = {x[HS_U], x[HS_V], x[HS_W]}, om[3] = {x[HS_P], x[HS_Q], x[HS_R]};
+    const double *V = env->V_b, *om = env->omega, *rH = env->r_H;
     double wc[3], Iw[3], cV[3];
-    hs_cross(om, d->c_body, wc);
-    hs_mat3_vec(d->inertia_body, om, Iw);
-    hs_cross(d->c_body, V, cV);
+    hs_cross(om, c_body, wc);
+    hs_mat3_vec(I_body, om, Iw);
+    hs_cross(c_body, V, cV);
     double T = 0.5 * mB * dot3(V, V) + mB * dot3(V, wc) + 0.5 * dot3(om, Iw);
     for (int i = 0; i < 3; ++i) {
         loads->momentum_b[i] = mB * (V[i] + wc[i]);
@@ -512,7 +539,7 @@ static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_blad
     }
     for (int k = 0; k < m->p.N_b; ++k) {
         const hs_blade_kin_t *b = &kin[k];
-        const double rho0[3] = {m->p.x_H + b->P0[0], m->p.y_H + b->P0[1], m->p.z_H + b->P0[2]};
+        const double rho0[3] = {rH[0] + b->P0[0], rH[1] + b->P0[1], rH[2] + b->P0[2]};
         double h0[3], h1[3], h2[3], h3[3];
         hs_cross(rho0, b->V0, h0);
         hs_cross(rho0, b->V1, h1);
@@ -530,6 +557,13 @@ static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_blad
     const double Om = x[HS_OMEGA], G = (double)m->p.Gamma;
     loads->angmom_b[2] += -G * m->p.I_hub * Om;
     loads->kinetic_energy = T + m->p.I_hub * (0.5 * Om * Om - G * om[2] * Om);
+    double C[9], v[3];
+    shaft_rotation(&m->p, C);
+    hs_mat3T_vec(C, loads->momentum_b, v);
+    memcpy(loads->momentum_b, v, sizeof v);
+    hs_mat3T_vec(C, loads->angmom_b, v);
+    memcpy(loads->angmom_b, v, sizeof v);
+    (void)x;
 }
 
 int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w, int omega_free,
@@ -551,9 +585,23 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     double (*Qg)[2] = w->Qg;
     const double *Fa = w->Fa, *Ma_hub = w->Ma_hub, *Vh = w->Vh;
     const double mu = w->mu, mu_z = w->mu_z, ORv = w->ORv;
-    const double rH[3] = {p->x_H, p->y_H, p->z_H};
+    const double rH_b[3] = {p->x_H, p->y_H, p->z_H};   /* body axes */
+    const double *rH = env.r_H;                          /* F_HB, as everything below */
     const double G = (double)p->Gamma;
     const double *V = env.V_b, *om = env.omega, *g = env.g_HB;
+    /* body data in F_HB (shaft tilt; C_SB = identity without it) */
+    double C[9], cB[3], IB[9], Fo[3], Mo[3];
+    shaft_rotation(p, C);
+    {
+        double CI[9], Ct[9];
+        hs_mat3_vec(C, d->c_body, cB);
+        hs_mat3_vec(C, F_other, Fo);
+        hs_mat3_vec(C, M_other, Mo);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) Ct[3 * i + j] = C[3 * j + i];
+        mat3_mul(C, d->inertia_body, CI);
+        mat3_mul(CI, Ct, IB);
+    }
 
     int st = HS_OK;
     /* dynamic inflow forced by the instantaneous blade loads (Eq. 62) */
@@ -568,7 +616,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         if (comp & HS_COMP_GROUND_EFFECT) {
             double T[9], rHo[3];
             hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
-            hs_mat3_vec(T, rH, rHo);
+            hs_mat3_vec(T, rH_b, rHo);
             const double height = -(x[HS_X_Z] + rHo[2]);   /* hub above the ground (z = 0) */
             const double li = fabs(env.lambda[0]) > 1e-6 ? fabs(env.lambda[0]) : 1e-6;
             k_ge = hs_inflow_ground_effect(height / p->R_rot, mu / li);
@@ -596,7 +644,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     memset(A, 0, (size_t)(n * n) * sizeof *A);
     memset(z, 0, (size_t)n * sizeof *z);
 #define AA(i, j) A[(i) * n + (j)]
-    const double mB = d->mass_body, *cB = d->c_body, *IB = d->inertia_body;
+    const double mB = d->mass_body;
     double wV[3], wc[3], wwc[3], IBw[3], wIBw[3], cwV[3];
     hs_cross(om, V, wV);
     hs_cross(om, cB, wc);
@@ -615,8 +663,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             AA(3 + j, i) = -mB * ec[j];       /* c_B x e_i = -(e_i x c_B) */
             AA(3 + i, 3 + j) = IB[3 * i + j];
         }
-        z[i] = F_other[i] + p->mass * g[i] - mB * (wV[i] + wwc[i]);
-        z[3 + i] = M_other[i] - wIBw[i] - mB * cwV[i];
+        z[i] = Fo[i] + p->mass * g[i] - mB * (wV[i] + wwc[i]);
+        z[3 + i] = Mo[i] - wIBw[i] - mB * cwV[i];
         S[i] = mB * cB[i];
     }
     if (loads_on)
@@ -706,16 +754,29 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         AA(Z_OMEGA, Z_OMEGA) = 1.0;
         z[Z_OMEGA] = 0.0;
     }
-    if (!body_free || !loads_on)   /* held body, or a body that does not feel the rotor */
+    if (!body_free || !loads_on) {   /* held body, or a body that does not feel the rotor */
+        double ab[6] = {0, 0, 0, 0, 0, 0};
+        if (body_free) {   /* the Table-1 rigid body's accelerations, turned into F_HB */
+            const double lin[3] = {xdot[HS_U], xdot[HS_V], xdot[HS_W]};
+            const double ang[3] = {xdot[HS_P], xdot[HS_Q], xdot[HS_R]};
+            hs_mat3_vec(C, lin, ab);
+            hs_mat3_vec(C, ang, ab + 3);
+        }
         for (int i = 0; i < 6; ++i) {
             for (int j = 0; j < n; ++j) AA(i, j) = 0.0;
             AA(i, i) = 1.0;
-            z[i] = body_free ? xdot[BODY_ACC[i]] : 0.0;
+            z[i] = ab[i];
         }
+    }
 #undef AA
     st = hs_linalg_solve(n, 1, A, z);
     if (st != HS_OK) return st;
-    for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = z[j];
+    {   /* body accelerations back to body axes */
+        double ab[6];
+        hs_mat3T_vec(C, z, ab);
+        hs_mat3T_vec(C, z + 3, ab + 3);
+        for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = ab[j];
+    }
     xdot[HS_OMEGA] = z[Z_OMEGA];
     for (int k = 0; k < nb; ++k) {
         const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
@@ -740,7 +801,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             hs_blade_inertia_t bi;
             hs_blade_inertial_terms(&fi, &bi);
             double L[6], Lr[6];
-            rigid_load(m, &kin[k], aO, om, omd, Lr);
+            rigid_load(m, rH, &kin[k], aO, om, omd, Lr);
             for (int i = 0; i < 6; ++i) {
                 L[i] = bi.L0[i] + bi.Lacc[6][i] * z[Z_OMEGA] + bi.Lb[i] * z[Z_BLADE(k)]
                      + bi.Lz[i] * z[Z_BLADE(k) + 1];
@@ -767,7 +828,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             loads->F_total[i] = F_other[i] + loads->F_MR[i];
             loads->M_total[i] = M_other[i] + loads->M_MR[i];
         }
-        vehicle_momentum(m, x, kin, loads);
+        vehicle_momentum(m, x, &env, cB, IB, kin, loads);
         /* the drive torque: Q_drive when free, what the governor supplies otherwise */
         double q = -rot_rhs;
         for (int j = 0; j < n; ++j) q += rot_row[j] * z[j];
