@@ -15,19 +15,24 @@ if get_option('lapacke') == 'system'
   lapacke_args = []
   rpath = ''
 else
-  ob_inc = run_command(py, '-c',
-    'import scipy_openblas32 as s; print(s.get_include_dir())', check: true).stdout().strip()
-  ob_lib = run_command(py, '-c',
-    'import scipy_openblas32 as s; print(s.get_lib_dir())', check: true).stdout().strip()
-  ob_name = run_command(py, '-c',
-    'import scipy_openblas32 as s; print(s.get_library())', check: true).stdout().strip()
+  ob = run_command(py, '-c',
+    'import scipy_openblas32 as s; print(s.get_include_dir()); print(s.get_lib_dir()); print(s.get_library())',
+    check: true).stdout().strip().split('\n')
+  ob_inc = ob[0]
+  ob_lib = ob[1]
+  ob_name = ob[2]
+  # -L/-l rather than the library's absolute path: meson would otherwise keep
+  # the build environment's lib folder in the installed RUNPATH.
   lapacke_dep = declare_dependency(
     compile_args: ['-I' + ob_inc],
-    dependencies: cc.find_library(ob_name, dirs: [ob_lib]))
+    link_args: ['-L' + ob_lib, '-l' + ob_name])
   lapacke_args = ['-DHS_SCIPY_OPENBLAS=1']
-  # helisim/_core.so -> site-packages/scipy_openblas32/lib; helisim/__init__.py
-  # also preloads the library, so other layouts work too.
-  rpath = '$ORIGIN/../scipy_openblas32/lib'
+  # The library travels inside the package, next to helisim/_core*.so, found
+  # through an $ORIGIN RUNPATH: scipy-openblas32 is a build requirement only.
+  # (auditwheel repair moves it to helisim.libs/ and rewrites the RUNPATH.)
+  install_data(ob_lib / 'lib' + ob_name + '.so',
+    install_dir: py.get_install_dir() / 'helisim')
+  rpath = '$ORIGIN'
 endif
 
 inc = include_directories('csrc/include', 'csrc')

@@ -11,11 +11,23 @@ The physics is a C core (``csrc/``) reached through the CPython/NumPy binding
 Units are SI and angles radians.  Body axes are x forward, y right, z down;
 positions and velocities in F_o are north-east-DOWN (x_Z = -altitude).
 """
-from ._openblas import preload as _preload
+import os as _os
 
-_preload()
+from ._openblas import load_core as _load_core
 
-from . import _core  # noqa: E402,F401  (helisim._core: the C binding)
+try:
+    _core = _load_core()  # helisim._core: the C binding
+except ModuleNotFoundError as _e:
+    if _e.name != "helisim._core":
+        raise
+    _src = _os.path.dirname(_os.path.dirname(_os.path.abspath(__file__)))
+    _hint = (f"you are importing it from the source tree {_src}: run Python from another folder"
+             if _os.path.exists(_os.path.join(_src, "meson.build")) else "reinstall helisim")
+    raise ImportError(
+        f"helisim's C extension (helisim._core) is not built; {_hint}, after "
+        "'pip install .' (or, for development, 'pip install --no-build-isolation -e .' "
+        "with the build requirements: see README)") from None
+
 from ._core import HelisimError, ParameterError, SimulationError  # noqa: E402
 from .params import Params  # noqa: E402
 from .state import (  # noqa: E402

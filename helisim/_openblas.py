@@ -1,26 +1,68 @@
-"""Locate and load the LAPACKE/OpenBLAS library the C core was linked against.
+"""The LAPACKE/OpenBLAS copy that travels inside the package, kept single-threaded.
 
-The extension ``helisim._core`` needs ``libscipy_openblas.so`` from the pinned
-``scipy-openblas32`` wheel.  Its run-time search path points at the wheel's
-usual place beside helisim in ``site-packages``; loading the library here
-first, from wherever Python finds the ``scipy_openblas32`` package, makes the
-import work for any install layout (user site, virtual environments, editable
-builds).  A build against a system LAPACKE does not need this and the module
-is then a no-op.
+The default build links ``helisim._core`` against the ``scipy_``-prefixed
+OpenBLAS of the pinned ``scipy-openblas32`` wheel and installs that library
+inside the package: ``helisim/libscipy_openblas.so`` beside the extension
+(source installs, RUNPATH ``$ORIGIN``), or ``helisim.libs/`` in a wheel
+repaired by ``auditwheel``.  The wheel ``scipy-openblas32`` is therefore a
+build requirement only.  Its symbols are prefixed, so it coexists with the
+OpenBLAS copies of NumPy and SciPy.
+
+The core's matrices are tiny (at most a few dozen rows), so a thread pool
+only costs: :func:`load_core` imports the extension with
+``OPENBLAS_NUM_THREADS=1`` in the environment, so the library creates no
+worker threads when it loads (the environment is restored afterwards, and
+NumPy is imported first, so NumPy's own OpenBLAS is unaffected), then also
+sets the count to one through ``scipy_openblas_set_num_threads``.  A build
+against a system LAPACKE (``-Dlapacke=system``) has no bundled copy, and
+nothing is done.
 """
 from __future__ import annotations
 
 import ctypes
+import glob
+import importlib
 import os
+from types import ModuleType
+
+_PKG = os.path.dirname(os.path.abspath(__file__))
 
 
-def preload() -> None:
+def library_path() -> str | None:
+    """Path of the bundled OpenBLAS library, or None (system-LAPACKE build)."""
+    for pattern in (os.path.join(_PKG, "libscipy_openblas*.so*"),
+                    os.path.join(os.path.dirname(_PKG), "helisim.libs", "libscipy_openblas*.so*")):
+        found = sorted(glob.glob(pattern))
+        if found:
+            return found[0]
+    return None
+
+
+def _library() -> ctypes.CDLL | None:
+    path = library_path()
+    return None if path is None else ctypes.CDLL(path)
+
+
+def num_threads() -> int | None:
+    """Threads the bundled OpenBLAS uses (None without a bundled copy)."""
+    lib = _library()
+    return None if lib is None else int(lib.scipy_openblas_get_num_threads())
+
+
+def load_core() -> ModuleType:
+    """Import and return ``helisim._core`` with its OpenBLAS limited to one thread."""
+    import numpy  # noqa: F401  (NumPy's OpenBLAS loads before the variable is set)
+
+    saved = os.environ.get("OPENBLAS_NUM_THREADS")
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
     try:
-        import scipy_openblas32
-    except ImportError:  # built with -Dlapacke=system: nothing to load
-        return
-    libdir = scipy_openblas32.get_lib_dir()
-    name = f"lib{scipy_openblas32.get_library()}.so"
-    path = os.path.join(libdir, name)
-    if os.path.exists(path):
-        ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+        core = importlib.import_module("helisim._core")
+    finally:
+        if saved is None:
+            del os.environ["OPENBLAS_NUM_THREADS"]
+        else:
+            os.environ["OPENBLAS_NUM_THREADS"] = saved
+    lib = _library()
+    if lib is not None:
+        lib.scipy_openblas_set_num_threads(1)
+    return core
