@@ -32,6 +32,9 @@ else
   # (auditwheel repair moves it to helisim.libs/ and rewrites the RUNPATH.)
   install_data(ob_lib / 'lib' + ob_name + '.so',
     install_dir: py.get_install_dir() / 'helisim')
+  # (An editable install loads the extension from the build folder, where
+  # helisim/_openblas.py finds the library in the scipy-openblas32 build
+  # requirement instead.)
   rpath = '$ORIGIN'
 endif
 

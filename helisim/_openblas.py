@@ -23,18 +23,24 @@ import ctypes
 import glob
 import importlib
 import os
+import sys
 from types import ModuleType
 
 _PKG = os.path.dirname(os.path.abspath(__file__))
 
 
 def library_path() -> str | None:
-    """Path of the bundled OpenBLAS library, or None (system-LAPACKE build)."""
+    """Path of the bundled OpenBLAS library, or None (system-LAPACKE build).
+
+    In an editable install, the library of the scipy-openblas32 build requirement."""
     for pattern in (os.path.join(_PKG, "libscipy_openblas*.so*"),
                     os.path.join(os.path.dirname(_PKG), "helisim.libs", "libscipy_openblas*.so*")):
         found = sorted(glob.glob(pattern))
         if found:
             return found[0]
+    ob = sys.modules.get("scipy_openblas32")  # imported by _preload_build_requirement
+    if ob is not None:
+        return os.path.join(ob.get_lib_dir(), f"lib{ob.get_library()}.so")
     return None
 
 
@@ -49,6 +55,19 @@ def num_threads() -> int | None:
     return None if lib is None else int(lib.scipy_openblas_get_num_threads())
 
 
+def _preload_build_requirement() -> None:
+    """Editable installs: the extension lives in meson's build folder, without the
+    bundled copy beside it; load the library from the scipy-openblas32 build
+    requirement (same soname), so that the extension's dependency resolves to it."""
+    try:
+        import scipy_openblas32  # type: ignore[import-untyped]
+    except ImportError:
+        raise ImportError("helisim._core cannot find libscipy_openblas.so: reinstall helisim, or for an "
+                          "editable install, install its build requirements (see README)") from None
+    path = os.path.join(scipy_openblas32.get_lib_dir(), f"lib{scipy_openblas32.get_library()}.so")
+    ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+
+
 def load_core() -> ModuleType:
     """Import and return ``helisim._core`` with its OpenBLAS limited to one thread."""
     import numpy  # noqa: F401  (NumPy's OpenBLAS loads before the variable is set)
@@ -56,7 +75,13 @@ def load_core() -> ModuleType:
     saved = os.environ.get("OPENBLAS_NUM_THREADS")
     os.environ["OPENBLAS_NUM_THREADS"] = "1"
     try:
-        core = importlib.import_module("helisim._core")
+        try:
+            core = importlib.import_module("helisim._core")
+        except ImportError as e:
+            if "libscipy_openblas" not in str(e):
+                raise
+            _preload_build_requirement()
+            core = importlib.import_module("helisim._core")
     finally:
         if saved is None:
             del os.environ["OPENBLAS_NUM_THREADS"]

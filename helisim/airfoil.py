@@ -73,6 +73,7 @@ if __package__:
 else:
     _spec = importlib.util.spec_from_file_location("_helisim_tablefile",
                                                    Path(__file__).with_name("_tablefile.py"))
+    assert _spec is not None and _spec.loader is not None
     _tf = importlib.util.module_from_spec(_spec)
     _spec.loader.exec_module(_tf)
 

@@ -46,6 +46,7 @@ def plot_rotor_stand(hist: TimeHistory, heli: Helicopter, path: str, title: str)
     ax[0, 0].set_ylabel("flap beta [deg]")
     ax[0, 1].set_ylabel("lag zeta [deg]")
     L = hist.loads
+    assert L is not None  # the run recorded its loads
     ax[1, 0].plot(hist.t, L["thrust"], label="thrust [N]")
     ax[1, 0].axhline(heli.params.mass * heli.params.g, color="k", lw=0.8, ls="--", label="weight")
     ax[1, 0].set_ylabel("thrust [N]")
@@ -161,6 +162,7 @@ def cmd_simulate(args) -> int:
     hist = simulate(heli, x0, args.t_end, u=controls, record_loads=True, progress=args.progress)
     rev = 2 * np.pi / params.Omega_nom
     L = hist.loads
+    assert L is not None  # the run recorded its loads
 
     def rev_mean(key, t_end, col=None):
         sel = (hist.t > t_end - rev) & (hist.t <= t_end)

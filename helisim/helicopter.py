@@ -112,8 +112,8 @@ class Helicopter:
 
             if not isinstance(fuselage, FuselageTable):
                 raise TypeError(f"fuselage must be a helisim.fuselage.FuselageTable, got {type(fuselage).__name__}")
-            g = fuselage.grid()
-            fus_args = (g.n_alpha, g.alpha0, g.dalpha, g.n_beta, g.beta0, g.dbeta, np.ascontiguousarray(g.c))
+            fg = fuselage.grid()
+            fus_args = (fg.n_alpha, fg.alpha0, fg.dalpha, fg.n_beta, fg.beta0, fg.dbeta, np.ascontiguousarray(fg.c))
         if inflow not in self.INFLOW_MODELS:
             raise ValueError(f"inflow must be one of {', '.join(map(repr, self.INFLOW_MODELS))}, got {inflow!r}")
         if engine not in self.ENGINE_MODES:

@@ -158,7 +158,7 @@ def linearize(heli, trim_result, *, full: bool = True, reduced: bool = True,
         if failed:
             idx.append(S.Omega)
             names.append("Omega")
-        idx = np.array(idx)
+        idx = np.array(idx)  # type: ignore[assignment]
         # Euler-angle rates come from the kinematics (Eq. 4), averaged with the rest
 
         def avg(z, u):
@@ -168,7 +168,7 @@ def linearize(heli, trim_result, *, full: bool = True, reduced: bool = True,
             return a["xdot"][idx]
 
         z0 = x0[idx]
-        A = _central(lambda z: avg(z, u0), z0, np.full(idx.size, 1e-3))
+        A = _central(lambda z: avg(z, u0), z0, np.full(len(idx), 1e-3))
         B = _central(lambda u: avg(z0, u), u0, np.full(4, 1e-3))
         lin_red = LinearModel(A, B, tuple(names), CONTROL_NAMES)
     return Linearization(lin_full, lin_red, trim_result)

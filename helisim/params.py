@@ -12,7 +12,7 @@ import json
 import math
 import tomllib
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import _core
 from ._core import ParameterError
@@ -71,12 +71,12 @@ class _ParamsMethods:
         8.0
         """
         _unknown(overrides)
-        return cls(**{**_TREX, **overrides})
+        return cls(**{**_TREX, **overrides})  # type: ignore[return-value]
 
     def replace(self, **changes: Any) -> "Params":
         """A copy with some parameters changed (validated)."""
         _unknown(changes)
-        return dataclasses.replace(self, **changes)
+        return dataclasses.replace(self, **changes)  # type: ignore[type-var,return-value]
 
     def to_dict(self) -> dict[str, Any]:
         """All parameters as a flat ``{name: value}`` dict."""
@@ -99,7 +99,7 @@ class _ParamsMethods:
             missing = [n for n in _NAMES if n not in flat]
             if missing:
                 raise ParameterError(f"missing parameters: {', '.join(missing)}")
-        return cls(**{**_TREX, **flat})
+        return cls(**{**_TREX, **flat})  # type: ignore[return-value]
 
     def to_file(self, path: str | Path) -> Path:
         """Write to ``.json`` or ``.toml`` (chosen by the suffix); round-trips exactly."""
@@ -169,4 +169,12 @@ def _make_params_class():
     return cls
 
 
-Params = _make_params_class()
+if TYPE_CHECKING:
+    class Params(_ParamsMethods):
+        """Static view of the generated dataclass for type checkers: one attribute
+        per entry of the C core's parameter table (float, or int for counts)."""
+
+        def __init__(self, **values: float | int) -> None: ...
+        def __getattr__(self, name: str) -> Any: ...
+else:
+    Params = _make_params_class()

@@ -245,7 +245,8 @@ def trim_sweep(heli, axis: str, values, *, progress: bool = True, **kwargs) -> T
         it = tqdm(values, desc=f"trim sweep {axis}", unit="pt")
     results, guess = [], kwargs.pop("guess", None)
     for v in it:
-        res = trim(heli, **{axis: float(v)}, guess=guess, **kwargs)
+        point: dict[str, Any] = {axis: float(v)}
+        res = trim(heli, **point, guess=guess, **kwargs)
         results.append(res)
         guess = res
     return TrimSweep(axis, values, tuple(results))

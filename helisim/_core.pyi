@@ -1,0 +1,140 @@
+# Type stub of the C extension helisim._core (csrc/python/coremodule.c).
+# tests/test_typing.py checks that every public name of the module is here and
+# the reverse; update both together.
+from typing import Any, Final
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+_F64 = NDArray[np.float64]
+
+class HelisimError(Exception): ...
+class ParameterError(HelisimError, ValueError): ...
+class SimulationError(HelisimError, RuntimeError): ...
+
+class Model:
+    """Immutable C model (hs_model_t); params is a dict overriding the T-REX values."""
+
+    def __init__(
+        self,
+        params: dict[str, float | int] | None = None,
+        *,
+        components: int | None = None,
+        airfoil: tuple[Any, ...] | None = None,
+        inflow: int = ...,
+        engine: int = ...,
+        fuselage: tuple[Any, ...] | None = None,
+    ) -> None: ...
+    @property
+    def nx(self) -> int: ...
+    @property
+    def params(self) -> dict[str, float | int]: ...
+    @property
+    def derived(self) -> dict[str, float]: ...
+    @property
+    def state_names(self) -> tuple[str, ...]: ...
+    def derivative(
+        self,
+        x: ArrayLike,
+        u: ArrayLike,
+        *,
+        t: float = 0.0,
+        wind: ArrayLike | None = None,
+        force: ArrayLike | None = None,
+        moment: ArrayLike | None = None,
+        engine_failed: object = False,
+    ) -> _F64: ...
+    def step(
+        self,
+        x: ArrayLike,
+        u: ArrayLike,
+        dt: float | None = None,
+        n: int = 1,
+        *,
+        t: float = 0.0,
+        wind: ArrayLike | None = None,
+        force: ArrayLike | None = None,
+        moment: ArrayLike | None = None,
+        engine_failed: object = False,
+    ) -> _F64: ...
+    def loads(
+        self,
+        x: ArrayLike,
+        u: ArrayLike,
+        *,
+        t: float = 0.0,
+        wind: ArrayLike | None = None,
+        force: ArrayLike | None = None,
+        moment: ArrayLike | None = None,
+        engine_failed: object = False,
+    ) -> dict[str, Any]: ...
+    def blade_kinematics(self, x: ArrayLike, u: ArrayLike, k: int) -> dict[str, Any]: ...
+    def trim(
+        self,
+        V_ned: ArrayLike,
+        *,
+        pqr: ArrayLike | None = None,
+        psi: float = 0.0,
+        altitude: float = 30.0,
+        wind: ArrayLike | None = None,
+        autorotation: bool = False,
+        guess: ArrayLike | None = None,
+        x_guess: ArrayLike | None = None,
+        settle_revs: int = 8,
+        max_iter: int = 40,
+        tol: float = 1e-4,
+    ) -> dict[str, Any]: ...
+    def periodic_average(
+        self,
+        x: ArrayLike,
+        u: ArrayLike,
+        settle_revs: int = 6,
+        hold_omega: bool = True,
+        *,
+        wind: ArrayLike | None = None,
+        engine_failed: object = False,
+    ) -> dict[str, Any]: ...
+
+class Dryden:
+    """Per-vehicle Dryden turbulence generator (MIL-F-8785C)."""
+
+    def __init__(self, seed: int = 0) -> None: ...
+    @property
+    def params(self) -> tuple[_F64, _F64]: ...
+    def set_low_altitude(self, altitude: float, W20: float, /) -> None: ...
+    def set_params(self, sigma: ArrayLike, L: ArrayLike, /) -> None: ...
+    def step(self, airspeed: float, dt: float, /) -> _F64: ...
+
+def param_table() -> tuple[tuple[str, str, str, str, str], ...]: ...
+def trex_params() -> dict[str, float | int]: ...
+def validate_params(values: dict[str, Any], /) -> None: ...
+def T_ob(phi: float, theta: float, psi: float, /) -> _F64: ...
+def linsolve(A: ArrayLike, b: ArrayLike, /) -> _F64: ...
+def strerror(status: int, /) -> str: ...
+def eig(A: ArrayLike, /) -> tuple[_F64, _F64, _F64]: ...
+
+FIXED_STATE_NAMES: Final[tuple[str, ...]]
+BLADE_STATE_NAMES: Final[tuple[str, ...]]
+CONTROL_NAMES: Final[tuple[str, ...]]
+COMP_ROTOR_DYNAMICS: Final[int]
+COMP_ROTOR_AERO: Final[int]
+COMP_ROTOR_LOADS: Final[int]
+COMP_RIGID_BODY: Final[int]
+COMP_GROUND_EFFECT: Final[int]
+COMP_ACTUATORS: Final[int]
+COMP_TAIL_ROTOR: Final[int]
+COMP_FUSELAGE: Final[int]
+COMP_EMPENNAGE: Final[int]
+COMP_GROUND_CONTACT: Final[int]
+COMP_ALL: Final[int]
+COMP_DEFAULT: Final[int]
+INFLOW_DYNAMIC: Final[int]
+INFLOW_UNIFORM: Final[int]
+ENGINE_GOVERNED: Final[int]
+ENGINE_LIMITED: Final[int]
+ENGINE_OFF: Final[int]
+X_BLADE0: Final[int]
+BLADE_NSTATE: Final[int]
+MAX_BLADES: Final[int]
+NU: Final[int]
+C_VERSION: Final[str]
