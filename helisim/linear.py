@@ -20,11 +20,13 @@ larger h = 1e-3 keeps it below the truncation error.
 """
 from __future__ import annotations
 
+import html
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import _core
+from ._display import Table, html_table
 from .state import StateIndex as S
 
 REDUCED_STATES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
@@ -49,6 +51,18 @@ class Mode:
              f"T1/2 = {self.time_to_half:.3f} s" if self.time_to_half is not None else "neutral")
         return (f"{s.real:+9.4f} {s.imag:+9.4f}j  wn {self.frequency:8.4f} rad/s  "
                 f"zeta {self.damping:+.3f}  {t}  [{', '.join(self.dominant)}]")
+
+
+_MODE_HEADER = ("eigenvalue [1/s]", "frequency [rad/s]", "damping", "time to double / half [s]",
+                "dominant states")
+
+
+def _mode_row(m: Mode) -> tuple[str, ...]:
+    s = m.eigenvalue
+    t = (f"T2 = {m.time_to_double:.3f}" if m.time_to_double is not None else
+         f"T1/2 = {m.time_to_half:.3f}" if m.time_to_half is not None else "neutral")
+    return (f"{s.real:+.4f} {s.imag:+.4f}j", f"{m.frequency:.4f}", f"{m.damping:+.3f}", t,
+            ", ".join(m.dominant))
 
 
 def modes(A: np.ndarray, names) -> list[Mode]:
@@ -96,24 +110,59 @@ class LinearModel:
         """Times to double amplitude [s] of the unstable modes."""
         return [m.time_to_double for m in self.modes if m.time_to_double is not None]
 
-    def mode_table(self) -> str:
-        return "\n".join(str(m) for m in self.modes)
+    def mode_table(self) -> Table:
+        """The modes, one per line (a ``str``; a notebook shows it as an HTML table)."""
+        ms = self.modes
+        return Table("\n".join(str(m) for m in ms), _MODE_HEADER, [_mode_row(m) for m in ms],
+                     f"modes of the {len(self.states)}-state model")
+
+    def __repr__(self) -> str:
+        t2 = self.time_to_double()
+        fastest = f", fastest time to double {min(t2):.3f} s" if t2 else ""
+        return (f"LinearModel({len(self.states)} states, {len(self.inputs)} inputs, "
+                f"{len(t2)} unstable modes{fastest})")
+
+    def _repr_html_(self) -> str:
+        return self.mode_table()._repr_html_()
 
     def to_statespace(self):
-        """A python-control StateSpace (C = identity, D = 0); needs python-control."""
+        """This model as a python-control ``StateSpace`` (needs ``pip install control``).
+
+        x_dot = A x + B u, y = x (C = identity, D = 0), in deviations from the trim
+        point, SI units and radians.  The signals are named: states and outputs
+        by :attr:`states` (e.g. ``"u"``, ``"q"``, ``"beta_0"``), inputs by
+        :attr:`inputs` (``"theta_0"``, ``"theta_1c"``, ``"theta_1s"``,
+        ``"theta_TR"``), so ``sys[["q"], ["theta_1s"]]``-style indexing and
+        ``control.interconnect`` can use names.
+        """
         try:
             import control
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_statespace() needs python-control (pip install control)") from e
         n, m = self.B.shape
-        return control.ss(self.A, self.B, np.eye(n), np.zeros((n, m)))
+        return control.ss(self.A, self.B, np.eye(n), np.zeros((n, m)), states=list(self.states),
+                          inputs=list(self.inputs), outputs=list(self.states))
 
 
 @dataclass(frozen=True)
 class Linearization:
+    """The linear models about one trim point: ``full`` and ``reduced`` (either may be None)."""
+
     full: LinearModel | None
     reduced: LinearModel | None
     trim: object
+
+    def __repr__(self) -> str:
+        return f"Linearization(full={self.full!r}, reduced={self.reduced!r}, trim={self.trim!r})"
+
+    def _repr_html_(self) -> str:
+        parts = [f"<p>{html.escape(repr(self.trim))}</p>"]
+        for label, lm in (("reduced", self.reduced), ("full", self.full)):
+            if lm is not None:
+                ms = lm.modes
+                parts.append(html_table(_MODE_HEADER, [_mode_row(m) for m in ms],
+                                        f"{label} model: {len(lm.states)} states"))
+        return "".join(parts)
 
 
 def _central(f, x0, h):

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from . import _core
 from ._core import ParameterError
+from ._display import Table, html_table
 
 _TABLE = _core.param_table()  # (name, unit, group, doc, kind)
 _TREX = _core.trex_params()
@@ -133,12 +134,20 @@ class _ParamsMethods:
         return cls.from_dict(data, strict=strict)
 
     @staticmethod
-    def describe() -> str:
-        """A table of every parameter: group, name, T-REX value, unit, description."""
+    def describe() -> Table:
+        """A table of every parameter: group, name, T-REX value, unit, description.
+
+        A ``str`` (print it); a notebook shows it as an HTML table."""
         rows = [f"{'group':<12} {'name':<18} {'T-REX':>12}  {'unit':<10} description"]
         for name, unit, group, doc, kind in _TABLE:
             rows.append(f"{group:<12} {name:<18} {_TREX[name]!s:>12}  {unit:<10} {doc}")
-        return "\n".join(rows)
+        return Table("\n".join(rows), ("group", "name", "T-REX", "unit", "description"),
+                     [(g, n, _TREX[n], u, d) for n, u, g, d, k in _TABLE], "helisim parameters")
+
+    def _repr_html_(self) -> str:
+        """These parameters as an HTML table (name, value, unit, T-REX default, description)."""
+        rows = [(n, getattr(self, n), u, _TREX[n], d) for n, u, g, d, k in _TABLE]
+        return html_table(("name", "value", "unit", "T-REX", "description"), rows, "Params")
 
 
 def _make_params_class():

@@ -63,10 +63,33 @@ class TimeHistory:
         """Height above the ground [m] (= -x_Z)."""
         return -self["x_Z"]
 
+    def __repr__(self) -> str:
+        return (f"TimeHistory({len(self.t)} samples, t = {self.t[0]:g} .. {self.t[-1]:g} s, "
+                f"{len(self.state_names)} states, loads {'recorded' if self.loads else 'not recorded'})")
+
+    #: Rigid-body states shown by the HTML table, with their display scale and unit.
+    _TABLE_STATES = (("x_N", 1.0, "m"), ("x_E", 1.0, "m"), ("x_Z", 1.0, "m"), ("u", 1.0, "m/s"),
+                     ("v", 1.0, "m/s"), ("w", 1.0, "m/s"), ("phi", 180 / np.pi, "deg"),
+                     ("theta", 180 / np.pi, "deg"), ("psi", 180 / np.pi, "deg"),
+                     ("p", 180 / np.pi, "deg/s"), ("q", 180 / np.pi, "deg/s"),
+                     ("r", 180 / np.pi, "deg/s"), ("Omega", 1.0, "rad/s"))
+
+    def _repr_html_(self) -> str:
+        from ._display import html_table
+
+        rows = []
+        for name, scale, unit in self._TABLE_STATES:
+            if name in self.state_names:
+                v = self[name] * scale
+                rows.append((name, unit, f"{v[0]:.4g}", f"{v[-1]:.4g}", f"{v.min():.4g}", f"{v.max():.4g}"))
+        return html_table(("state", "unit", "initial", "final", "min", "max"), rows, repr(self))
+
     def plot(self, path: str | Path | None = None, *, title: str = "helisim simulation"):
         """Plot attitude, rates, body velocities and position against time.
 
-        Returns the matplotlib Figure; saves it to ``path`` when given (PNG, PDF, SVG).
+        Returns the matplotlib Figure, closed in pyplot (a notebook cell ending
+        with this call shows it once; ``plt.show()`` does not show it); saves it
+        to ``path`` when given (PNG, PDF, SVG).
         """
         import matplotlib
 
@@ -100,6 +123,7 @@ class TimeHistory:
         fig.tight_layout()
         if path is not None:
             fig.savefig(path, dpi=110)
+        plt.close(fig)
         return fig
 
 
@@ -137,7 +161,8 @@ def simulate(heli: Helicopter, x0, t_end: float, *, u: Signal = None, dt: float 
     turbulence : helisim.turbulence.Dryden, optional
         Gust generator; its gusts are added to ``wind`` (held over each step).
     progress : bool
-        Show a tqdm progress bar.
+        Show a tqdm progress bar (in a notebook, or on a terminal; nothing when
+        the output goes elsewhere).
     """
     if not isinstance(heli, Helicopter):
         raise TypeError("heli must be a helisim.Helicopter")
@@ -187,9 +212,9 @@ def simulate(heli: Helicopter, x0, t_end: float, *, u: Signal = None, dt: float 
     record_loads_at(0.0, x, us[0])
     steps = range(n)
     if progress:
-        from tqdm.auto import tqdm
+        from ._display import progress as _progress
 
-        steps = tqdm(steps, desc="simulate", unit="step")
+        steps = _progress(steps, desc="simulate", unit="step")  # type: ignore[assignment]
     t = 0.0
     for k in steps:
         uk = uf(t, x)

@@ -13,6 +13,8 @@ from typing import Any
 import numpy as np
 
 from ._core import HelisimError
+from ._display import Table, html_table
+from ._display import progress as _progress
 
 DEG = np.pi / 180.0
 
@@ -101,12 +103,40 @@ class TrimResult:
     def theta_TR(self) -> float:
         return float(self.controls[3])
 
-    def summary(self) -> str:
+    def _rows(self) -> list[tuple[str, str, str]]:
         c = self.controls / DEG
-        return (f"trim V=({self.V_N:g}, {self.V_E:g}, {self.V_Z:g}) m/s engine {self.engine}: "
+        rows = [("V_N, V_E, V_Z (up)", f"{self.V_N:g}, {self.V_E:g}, {self.V_Z:g}", "m/s"),
+                ("engine", self.engine, ""),
+                ("theta_0, theta_1c, theta_1s, theta_TR", ", ".join(f"{v:.3f}" for v in c), "deg"),
+                ("phi, theta", f"{self.phi / DEG:.3f}, {self.theta / DEG:.3f}", "deg"),
+                ("Omega", f"{self.Omega:.2f}", "rad/s"),
+                ("P_MR, P_TR", f"{self.power:.1f}, {self.power_TR:.1f}", "W"),
+                ("thrust, torque", f"{self.thrust:.2f}, {self.torque:.3f}", "N, N m"),
+                ("residual (max), iterations", f"{self.residual_norm:.2e}, {self.iterations}", ""),
+                ("converged", str(self.converged), "")]
+        if self.at_limit:
+            rows.append(("at the limit", ", ".join(self.at_limit), ""))
+        return rows
+
+    def __repr__(self) -> str:
+        c = self.controls / DEG
+        return (f"TrimResult(V=({self.V_N:g}, {self.V_E:g}, {self.V_Z:g}) m/s, engine {self.engine}, "
+                f"controls=[{', '.join(f'{v:.3f}' for v in c)}] deg, phi={self.phi / DEG:.3f} deg, "
+                f"theta={self.theta / DEG:.3f} deg, P_MR={self.power:.1f} W, "
+                f"{'converged' if self.converged else 'NOT converged'} in {self.iterations} it)")
+
+    def _repr_html_(self) -> str:
+        return html_table(("quantity", "value", "unit"), self._rows(), "trimmed flight condition")
+
+    def summary(self) -> Table:
+        """One line with the trim's controls, attitude, rotor speed and power (a ``str``;
+        a notebook shows it as a table)."""
+        c = self.controls / DEG
+        return Table(f"trim V=({self.V_N:g}, {self.V_E:g}, {self.V_Z:g}) m/s engine {self.engine}: "
                 f"theta_0 {c[0]:.3f}, theta_1c {c[1]:.3f}, theta_1s {c[2]:.3f}, theta_TR {c[3]:.3f} deg; "
                 f"phi {self.phi / DEG:.3f}, theta {self.theta / DEG:.3f} deg; Omega {self.Omega:.2f} rad/s; "
-                f"P_MR {self.power:.1f} W; residual {self.residual_norm:.2e} in {self.iterations} it")
+                f"P_MR {self.power:.1f} W; residual {self.residual_norm:.2e} in {self.iterations} it",
+                     ("quantity", "value", "unit"), self._rows(), "trimmed flight condition")
 
 
 _UNKNOWNS = ("theta_0", "theta_1c", "theta_1s", "theta_TR", "phi", "theta", "Omega")
@@ -195,8 +225,23 @@ class TrimSweep:
         Omega, power, power_TR, thrust, torque, residual_norm."""
         return np.array([getattr(r, name) for r in self.results])
 
+    def __repr__(self) -> str:
+        return (f"TrimSweep({self.axis} = {self.values[0]:g} .. {self.values[-1]:g} m/s, "
+                f"{len(self.results)} points)")
+
+    def _repr_html_(self) -> str:
+        rows = [(f"{r.V_N:g}, {r.V_E:g}, {r.V_Z:g}", *(f"{v / DEG:.3f}" for v in r.controls),
+                 f"{r.phi / DEG:.3f}", f"{r.theta / DEG:.3f}", f"{r.power:.1f}") for r in self.results]
+        return html_table(("V_N, V_E, V_Z [m/s]", "theta_0 [deg]", "theta_1c [deg]", "theta_1s [deg]",
+                           "theta_TR [deg]", "phi [deg]", "theta [deg]", "P_MR [W]"), rows,
+                          f"trim sweep along {self.axis}")
+
     def plot(self, path=None, title: str | None = None):
-        """Controls, attitude and power against the swept velocity (degrees, W)."""
+        """Controls, attitude and power against the swept velocity (degrees, W).
+
+        Returns the matplotlib Figure, closed in pyplot (a notebook cell ending
+        with this call shows it once; ``plt.show()`` does not show it); saves it to
+        ``path`` when given."""
         import matplotlib
 
         if path is not None:
@@ -225,24 +270,22 @@ class TrimSweep:
         fig.tight_layout()
         if path is not None:
             fig.savefig(path, dpi=110)
+        plt.close(fig)
         return fig
 
 
 def trim_sweep(heli, axis: str, values, *, progress: bool = True, **kwargs) -> TrimSweep:
     """Trim at each of ``values`` of one velocity (``axis`` = "V_N", "V_E" or "V_Z"),
     the others zero (or as given in ``kwargs``), each starting from the previous
-    point (continuation).  Shows a tqdm progress bar unless ``progress=False``.
+    point (continuation).  Shows a tqdm progress bar unless ``progress=False``
+    (in a notebook, or on a terminal; nothing when the output goes elsewhere).
     Raises :class:`TrimError` at the first point that does not trim."""
     if axis not in ("V_N", "V_E", "V_Z"):
         raise ValueError(f"axis must be 'V_N', 'V_E' or 'V_Z', got {axis!r}")
     values = np.asarray(values, dtype=float)
     if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
         raise ValueError("values must be a non-empty 1-D array of finite velocities [m/s]")
-    it = values
-    if progress:
-        from tqdm.auto import tqdm
-
-        it = tqdm(values, desc=f"trim sweep {axis}", unit="pt")
+    it = _progress(values, desc=f"trim sweep {axis}", unit="pt", enabled=progress)
     results, guess = [], kwargs.pop("guess", None)
     for v in it:
         point: dict[str, Any] = {axis: float(v)}

@@ -61,7 +61,7 @@ def doublet(t, x):
     return np.array([0.05 if 0.2 <= t < 0.45 else -0.05 if 0.45 <= t < 0.7 else 0.0, 0, 0])
 hist = hs.simulate(heli, heli.initial_state(altitude=30.0), 3.0,
                    force=[0, 0, -p.mass * p.g], moment=doublet)
-hist.plot(title="T-REX rigid body: roll-moment doublet");"""),
+hist.plot(title="T-REX rigid body: roll-moment doublet")"""),
 ]
 
 
