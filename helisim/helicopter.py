@@ -270,7 +270,7 @@ class Helicopter:
             Wrong shape, a dtype that does not cast safely to float64, or NaN/Inf,
             naming the argument (and the state entry).
         helisim.SimulationError
-            Euler-angle singularity (|theta| = 90 deg) or a non-finite result.
+            Euler-angle singularity (``|theta|`` = 90 deg) or a non-finite result.
         """
         return self._model.derivative(x, u, t=t, wind=wind, force=force, moment=moment,
                                       engine_failed=engine_failed)
