@@ -98,7 +98,7 @@ def test_bundled_openblas_is_single_threaded_and_leaves_the_environment_alone():
 def test_import_from_the_source_tree_says_what_to_do():
     """Importing from a clone without the built extension: one line naming the fix,
     not Python's misleading 'circular import'."""
-    if list((ROOT / "helisim").glob("_core*.so")) or Path(helisim.__file__).is_relative_to(ROOT):
+    if list((ROOT / "helisim").glob("_core*.so")) or Path(helisim.__file__).parent == ROOT / "helisim":
         pytest.skip("helisim is built in (or installed editable from) this source tree")
     proc = subprocess.run([sys.executable, "-c", "import helisim"], cwd=ROOT,
                           capture_output=True, text=True)
