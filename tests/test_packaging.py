@@ -173,3 +173,29 @@ def test_system_lapacke_build_option(tmp_path):
                          env={**os.environ, "PYTHONPATH": str(tmp_path / "site")})
     assert out.returncode == 0, out.stderr[-4000:]
     assert out.stdout.strip() == "True"
+
+
+def test_installed_metadata():
+    """The installed distribution: Python >= 3.11 (tomllib), MIT license file,
+    classifiers, and no run-time scipy-openblas32."""
+    from importlib.metadata import distribution
+
+    meta = distribution("helisim").metadata
+    assert meta["Requires-Python"] == ">=3.11"
+    assert meta["License-Expression"] == "MIT"
+    assert "Typing :: Typed" in meta.get_all("Classifier")
+    assert not any("scipy-openblas32" in r and "extra ==" not in r
+                   for r in meta.get_all("Requires-Dist"))
+    files = [str(f) for f in distribution("helisim").files]
+    assert any(f.endswith("licenses/LICENSE") or f.endswith("/LICENSE") for f in files), files[:20]
+    assert "MIT License" in (ROOT / "LICENSE").read_text()
+
+
+def test_citation_file_names_the_paper():
+    yaml = pytest.importorskip("yaml", reason="PyYAML (a dependency of the docs stack) reads CITATION.cff")
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert cff["cff-version"] == "1.2.0" and cff["license"] == "MIT"
+    paper = cff["preferred-citation"]
+    assert paper["title"] == "A Flight Dynamics Model for a Small-Scale Flybarless Helicopter"
+    assert paper["authors"][0]["family-names"] == "Taamallah"
+    assert "NLR" in paper["institution"]["name"]
