@@ -110,11 +110,12 @@ def test_time_history_repr_and_html(heli, hover):
 
 
 def test_linearization_reprs_and_html(lin):
-    # the full 30-state model printed as arrays was ~24 KB; now a line per object
-    assert len(repr(lin.reduced)) < 200 and len(repr(lin.full)) < 200
+    # a linearization printed as arrays was ~24 KB; now a line per object
+    assert len(repr(lin.reduced)) < 200 and len(repr(lin.floquet)) < 200
     assert len(repr(lin)) < 800, repr(lin)
     tables = check_html_tables(lin._repr_html_())
-    assert len(tables) == 2 and tables[0][0] == 5
+    assert len(tables) == 2 and tables[0][0] == 5 and tables[1][0] == 7
+    assert len(tables[1]) - 1 == len(lin.floquet.modes)
     table = lin.reduced.mode_table()
     assert isinstance(table, str) and "T2 =" in table
     (rows,) = check_html_tables(table._repr_html_())
@@ -218,5 +219,3 @@ def test_to_statespace_names_states_inputs_and_outputs(lin):
     i, j = lin.reduced.states.index("q"), 2
     np.testing.assert_allclose(sub.B[:, 0], lin.reduced.B[:, j])
     np.testing.assert_allclose(sub.C[0], np.eye(len(lin.reduced.states))[i])
-    full = lin.full.to_statespace()
-    assert list(full.state_labels) == list(hs.Helicopter().state_names)
