@@ -223,11 +223,11 @@ class FloquetModel:
     modes: list
 
     def time_to_double(self) -> list[float]:
-        """Times to double amplitude [s] of the unstable modes (|rho| > 1)."""
+        """Times to double amplitude [s] of the unstable modes (``|rho| > 1``)."""
         return [m.time_to_double for m in self.modes if m.time_to_double is not None]
 
     def unstable(self) -> list[FloquetMode]:
-        """The modes with |rho| > 1."""
+        """The modes with ``|rho| > 1``."""
         return [m for m in self.modes if m.time_to_double is not None]
 
     def mode_table(self) -> str:
@@ -342,7 +342,7 @@ def floquet(heli, x0, u, *, engine_failed: bool = False, steps_per_rev: int = 24
     steps_per_rev : int
         RK4 steps per revolution (24: the simulation's default step).
     h : float
-        Relative central-difference step, h max(1, |x_j|).
+        Relative central-difference step, h max(1, ``|x_j|``).
 
     The period is T = 2 pi / Omega(x0).  Left out of the monodromy matrix:
     position and heading (:data:`NOT_DYNAMIC`), and, repeatedly, every state
