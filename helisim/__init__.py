@@ -33,6 +33,13 @@ from . import validation  # noqa: E402
 
 __version__ = "0.1.0"
 
+try:  # Gymnasium environments (the optional ``rl`` extra): registered on import
+    import gymnasium as _gymnasium  # noqa: F401
+except ImportError:  # helisim works without gymnasium; helisim.envs then is not registered
+    pass
+else:
+    from . import envs  # noqa: E402,F401
+
 __all__ = [
     "CONTROL_NAMES",
     "Dryden",
