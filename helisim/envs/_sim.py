@@ -423,7 +423,7 @@ class HoverSim(Sim):
     position and heading.  Actuator dynamics on, governed rotor speed.
     """
 
-    t_max = 20.0
+    t_max = 10.0
     components = {"actuators": True}
     engine = "governed"
     height_range = (10.0, 30.0)

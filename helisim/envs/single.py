@@ -103,7 +103,7 @@ class HoverEnv(HelisimEnv):
     Observation: the common 18 entries then the position error (target minus
     position) in the target-heading frame (forward, right, up) / 5 m.  Ends:
     "drift" (> 10 m), "attitude" (> 45 deg), "ground", "envelope"
-    (terminated), "timeout" after 20 s (truncated); success: reached the
+    (terminated), "timeout" after 10 s (truncated); success: reached the
     time-out with the position error never above 3 m and the heading error
     never above 15 deg.
     """

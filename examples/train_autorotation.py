@@ -1,0 +1,135 @@
+"""Train PPO (Stable-Baselines3) on helisim/Autorotation-v0 through the native vector env.
+
+    python examples/train_autorotation.py --minutes 22 --out examples/results/ppo_autorotation
+
+The vector env (one batch call per step for all sub-environments) is handed
+to SB3 through :class:`helisim.envs.sb3.SB3VecEnv`, with VecMonitor (episode
+returns) and VecNormalize (observation and reward scaling).  Training stops
+at ``--timesteps`` env steps or ``--minutes`` of wall time, whichever comes
+first.  Then the deterministic policy flies the same ``--eval-episodes``
+seeded episodes (episode k seeded with k) as the scripted baseline
+(``benchmarks/bench_envs.py``).  Writes to ``--out``: ``model.zip``,
+``vecnormalize.pkl``, ``learning_curve.csv`` and ``.png`` (mean episode
+return and success share per update against env steps), ``result.json``
+(wall time, env steps, success rate, touchdown sink rates).
+
+Needs the ``rl`` extra: ``pip install torch==2.13.0`` first (a CPU build),
+then ``pip install ".[rl]"``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--timesteps", type=int, default=5_000_000, help="env steps at most")
+    ap.add_argument("--minutes", type=float, default=22.0, help="wall-time budget of the training")
+    ap.add_argument("--n-envs", type=int, default=16)
+    ap.add_argument("--n-steps", type=int, default=256, help="rollout length per sub-env per update")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--eval-episodes", type=int, default=1000)
+    ap.add_argument("--out", type=Path, default=Path("examples/results/ppo_autorotation"))
+    args = ap.parse_args(argv)
+
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    import helisim  # noqa: F401  (registers the environments)
+    from helisim.envs.baselines import evaluate
+    from helisim.envs.sb3 import SB3VecEnv
+
+    torch.set_num_threads(1)
+    args.out.mkdir(parents=True, exist_ok=True)
+    env_id = "helisim/Autorotation-v0"
+    venv = VecNormalize(VecMonitor(SB3VecEnv(env_id, args.n_envs)), norm_obs=True, norm_reward=True,
+                        clip_obs=10.0, gamma=0.99)
+    venv.seed(args.seed)
+
+    class Curve(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.t0 = time.perf_counter()
+            self.rows = []
+            self.ep_ret, self.ep_succ = [], []
+
+        def _on_step(self) -> bool:
+            for info in self.locals["infos"]:
+                if "episode" in info:
+                    self.ep_ret.append(info["episode"]["r"])
+                    self.ep_succ.append(bool(info.get("success", False)))
+            return time.perf_counter() - self.t0 < args.minutes * 60.0
+
+        def _on_rollout_end(self) -> None:
+            if self.ep_ret:
+                self.rows.append((self.num_timesteps, time.perf_counter() - self.t0,
+                                  float(np.mean(self.ep_ret)), float(np.mean(self.ep_succ)),
+                                  len(self.ep_ret)))
+                print(f"steps {self.num_timesteps:8d}  wall {self.rows[-1][1]:7.1f} s  "
+                      f"return {self.rows[-1][2]:8.2f}  success {self.rows[-1][3]:.3f} "
+                      f"({len(self.ep_ret)} episodes)", flush=True)
+            self.ep_ret, self.ep_succ = [], []
+
+    model = PPO("MlpPolicy", venv, n_steps=args.n_steps, batch_size=1024, n_epochs=5,
+                learning_rate=3e-4, gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
+                policy_kwargs=dict(net_arch=[64, 64], log_std_init=-1.0), seed=args.seed,
+                device="cpu", verbose=0)
+    cb = Curve()
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=args.timesteps, callback=cb)
+    wall = time.perf_counter() - t0
+    steps = int(model.num_timesteps)
+    model.save(args.out / "model.zip")
+    venv.save(str(args.out / "vecnormalize.pkl"))
+    rows = np.array(cb.rows) if cb.rows else np.zeros((0, 5))
+    np.savetxt(args.out / "learning_curve.csv", rows, delimiter=",",
+               header="env_steps,wall_s,mean_episode_return,success_share,episodes", comments="")
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    if len(rows):
+        ax[0].plot(rows[:, 0], rows[:, 2])
+        ax[1].plot(rows[:, 0], rows[:, 3])
+    ax[0].set_ylabel("mean episode return")
+    ax[1].set_ylabel("success share of episodes")
+    for a in ax:
+        a.set_xlabel("env steps")
+        a.grid(True, alpha=0.3)
+    fig.suptitle(f"PPO on {env_id}: {steps} env steps in {wall / 60:.1f} min ({args.n_envs} envs)")
+    fig.tight_layout()
+    fig.savefig(args.out / "learning_curve.png", dpi=110)
+
+    venv.training = False
+
+    def policy(obs, _venv):
+        a, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
+        return a
+
+    res = evaluate(env_id, policy, args.eval_episodes, num_envs=100)
+    out = {
+        "env_id": env_id, "algorithm": "PPO (stable-baselines3)", "n_envs": args.n_envs,
+        "env_steps": steps, "wall_s": wall, "updates": len(rows),
+        "eval_episodes": args.eval_episodes, "success_rate": res["success_rate"],
+        "reasons": res["reasons"],
+        "touchdown_sink_rate": [float(v) for v in res["touchdown_sink_rate"]],
+        "success": [bool(v) for v in res["success"]],
+    }
+    (args.out / "result.json").write_text(json.dumps(out, indent=1))
+    print(f"trained: {steps} env steps in {wall:.0f} s; success on {args.eval_episodes} seeded "
+          f"episodes {res['success_rate']:.3f}; ends {res['reasons']}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
