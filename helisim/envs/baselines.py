@@ -145,9 +145,9 @@ class ScriptedAutorotation:
       in proportion to the sink rate above ``sink_target``.
     """
 
-    def __init__(self, V_glide: float = 10.0, h_flare: float = 5.0, h_cushion: float = 1.2,
-                 theta_flare: float = 15.0 * DEG, Omega_ref: float = 1.0, k_Omega: float = 0.3,
-                 k_cushion: float = 0.03, sink_target: float = 0.5, flare_fade: float = 0.0) -> None:
+    def __init__(self, V_glide: float = 10.0, h_flare: float = 6.0, h_cushion: float = 1.2,
+                 theta_flare: float = 25.0 * DEG, Omega_ref: float = 1.0, k_Omega: float = 0.3,
+                 k_cushion: float = 0.03, sink_target: float = 0.5, flare_fade: float = 4.0) -> None:
         self.V_glide, self.h_flare, self.h_cushion = V_glide, h_flare, h_cushion
         self.theta_flare, self.Omega_ref, self.k_Omega = theta_flare, Omega_ref, k_Omega
         self.k_cushion, self.sink_target = k_cushion, sink_target
@@ -197,3 +197,52 @@ class ScriptedAutorotation:
         th0 = th0 + np.where(cushion, self.k_cushion * np.maximum(sink - self.sink_target, 0.0) / 0.1, 0.0)
         u = np.column_stack([th0, cyc])
         return sim.controls_to_action(u).clip(-1.0, 1.0).reshape(n, 4)
+
+
+# ------------------------------------------------------------------ hover
+class LQRHover:
+    """LQR position and heading hold about the hover trim.
+
+    The revolution-averaged linear model of the hover trim (states u, v, w,
+    p, q, r, phi, theta, psi; :func:`helisim.linearize`) is extended with the
+    position relative to the target in the target-heading frame (its rate is
+    the body velocity rotated by the trim attitude), discretised (ZOH) at
+    the control period, and an LQR gain computed with Bryson weights: 1 m
+    position, 1 m/s velocity, 0.5 rad/s rates, 0.2 rad attitude, 0.1 rad
+    heading; 2 deg main-rotor and 5 deg tail-rotor commands.  The control is
+    ``u = u_trim - K dx``, dx from the observation.
+    """
+
+    def __init__(self) -> None:
+        self._design = None
+
+    def design(self, sim) -> None:
+        from ._sim import t_ob
+
+        tr = sim.trim
+        lin = sim.heli.linearize(tr, full=False).reduced
+        A9, B9 = lin.A, lin.B
+        A = np.zeros((12, 12))
+        B = np.zeros((12, 4))
+        A[:9, :9], B[:9] = A9, B9
+        A[9:12, 0:3] = t_ob(tr.phi, tr.theta, 0.0)
+        Ad, Bd = _c2d(A, B, sim.dt_ctrl)
+        Q = np.diag(1.0 / np.array([1.0, 1.0, 1.0, 0.5, 0.5, 0.5, 0.2, 0.2, 0.1, 1.0, 1.0, 1.0]) ** 2)
+        R = np.diag(1.0 / np.array([2.0 * DEG, 2.0 * DEG, 2.0 * DEG, 5.0 * DEG]) ** 2)
+        self._design = dict(K=dlqr(Ad, Bd, Q, R), trim=tr, sim=sim)
+
+    def reset(self, venv) -> None:
+        if self._design is None:
+            self.design(venv.sim)
+
+    def __call__(self, obs, venv):
+        if self._design is None:
+            self.design(venv.sim)
+        d = self._design
+        tr = d["trim"]
+        o = decode(obs)
+        e = o["x"] * 5.0      # target minus position: forward, right, up [m]
+        dx = np.column_stack([o["uvw"] - tr.state[3:6], o["pqr"], o["phi"] - tr.phi,
+                              o["theta"] - tr.theta, o["dpsi"], -e[:, 0], -e[:, 1], e[:, 2]])
+        u = tr.controls - dx @ d["K"].T
+        return d["sim"].controls_to_action(u).clip(-1.0, 1.0)
