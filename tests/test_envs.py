@@ -190,12 +190,12 @@ def test_do_nothing_crashes():
 
 
 def test_scripted_autorotation_lands():
-    """The task is solvable: the scripted controller lands in at least 35 % of 40
-    randomised episodes (its rate over 1000 seeds is in the README, about 0.6; with
-    p = 0.6, P(fewer than 14 of 40) < 0.1 %)."""
+    """The task is solvable: the scripted controller lands in at least 80 % of 40
+    randomised episodes (its rate over 1000 seeds is in the README, about 0.97 in
+    tuning on 100 other seeds; with p = 0.9, P(fewer than 32 of 40) < 5 %)."""
     res = baselines.evaluate("helisim/Autorotation-v0", baselines.ScriptedAutorotation(), 40,
                              num_envs=40, seed0=5000, progress=False)
-    assert res["success_rate"] >= 0.35, res["reasons"]
+    assert res["success_rate"] >= 0.8, res["reasons"]
     ok = res["success"]
     assert np.all(res["touchdown_sink_rate"][ok] <= 2.0)
     assert np.all(res["touchdown_horizontal_speed"][ok] <= 4.0)

@@ -26,7 +26,6 @@ import numpy as np
 import helisim as hs
 from helisim.state import StateIndex as S
 
-from ._fleet import make_batch
 
 DEG = math.pi / 180.0
 
@@ -98,7 +97,7 @@ class Sim:
         self.lo = np.array([P.theta_0_min, P.theta_1c_min, P.theta_1s_min, P.theta_TR_min])
         self.hi = np.array([P.theta_0_max, P.theta_1c_max, P.theta_1s_max, P.theta_TR_max])
         self.dt_ctrl = N_SUB * self.heli.dt_default
-        self.batch = make_batch(self.heli, self.n, threads)
+        self.batch = hs.Batch(self.heli, self.n, threads=threads)
         self.rngs = [np.random.default_rng() for _ in range(self.n)]
         self.t = np.zeros(self.n)
         self.wind_mean = np.zeros((self.n, 3))
@@ -275,6 +274,7 @@ class AutorotationSim(Sim):
         super().__init__(n, **kw)
         self.trims = [cached_trim(self.heli, v) for v in self.speed_grid]
         n = self.n
+        self._failed = np.ones(n, dtype=bool)   # the engine fails at t = 0
         self.touched = np.zeros(n, bool)
         self.t_touch = np.zeros(n)
         self.vz_prev = np.zeros((n, 4))
@@ -282,7 +282,7 @@ class AutorotationSim(Sim):
                                             "Omega_ratio")}
 
     def engine_failed_mask(self):
-        return np.ones(self.n, dtype=np.int32)
+        return self._failed
 
     def initial_state(self, i, rng):
         h = rng.uniform(*self.height_range)

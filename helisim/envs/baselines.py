@@ -145,7 +145,7 @@ class ScriptedAutorotation:
       in proportion to the sink rate above ``sink_target``.
     """
 
-    def __init__(self, V_glide: float = 10.0, h_flare: float = 6.0, h_cushion: float = 1.2,
+    def __init__(self, V_glide: float = 10.0, h_flare: float = 6.0, h_cushion: float = 2.0,
                  theta_flare: float = 25.0 * DEG, Omega_ref: float = 1.0, k_Omega: float = 0.3,
                  k_cushion: float = 0.03, sink_target: float = 0.5, flare_fade: float = 4.0) -> None:
         self.V_glide, self.h_flare, self.h_cushion = V_glide, h_flare, h_cushion
