@@ -35,22 +35,44 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--eval-episodes", type=int, default=1000)
     ap.add_argument("--out", type=Path, default=Path("examples/results/ppo_autorotation"))
+    ap.add_argument("--residual", action="store_true",
+                    help="learn a correction added to the scripted controller's actions "
+                         "(residual policy) instead of the actions themselves")
     args = ap.parse_args(argv)
 
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+    from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
     import helisim  # noqa: F401  (registers the environments)
-    from helisim.envs.baselines import evaluate
+    from helisim.envs.baselines import ScriptedAutorotation, evaluate
     from helisim.envs.sb3 import SB3VecEnv
 
     torch.set_num_threads(1)
     args.out.mkdir(parents=True, exist_ok=True)
     env_id = "helisim/Autorotation-v0"
-    venv = VecNormalize(VecMonitor(SB3VecEnv(env_id, args.n_envs)), norm_obs=True, norm_reward=True,
-                        clip_obs=10.0, gamma=0.99)
+    scripted = ScriptedAutorotation()
+
+    class Residual(VecEnvWrapper):
+        """Actions = scripted controller's (from the raw observation) + the agent's, clipped."""
+
+        def reset(self):
+            self.obs = self.venv.reset()
+            return self.obs
+
+        def step_async(self, actions):
+            base = scripted(self.obs, self.venv.venv)
+            self.venv.step_async(np.clip(base + actions, -1.0, 1.0))
+
+        def step_wait(self):
+            self.obs, rew, dones, infos = self.venv.step_wait()
+            return self.obs, rew, dones, infos
+
+    base_env = SB3VecEnv(env_id, args.n_envs)
+    if args.residual:
+        base_env = Residual(base_env)
+    venv = VecNormalize(VecMonitor(base_env), norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=0.99)
     venv.seed(args.seed)
 
     class Curve(BaseCallback):
@@ -79,7 +101,8 @@ def main(argv=None) -> int:
 
     model = PPO("MlpPolicy", venv, n_steps=args.n_steps, batch_size=1024, n_epochs=5,
                 learning_rate=3e-4, gamma=0.99, gae_lambda=0.95, clip_range=0.2, ent_coef=0.0,
-                policy_kwargs=dict(net_arch=[64, 64], log_std_init=-1.0), seed=args.seed,
+                policy_kwargs=dict(net_arch=[64, 64], log_std_init=-2.5 if args.residual else -1.0),
+                seed=args.seed,
                 device="cpu", verbose=0)
     cb = Curve()
     t0 = time.perf_counter()
@@ -114,11 +137,14 @@ def main(argv=None) -> int:
 
     def policy(obs, _venv):
         a, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
+        if args.residual:
+            return np.clip(scripted(obs, _venv) + a, -1.0, 1.0)
         return a
 
     res = evaluate(env_id, policy, args.eval_episodes, num_envs=100)
     out = {
-        "env_id": env_id, "algorithm": "PPO (stable-baselines3)", "n_envs": args.n_envs,
+        "env_id": env_id, "n_envs": args.n_envs,
+        "algorithm": "PPO (stable-baselines3)" + (", residual on the scripted controller" if args.residual else ""),
         "env_steps": steps, "wall_s": wall, "updates": len(rows),
         "eval_episodes": args.eval_episodes, "success_rate": res["success_rate"],
         "reasons": res["reasons"],
