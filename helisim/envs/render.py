@@ -2,7 +2,8 @@
 
 Three panels: side view (pitch attitude, fuselage and skids, main-rotor disc
 tilted by the pitch and the longitudinal tip-path-plane tilt), rear view
-(roll and the lateral disc tilt), and the ground track (north-east
+(roll and the lateral disc tilt, drawn as -beta_1s: the sign of the
+lateral tilt is not checked against the rotor's rotation direction), and the ground track (north-east
 trajectory since the episode start, heading arrow) with height, rotor speed
 and time written on it.  The disc tilt comes from
 :meth:`helisim.Helicopter.loads` (``beta_1c``, ``beta_1s``); it is drawn
@@ -60,10 +61,11 @@ class Renderer:
         disc_side = np.array([[-R, 0.3], [R, 0.3]])
         th = x[S.theta]
         for a, pts, style in ((ax_side, body, "k-"), (ax_side, skid, "k-")):
-            q = self._rot(pts, -th)
+            q = self._rot(pts, th)
             a.plot(q[:, 0], q[:, 1] + h, style, lw=3)
-        tilt = -th + TILT_GAIN * L["beta_1c"]
-        q = self._rot(disc_side - [0, 0.3], tilt) + self._rot(np.array([[0.0, 0.3]]), -th)
+        # beta_1c > 0: blades up over the tail (azimuth 0), the disc tilts nose down
+        tilt = th - TILT_GAIN * L["beta_1c"]
+        q = self._rot(disc_side - [0, 0.3], tilt) + self._rot(np.array([[0.0, 0.3]]), th)
         ax_side.plot(q[:, 0], q[:, 1] + h, "b-", lw=2)
         ax_side.axhline(0.0, color="saddlebrown", lw=2)
         ax_side.set_xlim(-1.5, 1.5)
@@ -74,10 +76,10 @@ class Renderer:
         rear = np.array([[-0.1, 0.0], [0.1, 0.0]])
         skids = np.array([[-P.skid_y, -P.skid_z], [P.skid_y, -P.skid_z]])
         for pts, style in ((rear, "k-"), (skids, "k-")):
-            q = self._rot(pts, ph)
+            q = self._rot(pts, -ph)
             ax_rear.plot(q[:, 0], q[:, 1] + h, style, lw=3)
-        q = self._rot(np.array([[-R, 0.0], [R, 0.0]]), ph + TILT_GAIN * L["beta_1s"]) \
-            + self._rot(np.array([[0.0, 0.3]]), ph)
+        q = self._rot(np.array([[-R, 0.0], [R, 0.0]]), -ph - TILT_GAIN * L["beta_1s"]) \
+            + self._rot(np.array([[0.0, 0.3]]), -ph)
         ax_rear.plot(q[:, 0], q[:, 1] + h, "b-", lw=2)
         ax_rear.axhline(0.0, color="saddlebrown", lw=2)
         ax_rear.set_xlim(-1.5, 1.5)

@@ -46,6 +46,10 @@ class HelisimEnv(gym.Env):
         self.dt = self.sim.dt_ctrl
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.dt)))
         self._renderer = None
+        if render_mode == "rgb_array":
+            from .render import Renderer
+
+            self._renderer = Renderer()   # records the ground track from the first reset
         self._one = np.ones(1, dtype=bool)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -68,13 +72,8 @@ class HelisimEnv(gym.Env):
         return obs, float(r[0]), bool(term[0]), bool(trunc[0]), out
 
     def render(self):
-        if self.render_mode != "rgb_array":
+        if self.render_mode != "rgb_array" or self._renderer is None:
             return None
-        if self._renderer is None:
-            from .render import Renderer
-
-            self._renderer = Renderer()
-            self._renderer.record(self.sim.x[0])
         return self._renderer.draw(self.sim, 0)
 
     def close(self):

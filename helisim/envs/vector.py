@@ -54,6 +54,10 @@ class HelisimVectorEnv(VectorEnv):
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
         self._all = np.ones(self.num_envs, dtype=bool)
         self._renderers = None
+        if render_mode == "rgb_array":
+            from .render import Renderer
+
+            self._renderers = [Renderer() for _ in range(self.num_envs)]
 
     def reset(self, *, seed=None, options=None):
         if seed is not None:
@@ -122,14 +126,8 @@ class HelisimVectorEnv(VectorEnv):
 
     def render(self):
         """A tuple of one (H, W, 3) uint8 frame per sub-environment (use with small N)."""
-        if self.render_mode != "rgb_array":
+        if self.render_mode != "rgb_array" or self._renderers is None:
             return None
-        if self._renderers is None:
-            from .render import Renderer
-
-            self._renderers = [Renderer() for _ in range(self.num_envs)]
-            for i, rd in enumerate(self._renderers):
-                rd.record(self.sim.x[i])
         return tuple(rd.draw(self.sim, i) for i, rd in enumerate(self._renderers))
 
     def close_extras(self, **kwargs):
