@@ -11,7 +11,8 @@ seeded episodes (episode k seeded with k) as the scripted baseline
 (``benchmarks/bench_envs.py``).  Writes to ``--out``: ``model.zip``,
 ``vecnormalize.pkl``, ``learning_curve.csv`` and ``.png`` (mean episode
 return and success share per update against env steps), ``result.json``
-(wall time, env steps, success rate, touchdown sink rates).
+(wall time, env steps, success rate, touchdown sink rates), ``train.json``
+(the training's figures, written before the evaluation).
 
 Needs the ``rl`` extra: ``pip install torch==2.13.0`` first (a CPU build),
 then ``pip install ".[rl]"``.
@@ -133,6 +134,9 @@ def main(argv=None) -> int:
     fig.tight_layout()
     fig.savefig(args.out / "learning_curve.png", dpi=110)
 
+    meta = {"env_id": env_id, "n_envs": args.n_envs, "env_steps": steps, "wall_s": wall,
+            "updates": len(rows), "residual": bool(args.residual), "seed": args.seed}
+    (args.out / "train.json").write_text(json.dumps(meta, indent=1))
     venv.training = False
 
     def policy(obs, _venv):
