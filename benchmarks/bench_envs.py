@@ -82,8 +82,11 @@ def throughput(n: int, repeats: int, steps: int) -> dict:
 
 def ppo_policy(run_dir: Path, env_id: str):
     """The deterministic policy of a run of examples/train_autorotation.py (model.zip, vecnormalize.pkl)."""
+    import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
+
+    torch.set_num_threads(1)   # the batch's threads use the cores
 
     from helisim.envs.baselines import ScriptedAutorotation
     from helisim.envs.sb3 import SB3VecEnv
