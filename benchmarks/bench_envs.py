@@ -160,18 +160,22 @@ def summary(quick: bool) -> dict:
     for name in POLICIES:
         if name in res and "touchdown_sink_rate" in res[name]:
             b = res[name]
-            lab = f"{name.replace('autorotation_', '')} (success {b['success_rate']:.3f})"
-            ax[0].hist(b["touchdown_sink_rate"], bins=bins, histtype="step", lw=1.5, label=lab)
-            ax[1].hist(b["touchdown_horizontal_speed"], bins=bins, histtype="step", lw=1.5, label=lab)
+            lab = (f"{name.replace('autorotation_', '')}: {b['episodes']} episodes, "
+                   f"success {b['success_rate']:.3f}")
+            td = np.array(b["touchdown_sink_rate"]) > 0   # episodes that touched down
+            ax[0].hist(np.array(b["touchdown_sink_rate"])[td], bins=bins, histtype="step", lw=1.5,
+                       density=True, label=lab)
+            ax[1].hist(np.array(b["touchdown_horizontal_speed"])[td], bins=bins, histtype="step",
+                       lw=1.5, density=True, label=lab)
     ax[0].axvline(2.0, color="r", ls="--", label="crash limit")
     ax[1].axvline(4.0, color="r", ls="--", label="crash limit")
     ax[0].set_xlabel("touchdown sink rate [m/s]")
     ax[1].set_xlabel("touchdown horizontal speed [m/s]")
     for a in ax:
-        a.set_ylabel("episodes")
+        a.set_ylabel("density over the episodes that touched down")
         a.grid(True, alpha=0.3)
     ax[0].legend(fontsize=7)
-    fig.suptitle("Autorotation-v0, the same seeded episodes for every policy")
+    fig.suptitle("Autorotation-v0, seeded episodes 0..n-1 for every policy")
     fig.tight_layout()
     out_png = HERE / "results" / f"autorotation_touchdown{tag}.png"
     fig.savefig(out_png, dpi=110)
