@@ -191,8 +191,8 @@ def test_do_nothing_crashes():
 
 def test_scripted_autorotation_lands():
     """The task is solvable: the scripted controller lands in at least 80 % of 40
-    randomised episodes (its rate over 1000 seeds is in the README, about 0.97 in
-    tuning on 100 other seeds; with p = 0.9, P(fewer than 32 of 40) < 5 %)."""
+    randomised episodes (0.946 over seeds 0..999, README; with p = 0.946 the chance of
+    fewer than 32 of 40 is below 0.5 %)."""
     res = baselines.evaluate("helisim/Autorotation-v0", baselines.ScriptedAutorotation(), 40,
                              num_envs=40, seed0=5000, progress=False)
     assert res["success_rate"] >= 0.8, res["reasons"]
