@@ -160,7 +160,7 @@ class ScriptedAutorotation:
         """Trim the steady autorotation at V_glide, linearize, and compute the LQR gain."""
         heli = sim.heli
         tr = heli.trim(V_N=self.V_glide, V_Z=-6.0, engine="off")
-        lin = heli.linearize(tr, full=False).reduced
+        lin = heli.linearize(tr, floquet_model=False).reduced
         keep = [lin.states.index(s) for s in ("u", "v", "w", "p", "q", "r", "phi", "theta")]
         A = lin.A[np.ix_(keep, keep)]
         B = lin.B[keep][:, [1, 2, 3]]
@@ -220,7 +220,7 @@ class LQRHover:
         from ._sim import t_ob
 
         tr = sim.trim
-        lin = sim.heli.linearize(tr, full=False).reduced
+        lin = sim.heli.linearize(tr, floquet_model=False).reduced
         A9, B9 = lin.A, lin.B
         A = np.zeros((12, 12))
         B = np.zeros((12, 4))
