@@ -38,6 +38,33 @@ def status_name(code: int) -> str:
     return STATUS_NAMES.get(code) or _core.strerror(code)
 
 
+def periodic_averages(heli, states, controls, settle_revs: int, *, hold_omega: bool = True,
+                      engine_failed: bool = False) -> np.ndarray:
+    """Revolution-averaged derivatives of many independent conditions at once.
+
+    For each row ``i``: the body of ``states[i]`` is held while the rotor,
+    inflow and actuator states settle for ``settle_revs`` revolutions under
+    ``controls[i]``, then the free vehicle's derivative is averaged over one
+    more revolution (the C ``hs_periodic_average``, as in trim).  The rows run
+    concurrently on a :class:`Batch`'s threads (for finite-difference
+    Jacobians).  Returns the ``(k, nx)`` averaged derivatives; raises
+    :class:`helisim.SimulationError` naming the first row that failed.
+    """
+    X = np.asarray(states, dtype=float)
+    if X.ndim != 2:
+        raise ValueError(f"argument 'states' must have shape (k, nx), got {X.shape}")
+    b = Batch(heli, X.shape[0])
+    b.state[:] = X
+    xdot, _, st = b._b.periodic_average(controls, int(settle_revs), bool(hold_omega),
+                                        engine_failed=np.full(b.n, bool(engine_failed)))
+    bad = np.flatnonzero(st != 0)
+    if bad.size:
+        i = int(bad[0])
+        raise _core.SimulationError(f"periodic average of row {i} failed: {_core.strerror(int(st[i]))} "
+                                    f"(status {int(st[i])})")
+    return xdot
+
+
 class Batch:
     """``n`` vehicles on one helicopter model, stepped in C by a thread pool.
 
@@ -60,6 +87,9 @@ class Batch:
     (:attr:`bytes_per_vehicle`).  One :meth:`step` at a time per batch: a call
     from a second Python thread while one runs raises ``RuntimeError``.
     """
+
+    #: Short names of the status codes (see :func:`status_name`, :meth:`explain`).
+    status_names = STATUS_NAMES
 
     def __init__(self, heli, n: int, threads: int | None = None) -> None:
         from .helicopter import Helicopter
@@ -166,7 +196,7 @@ class Batch:
 
     # --------------------------------------------------------------- stepping
     def step(self, controls, n: int = 1, *, dt: float | None = None, wind=None,
-             engine_failed=None, force=None, moment=None) -> np.ndarray:
+             engine_failed=None, force=None, moment=None, active=None) -> np.ndarray:
         """Advance every running vehicle by ``n`` RK4 steps of ``dt`` [s].
 
         Parameters
@@ -184,6 +214,9 @@ class Batch:
             Vehicles whose engine has failed (Eq. 71 decay).
         force, moment : array_like (n_vehicles, 3), optional
             External force [N] and moment about the CG [N m] in body axes.
+        active : array_like of bool (n_vehicles,), optional
+            Step only these vehicles; the others keep their state, time and
+            status (e.g. environments waiting for an autoreset).  All by default.
 
         Returns
         -------
@@ -205,7 +238,8 @@ class Batch:
         ef = engine_failed
         if ef is not None and np.ndim(ef) == 0:
             ef = np.full(self.n, bool(ef))
-        self._b.step(c, int(n), dt=dt, wind=wind, force=force, moment=moment, engine_failed=ef)
+        self._b.step(c, int(n), dt=dt, wind=wind, force=force, moment=moment, engine_failed=ef,
+                     active=active)
         return self._b.status
 
     def reset(self, mask, states=None, t=None) -> None:

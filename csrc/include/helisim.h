@@ -215,7 +215,8 @@ typedef struct hs_derived {
     double speed_of_sound;   /* sqrt(gamma R T) [m/s] */
     double inertia[9];       /* vehicle inertia matrix, row-major [kg m^2] */
     double inertia_inv[9];   /* its inverse, row-major [1/(kg m^2)] */
-    double dt_default;       /* 1/24 of a rotor revolution at Omega_nom [s] */
+    double dt_default;       /* 1/24 of a rotor revolution at Omega_nom [s], or 1/(24 k)
+                                when the free rotor's hub-lag mode needs it (params.c) */
     int nx;                  /* state dimension HS_NX(N_b) */
     /* the vehicle without its blades (Table 1 gives the whole vehicle: the blades'
      * share at zero flap, lag and pitch, averaged over the rotor azimuth, removed);
@@ -223,6 +224,8 @@ typedef struct hs_derived {
     double mass_body;        /* m - N_b M_bl [kg] */
     double c_body[3];        /* CG of the body without blades wrt O, body axes [m] */
     double inertia_body[9];  /* its inertia about O, row-major [kg m^2] */
+    double lambda_hub_lag;   /* the free rotor's hub-lag mode, -N_b K_D_zeta / inertia [1/s]
+                                (params.c; sets dt_default) */
 } hs_derived_t;
 
 /* Fill p with the built-in Align T-REX values of Table 1. */
@@ -260,6 +263,9 @@ typedef struct hs_airfoil {
     int n_re;                 /* number of Reynolds-number rows (>= 1) */
     const double *re;         /* [n_re], positive, strictly ascending */
     const double *cl, *cd, *cm; /* [n_re * n_alpha], row = one Re */
+    const double *log_re;     /* optional [n_re]: log(re[r]), exactly as libm's log gives it,
+                                 so that a lookup takes one log; NULL: computed per lookup
+                                 (same result).  hs_model_create fills its own copy's. */
 } hs_airfoil_t;
 
 /* The built-in NACA 0015 table (Sheldahl & Klimas 1981; static, read-only). */
@@ -508,7 +514,10 @@ typedef struct hs_trim_result {
 void hs_trim_spec_default(hs_trim_spec_t *spec);
 
 /* Newton trim.  HS_OK when the residual is below spec->tol; HS_ENOCONV with
- * the best point found (and its residuals) in res otherwise. */
+ * the best point found (and its residuals) in res otherwise.  The Jacobian's
+ * columns run concurrently on a batch thread pool made for the call (one
+ * thread per CPU, at most one per unknown; results do not depend on it);
+ * HS_ENOMEM when it cannot be made. */
 int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *res);
 
 /* ------------------------------------------------------------- turbulence
@@ -629,19 +638,37 @@ const int *hs_batch_which(const hs_batch_t *b);  /* (n) failing state index or -
  * the model's dt_default) with its inputs held over the call.  Inputs, row i
  * for vehicle i, row-major: controls (n, HS_NU) [rad], required; wind_E
  * (n, 3) [m/s] in F_E, force_b (n, 3) [N] and moment_b (n, 3) [N m] in body
- * axes, engine_failed (n) (nonzero: failed): each may be NULL (zero).
+ * axes, engine_failed (n) (nonzero: failed): each may be NULL (zero);
+ * active (n) or NULL (all): vehicles with active[i] == 0 are left as they are
+ * (state, time and status).
  * Returns HS_EINVAL for bad arguments (nothing stepped), HS_ENONFINITE for a
  * non-finite dt, else HS_OK; the per-vehicle outcome is in
  * hs_batch_status().  n_failed (may be NULL) receives the number of vehicles
  * that are stopped after the call. */
 int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
                   const double *force_b, const double *moment_b, const int *engine_failed,
-                  double dt, int nsteps, int *n_failed);
+                  const int *active, double dt, int nsteps, int *n_failed);
 
 /* Restart vehicle i: copy x (nx entries; NULL keeps the state) into its row,
  * set its time to t and its status to HS_OK.  HS_EINVAL for a bad index or a
  * non-finite x or t (nothing changed then). */
 int hs_batch_reset(hs_batch_t *b, int i, const double *x, double t);
+
+/* Run fn(ctx, i) for i = 0..count-1 on the batch's threads (contiguous
+ * blocks, the caller's thread included) and return when all are done: for
+ * independent evaluations such as the columns of a finite-difference
+ * Jacobian.  fn must be safe to call concurrently for different i.  The
+ * batch's vehicles are not touched.  HS_EINVAL for b or fn NULL, count < 0. */
+int hs_batch_map(hs_batch_t *b, int count, void (*fn)(void *ctx, int i), void *ctx);
+
+/* hs_periodic_average() of every vehicle of b (its row of the state block,
+ * advanced as that function does), concurrently: controls (n, HS_NU),
+ * wind_E (n, 3) or NULL, engine_failed (n) or NULL; avg[i] and status[i]
+ * receive vehicle i's average and status (a stopped vehicle is skipped and
+ * keeps its status).  Vehicle statuses and times are not changed. */
+int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const double *wind_E,
+                              const int *engine_failed, int settle_revs, int hold_omega,
+                              hs_average_t *avg, int *status);
 
 /* ------------------------------------------------------------ frames, maths */
 /* T_ob of Eq. 5 (body -> F_o), row-major. */
