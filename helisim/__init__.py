@@ -47,6 +47,13 @@ from .batch import Batch  # noqa: E402
 
 __version__ = "0.1.0"
 
+try:  # Gymnasium environments (the optional ``rl`` extra): registered on import
+    import gymnasium as _gymnasium  # noqa: F401
+except ImportError:  # helisim works without gymnasium; helisim.envs then is not registered
+    pass
+else:
+    from . import envs  # noqa: E402,F401
+
 __all__ = [
     "Batch",
     "CONTROL_NAMES",
