@@ -11,11 +11,23 @@ The physics is a C core (``csrc/``) reached through the CPython/NumPy binding
 Units are SI and angles radians.  Body axes are x forward, y right, z down;
 positions and velocities in F_o are north-east-DOWN (x_Z = -altitude).
 """
-from ._openblas import preload as _preload
+import os as _os
 
-_preload()
+from ._openblas import load_core as _load_core
 
-from . import _core  # noqa: E402,F401  (helisim._core: the C binding)
+try:
+    _core = _load_core()  # helisim._core: the C binding
+except ModuleNotFoundError as _e:
+    if _e.name != "helisim._core":
+        raise
+    _src = _os.path.dirname(_os.path.dirname(_os.path.abspath(__file__)))
+    _hint = (f"you are importing it from the source tree {_src}: run Python from another folder"
+             if _os.path.exists(_os.path.join(_src, "meson.build")) else "reinstall helisim")
+    raise ImportError(
+        f"helisim's C extension (helisim._core) is not built; {_hint}, after "
+        "'pip install .' (or, for development, 'pip install --no-build-isolation -e .' "
+        "with the build requirements: see README)") from None
+
 from ._core import HelisimError, ParameterError, SimulationError  # noqa: E402
 from .params import Params  # noqa: E402
 from .state import (  # noqa: E402
@@ -30,9 +42,17 @@ from .turbulence import Dryden  # noqa: E402
 from .trim import TrimError, TrimResult, TrimSweep, trim, trim_sweep  # noqa: E402
 from .linear import FloquetModel, LinearModel, Linearization, floquet, linearize  # noqa: E402
 from . import validation  # noqa: E402
+from . import bo105, data, scenarios  # noqa: E402  (Bo-105 preset, shipped data, paper scenarios)
 from .batch import Batch  # noqa: E402
 
 __version__ = "0.1.0"
+
+try:  # Gymnasium environments (the optional ``rl`` extra): registered on import
+    import gymnasium as _gymnasium  # noqa: F401
+except ImportError:  # helisim works without gymnasium; helisim.envs then is not registered
+    pass
+else:
+    from . import envs  # noqa: E402,F401
 
 __all__ = [
     "Batch",
@@ -49,6 +69,9 @@ __all__ = [
     "trim",
     "trim_sweep",
     "validation",
+    "bo105",
+    "data",
+    "scenarios",
     "HelisimError",
     "Helicopter",
     "ParameterError",

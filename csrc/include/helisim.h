@@ -200,6 +200,14 @@ typedef struct hs_params {
                                 inboard of the blades (hub, grips, main gear, the tail drive
                                 referred to the main shaft) [kg m^2]; 0 in the paper (Section
                                 3.1, assumption 3) */
+    /* geometry the T-REX does not need (0 there; the Bo-105 preset sets them) */
+    double gamma_s;          /* forward shaft tilt: the hub axes F_HB are body axes turned
+                              * nose-down by gamma_s about y_b [rad] */
+    double i_HT;             /* horizontal-tail incidence, leading edge up [rad] */
+    double i_VT;             /* vertical-tail incidence, positive: side force to starboard
+                              * in forward flight at zero sideslip [rad] */
+    double cant_TR;          /* tail-rotor cant about x_b, positive: thrust tilted up; the
+                              * thrust axis is (0, Gamma cos, -sin) [rad] */
 } hs_params_t;
 
 /* Constants derived from the parameters once, at model creation. */
