@@ -15,7 +15,7 @@ from .helicopter import Helicopter
 from .params import Params
 from .state import StateIndex as S
 
-__all__ = ["collective_step_chunk", "model_from_constants", "worker_cache"]
+__all__ = ["collective_step_chunk", "engine_failure_chunk", "model_from_constants", "worker_cache"]
 
 
 def model_from_constants(constants: dict, **kw) -> Helicopter:
@@ -91,4 +91,79 @@ def collective_step_chunk(constants: dict, rows, cache: dict | None = None):
         out["Omega_min"][idx] = om_min
         for j, k in enumerate(idx):
             out["status"][k] = "ok" if b.status[j] == 0 else f"status {int(b.status[j])}"
+    return pd.DataFrame(out)
+
+
+def engine_failure_chunk(constants: dict, rows, cache: dict | None = None):
+    """Engine failure from trimmed level flight, flown down by the scripted
+    autorotation controller: the touchdown outcome of each case.
+
+    Rows: ``height`` [m] (CG height above the ground at the failure),
+    ``speed`` [m/s] (forward speed of the trimmed flight; trims are made at
+    each distinct speed of the chunk), optional ``heading`` [rad] (default
+    0), ``wind_N``, ``wind_E`` [m/s] (default 0), ``W20`` [m/s] (Dryden
+    turbulence, default 0) and ``seed`` (default: the row's position).
+    Constants: ``params`` (T-REX overrides), ``controller`` (keyword
+    arguments of :class:`helisim.envs.baselines.ScriptedAutorotation`),
+    ``threads`` (default 1).
+
+    Runs the chunk as one ``helisim/Autorotation-v0`` vector environment
+    (one helisim.Batch; actuator rate limits and skid contact on, the engine
+    fails at t = 0).  Outcomes: ``success`` (the environment's landing gate),
+    ``reason`` (how the episode ended), ``sink_rate`` and
+    ``horizontal_speed`` at touchdown [m/s], ``Omega_min`` [rad/s] (lowest
+    rotor speed), ``time`` [s] (episode length).
+    """
+    import pandas as pd
+
+    from .envs.baselines import ScriptedAutorotation
+    from .envs.vector import AutorotationVectorEnv
+
+    for col in ("height", "speed"):
+        if col not in rows:
+            raise KeyError(f"the study needs a column {col!r}")
+    n = len(rows)
+    h = rows["height"].to_numpy(float)
+    V = rows["speed"].to_numpy(float)
+    bad = ~(np.isfinite(h) & np.isfinite(V) & (h > 0) & (V >= 0))
+    if bad.any():
+        raise ValueError(f"rows {rows.index[bad].tolist()}: height must be > 0 m and speed >= 0 m/s")
+    get = lambda c, d: rows[c].to_numpy(float) if c in rows else np.full(n, d)  # noqa: E731
+    wind = np.column_stack([get("wind_N", 0.0), get("wind_E", 0.0), np.zeros(n)])
+    seeds = [int(s) for s in (rows["seed"] if "seed" in rows else range(n))]
+    grid = tuple(sorted(set(V.tolist())))
+    params = constants.get("params") or {}
+    key = ("autorotation", grid, tuple(sorted(params.items())), n)
+    cache = {} if cache is None else cache
+    if key not in cache:
+        venv = AutorotationVectorEnv(n, threads=constants.get("threads", 1),
+                                     params=Params.trex(**params) if params else None,
+                                     speed_grid=grid)
+        ctrl_key = ("controller", tuple(sorted((constants.get("controller") or {}).items())))
+        if ctrl_key not in cache:
+            cache[ctrl_key] = ScriptedAutorotation(**(constants.get("controller") or {}))
+        cache[key] = (venv, cache[ctrl_key])
+    venv, policy = cache[key]
+    obs, _ = venv.reset(seed=seeds, options={"height": h, "speed": V, "heading": get("heading", 0.0),
+                                              "wind": wind, "W20": get("W20", 0.0)})
+    policy.reset(venv)
+    live = np.ones(n, dtype=bool)
+    out = {"success": np.zeros(n, bool), "reason": [""] * n, "sink_rate": np.full(n, np.nan),
+           "horizontal_speed": np.full(n, np.nan), "Omega_min": venv.sim.batch["Omega"].copy(),
+           "time": np.zeros(n)}
+    steps = 0
+    while live.any():
+        obs, _, term, trunc, info = venv.step(policy(obs, venv))
+        steps += 1
+        out["Omega_min"][live] = np.minimum(out["Omega_min"][live], venv.sim.batch["Omega"][live])
+        done = (term | trunc) & live
+        for i in np.flatnonzero(done):
+            out["success"][i] = bool(info["success"][i])
+            out["reason"][i] = str(info["reason"][i])
+            for k, col in (("touchdown_sink_rate", "sink_rate"),
+                           ("touchdown_horizontal_speed", "horizontal_speed")):
+                if k in info and info["_" + k][i]:
+                    out[col][i] = float(info[k][i])
+            out["time"][i] = steps * venv.dt
+        live &= ~done
     return pd.DataFrame(out)

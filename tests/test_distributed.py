@@ -13,7 +13,7 @@ pd = pytest.importorskip("pandas", reason="helisim.distributed needs pandas (the
 ray = pytest.importorskip("ray", reason="helisim.distributed needs Ray (the 'distributed' extra)")
 
 from helisim import distributed as hd  # noqa: E402
-from helisim.studies import collective_step_chunk  # noqa: E402
+from helisim.studies import collective_step_chunk, worker_cache  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -55,6 +55,10 @@ def test_two_ray_workers_equal_the_serial_run_row_for_row(local_ray):
     # chunks are deterministic C batch runs, wherever they execute
     pd.testing.assert_frame_equal(dist.table, serial.table, check_exact=True)
     assert list(dist.table.columns[:2]) == ["dtheta_0", "P_max"]
+    # a per-worker cache (model and trims built once per worker) changes nothing
+    cached = hd.run_study(study, collective_step_chunk, CONST, chunk_size=4, num_workers=2,
+                          init_fn=worker_cache, progress=False)
+    pd.testing.assert_frame_equal(cached.table, serial.table, check_exact=True)
     # and the outcomes are physical: more collective climbs faster; the 700 W engine
     # (hover needs ~600 W) droops on a 2 deg step, the 1600 W one holds the rotor speed
     t = dist.table
@@ -115,3 +119,29 @@ def test_study_must_be_a_dataframe_with_a_unique_index():
     s.index = [1, 1]
     with pytest.raises(ValueError, match="unique"):
         hd.run_study(s, collective_step_chunk, progress=False)
+
+
+# ------------------------------------------------ the engine-failure study (H-V diagram)
+def test_engine_failure_cases_show_the_height_velocity_avoid_region():
+    """The shape every published height-velocity diagram has: an engine failure
+    in hover at an intermediate height crashes (too high to cushion on the rotor's
+    stored energy, too low to build up autorotative descent and flare), while one
+    just above the ground and one high up land.  Scripted autorotation, no wind."""
+    from helisim.studies import engine_failure_chunk
+
+    rows = pd.DataFrame({"height": [2.5, 10.0, 40.0], "speed": [0.0, 0.0, 0.0]})
+    out = engine_failure_chunk({}, rows)
+    assert list(out.success) == [True, False, True], out
+    assert out.reason[1].startswith("crash")
+    assert np.all(out.Omega_min < 141.37) and np.all(out.time > 0)
+    # landing sink rates inside the 2 m/s gate where it landed
+    assert np.all(out.sink_rate[out.success] < 2.0)
+
+
+def test_engine_failure_chunk_rejects_bad_rows():
+    from helisim.studies import engine_failure_chunk
+
+    with pytest.raises(KeyError, match="speed"):
+        engine_failure_chunk({}, pd.DataFrame({"height": [10.0]}))
+    with pytest.raises(ValueError, match=r"rows \[1\].*height"):
+        engine_failure_chunk({}, pd.DataFrame({"height": [10.0, -1.0], "speed": [0.0, 0.0]}))

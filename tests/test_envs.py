@@ -125,6 +125,30 @@ def test_vector_info_masks_copies_and_seeding():
     pytest.fail("no episode ended")
 
 
+def test_reset_options_set_the_initial_conditions():
+    """reset(options=...) sets height, forward speed, heading, wind and turbulence of
+    each sub-environment instead of drawing them (Monte-Carlo studies, the H-V
+    diagram); a speed on the trim grid starts from that exact trim."""
+    venv = make_vec("helisim/Autorotation-v0", 3, speed_grid=(0.0, 10.0))
+    h = np.array([5.0, 20.0, 40.0])
+    V = np.array([0.0, 10.0, 10.0])
+    venv.reset(seed=1, options={"height": h, "speed": V, "heading": 0.5, "wind": 0.0, "W20": 0.0})
+    sim = venv.unwrapped.sim
+    x = sim.x
+    np.testing.assert_allclose(-x[:, S.x_Z], h)
+    np.testing.assert_allclose(sim.earth_velocity(x)[:, 0] ** 2 + sim.earth_velocity(x)[:, 1] ** 2,
+                               V ** 2, atol=1e-9)
+    np.testing.assert_allclose(x[:, S.psi], 0.5)
+    assert np.all(sim.wind_mean == 0.0)
+    with pytest.raises(ValueError, match="unknown reset option"):
+        venv.reset(options={"altitude": 3.0})
+    with pytest.raises(ValueError, match="'height' must be a scalar or have shape"):
+        venv.reset(options={"height": [1.0, 2.0]})
+    # without options the draws come back
+    venv.reset(seed=1)
+    assert not np.allclose(-sim.x[:, S.x_Z], h)
+
+
 def test_observations_inside_space_and_finite_over_many_random_episodes():
     """Random full-range actions: every observation finite and inside the space; the
     unclipped observation inside the bounds at every step that did not end the episode."""

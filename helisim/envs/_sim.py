@@ -143,6 +143,37 @@ class Sim:
         return np.einsum("nij,nj->ni", T, x[:, S.u:S.w + 1])
 
     # ------------------------------------------------------------ episodes
+    #: initial conditions a reset may set instead of drawing them (reset options)
+    INITIAL_KEYS: tuple = ()
+
+    def set_initial(self, options: dict | None) -> None:
+        """Initial conditions for the next resets, from ``reset(options=...)``: each
+        key of :attr:`INITIAL_KEYS` a scalar or one value per environment ((n,),
+        "wind" (n, 3)); the others are drawn as usual.  ``None`` clears them."""
+        self.forced: dict = {}
+        if not options:
+            return
+        if not isinstance(options, dict):
+            raise TypeError(f"reset options must be a dict, got {type(options).__name__}")
+        unknown = set(options) - set(self.INITIAL_KEYS)
+        if unknown:
+            raise ValueError(f"unknown reset option(s) {sorted(unknown)}; known: {list(self.INITIAL_KEYS)}")
+        for k, v in options.items():
+            shape = (self.n, 3) if k == "wind" else (self.n,)
+            a = np.asarray(v, dtype=float)
+            try:
+                a = np.broadcast_to(a, shape).copy()
+            except ValueError:
+                raise ValueError(f"reset option {k!r} must be a scalar or have shape {shape}, "
+                                 f"got {a.shape}") from None
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"reset option {k!r} must be finite")
+            self.forced[k] = a
+
+    def _initial(self, key: str, i: int, draw):
+        f = getattr(self, "forced", {})
+        return f[key][i] if key in f else draw()
+
     def initial_state(self, i: int, rng: np.random.Generator) -> np.ndarray:
         raise NotImplementedError
 
@@ -270,8 +301,15 @@ class AutorotationSim(Sim):
     REASONS = ("", "landed", "crash_sink", "crash_speed", "crash_attitude", "crash_tipover",
                "rotor_low", "rotor_high", "attitude", "envelope", "not_settled", "timeout")
 
-    def __init__(self, n: int, **kw) -> None:
+    INITIAL_KEYS = ("height", "speed", "heading", "wind", "W20")
+
+    def __init__(self, n: int, *, speed_grid=None, **kw) -> None:
         super().__init__(n, **kw)
+        if speed_grid is not None:
+            grid = tuple(float(v) for v in np.atleast_1d(speed_grid))
+            if not grid or not all(np.isfinite(grid)) or min(grid) < 0:
+                raise ValueError(f"speed_grid must be finite speeds >= 0 m/s, got {speed_grid!r}")
+            self.speed_grid = grid
         self.trims = [cached_trim(self.heli, v) for v in self.speed_grid]
         n = self.n
         self._failed = np.ones(n, dtype=bool)   # the engine fails at t = 0
@@ -285,9 +323,9 @@ class AutorotationSim(Sim):
         return self._failed
 
     def initial_state(self, i, rng):
-        h = rng.uniform(*self.height_range)
-        V = rng.uniform(*self.speed_range)
-        psi = rng.uniform(-math.pi, math.pi)
+        h = self._initial("height", i, lambda: rng.uniform(*self.height_range))
+        V = self._initial("speed", i, lambda: rng.uniform(*self.speed_range))
+        psi = self._initial("heading", i, lambda: rng.uniform(-math.pi, math.pi))
         tr = self.trims[int(np.argmin(np.abs(np.array(self.speed_grid) - V)))]
         x = tr.state.copy()
         x[S.u] += V - tr.V_N
@@ -295,6 +333,12 @@ class AutorotationSim(Sim):
         x[S.x_Z] = -h
         x[S.psi] = psi
         self.draw_weather(i, rng, h, self.wind_max, self.W20_max)
+        f = getattr(self, "forced", {})
+        if "wind" in f:
+            self.wind_mean[i] = f["wind"][i]
+        if "W20" in f:
+            self.dryden[i] = hs.Dryden(int(rng.integers(2**63)), altitude=max(h, 3.05),
+                                       W20=float(f["W20"][i]))
         T = t_ob(x[S.phi], x[S.theta], x[S.psi])
         x[S.u:S.w + 1] += T.T @ self.wind_mean[i]   # same air-relative motion as the trim
         self.psi_ref[i] = psi

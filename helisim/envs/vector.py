@@ -36,13 +36,13 @@ class HelisimVectorEnv(VectorEnv):
 
     def __init__(self, num_envs: int = 1, *, render_mode: str | None = None,
                  autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
-                 threads: int | None = None, params=None) -> None:
+                 threads: int | None = None, params=None, **sim_kwargs) -> None:
         mode = AutoresetMode(autoreset_mode) if isinstance(autoreset_mode, str) else autoreset_mode
         if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
             raise ValueError(f"autoreset_mode must be NEXT_STEP or SAME_STEP, got {autoreset_mode!r}")
         if render_mode is not None and render_mode != "rgb_array":
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.sim = self.sim_class(num_envs, threads=threads, params=params)
+        self.sim = self.sim_class(num_envs, threads=threads, params=params, **sim_kwargs)
         self.num_envs = self.sim.n
         self.single_observation_space, self.single_action_space = spaces_for(self.sim)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
@@ -68,6 +68,7 @@ class HelisimVectorEnv(VectorEnv):
             for i, s in enumerate(seeds):
                 if s is not None:
                     self.sim.rngs[i], _ = seeding.np_random(int(s))
+        self.sim.set_initial(options)
         self.sim.reset_envs(self._all)
         self._autoreset[:] = False
         if self._renderers is not None:
