@@ -7,6 +7,7 @@
 #include "airfoil.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stddef.h>
 
 /* pi and 2 pi to double precision (M_PI is not part of C11). */
@@ -24,6 +25,10 @@ int hs_airfoil_check(const hs_airfoil_t *af)
     if (af == NULL || af->re == NULL || af->cl == NULL || af->cd == NULL || af->cm == NULL)
         return 1;
     if (af->n_alpha < 2 || af->n_re < 1)
+        return 1;
+    /* the three tables of n_re * n_alpha doubles (and the model's copy of
+     * them with re) must be addressable without overflow */
+    if ((size_t)af->n_re > SIZE_MAX / sizeof(double) / 4 / (size_t)af->n_alpha)
         return 1;
     if (!isfinite(af->alpha0) || !isfinite(af->dalpha) || !(af->dalpha > 0.0))
         return 1;
@@ -80,7 +85,7 @@ static double row_interp(const double *row, int i, double f)
 void hs_airfoil_eval(const hs_airfoil_t *af, double alpha, double re,
                      double *cl, double *cd, double *cm)
 {
-    if (!isfinite(alpha) || isnan(re)) {
+    if (af == NULL || !isfinite(alpha) || isnan(re)) {
         if (cl) *cl = NAN;
         if (cd) *cd = NAN;
         if (cm) *cm = NAN;

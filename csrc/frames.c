@@ -6,6 +6,7 @@
 
 void hs_T_ob(double phi, double theta, double psi, double T[9])
 {
+    if (T == NULL) return;
     const double cf = cos(phi), sf = sin(phi);
     const double ct = cos(theta), st = sin(theta);
     const double cp = cos(psi), sp = sin(psi);

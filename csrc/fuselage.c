@@ -9,6 +9,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
 /* pi, 2 pi, pi/2 to double precision (M_PI is not part of C11); the three
  * doubles are exact multiples of each other (powers of two). */
@@ -45,6 +46,9 @@ int hs_fuselage_check(const hs_fuselage_table_t *t)
     if (!axis_ok(t->n_beta, t->beta0, t->dbeta, -HS_FUS_HALF_PI, HS_FUS_HALF_PI))
         return 1;
     const size_t na = (size_t)t->n_alpha, nb = (size_t)t->n_beta;
+    /* the model copies HS_FUS_NCOEF tables of na * nb doubles into one block */
+    if (nb > SIZE_MAX / sizeof(double) / HS_FUS_NCOEF / na)
+        return 1;
     for (int k = 0; k < HS_FUS_NCOEF; ++k) {
         const double *c = t->c[k];
         if (c == NULL)

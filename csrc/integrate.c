@@ -10,6 +10,12 @@
 #include <math.h>
 #include <string.h>
 
+/* A non-finite stage state (finite x, finite input) is a divergence. */
+static int diverged(int st)
+{
+    return st == HS_ENONFINITE ? HS_EDIVERGED : st;
+}
+
 int hs_step(const hs_model_t *m, double *t, double *x, const hs_input_t *in,
             double dt, int nsteps)
 {
@@ -23,16 +29,19 @@ int hs_step(const hs_model_t *m, double *t, double *x, const hs_input_t *in,
     for (int s = 0; s < nsteps; ++s) {
         const double t0 = *t;
         int st = hs_derivative(m, t0, x, in, k1);
+        /* only the caller's x, input and t can be non-finite at the first
+         * evaluation; later a non-finite stage state or time is a divergence */
+        if (st == HS_ENONFINITE && s > 0) st = HS_EDIVERGED;
         if (st != HS_OK) return st;
         for (int i = 0; i < nx; ++i) xt[i] = x[i] + 0.5 * dt * k1[i];
-        if ((st = hs_derivative(m, t0 + 0.5 * dt, xt, in, k2)) != HS_OK) return st;
+        if ((st = hs_derivative(m, t0 + 0.5 * dt, xt, in, k2)) != HS_OK) return diverged(st);
         for (int i = 0; i < nx; ++i) xt[i] = x[i] + 0.5 * dt * k2[i];
-        if ((st = hs_derivative(m, t0 + 0.5 * dt, xt, in, k3)) != HS_OK) return st;
+        if ((st = hs_derivative(m, t0 + 0.5 * dt, xt, in, k3)) != HS_OK) return diverged(st);
         for (int i = 0; i < nx; ++i) xt[i] = x[i] + dt * k3[i];
-        if ((st = hs_derivative(m, t0 + dt, xt, in, k4)) != HS_OK) return st;
+        if ((st = hs_derivative(m, t0 + dt, xt, in, k4)) != HS_OK) return diverged(st);
         for (int i = 0; i < nx; ++i) {
             xn[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            if (!isfinite(xn[i])) return HS_ENONFINITE;
+            if (!isfinite(xn[i])) return HS_EDIVERGED;
         }
         memcpy(x, xn, (size_t)nx * sizeof *x);
         *t = t0 + dt;

@@ -167,13 +167,55 @@ static int input_finite(const hs_input_t *in)
         && all_finite(in->force_b, 3) && all_finite(in->moment_b, 3);
 }
 
-/* The whole derivative (and, when loads != NULL, the diagnostics). */
+/* Every double of the loads finite (the ints are counts and flags). */
+static int loads_finite(const hs_loads_t *L)
+{
+    const double *vec3s[] = {L->F_MR, L->M_MR, L->F_MR_aero, L->M_MR_aero_hub, L->F_MR_inertial,
+                             L->M_MR_inertial_hub, L->lambda, L->F_total, L->M_total, L->F_TR,
+                             L->M_TR, L->F_fus, L->M_fus, L->F_HT, L->M_HT, L->F_VT, L->M_VT,
+                             L->F_ground, L->M_ground};
+    for (size_t i = 0; i < sizeof vec3s / sizeof vec3s[0]; ++i)
+        if (!all_finite(vec3s[i], 3)) return 0;
+    const double s[] = {L->thrust, L->torque, L->power, L->C_T, L->mu, L->mu_z, L->beta_0,
+                        L->beta_1c, L->beta_1s, L->k_ground, L->P_shaft, L->Omega_dot,
+                        L->thrust_TR, L->power_TR, L->sink_rate};
+    if (!all_finite(s, (int)(sizeof s / sizeof s[0])) || !all_finite(L->accel_b, 6)
+        || !all_finite(L->controls, HS_NU))
+        return 0;
+    for (int k = 0; k < L->n_b; ++k) {
+        const hs_blade_loads_t *b = &L->blade[k];
+        const double v[] = {b->psi, b->theta, b->Q_beta_aero, b->Q_zeta_aero, b->Q_beta_grav,
+                            b->Q_zeta_grav, b->beta_ddot, b->zeta_ddot};
+        if (!all_finite(v, (int)(sizeof v / sizeof v[0])) || !all_finite(b->F_aero, 3)
+            || !all_finite(b->M_aero_hub, 3))
+            return 0;
+    }
+    return 1;
+}
+
+static int evaluate(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
+                    double *xdot, hs_loads_t *loads);
+
+/* The whole derivative (and, when loads != NULL, the diagnostics).  The
+ * inputs are checked here; a non-finite value computed from them is a
+ * divergence (HS_EDIVERGED), never an input error. */
 int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
                     double *xdot, hs_loads_t *loads)
 {
     if (m == NULL || x == NULL || in == NULL || xdot == NULL) return HS_EINVAL;
+    if (!isfinite(t) || !all_finite(x, m->d.nx) || !input_finite(in)) return HS_ENONFINITE;
+    if (x[HS_OMEGA] < 0.0) return HS_EDOMAIN;   /* a rotor turning backwards: not modelled */
+    int st = evaluate(m, t, x, in, xdot, loads);
+    if (st == HS_ENONFINITE) st = HS_EDIVERGED;
+    if (st == HS_OK && loads != NULL && !loads_finite(loads)) st = HS_EDIVERGED;
+    return st;
+}
+
+static int evaluate(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
+                    double *xdot, hs_loads_t *loads)
+{
+    (void)t;   /* the model is autonomous: time enters through the inputs */
     const int nx = m->d.nx;
-    if (!isfinite(t) || !all_finite(x, nx) || !input_finite(in)) return HS_ENONFINITE;
     const unsigned comp = m->opt.components;
 
     memset(xdot, 0, (size_t)nx * sizeof *xdot);
@@ -193,6 +235,7 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
         int st = hs_rigid_body_derivative(&m->p, &m->d, x, in->force_b, in->moment_b, xdot);
         if (st == HS_OK && !(comp & HS_COMP_RIGID_BODY))
             for (int j = HS_U; j <= HS_R; ++j) xdot[j] = 0.0;
+        if (st == HS_OK && !all_finite(xdot, nx)) st = HS_EDIVERGED;
         return st;
     }
 
@@ -278,7 +321,7 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
             loads->saturated[i] = sat[i];
         }
     }
-    if (!all_finite(xdot, nx)) return HS_ENONFINITE;
+    if (!all_finite(xdot, nx)) return HS_EDIVERGED;
     return HS_OK;
 }
 
@@ -301,9 +344,17 @@ int hs_blade_kinematics(const hs_model_t *m, const double *x, const hs_input_t *
 {
     if (m == NULL || x == NULL || in == NULL || out == NULL) return HS_EINVAL;
     if (k < 0 || k >= m->p.N_b) return HS_EINVAL;
+    if (!all_finite(x, m->d.nx) || !input_finite(in)) return HS_ENONFINITE;
     double pos[HS_NU], xd[HS_NU];
     int sat[HS_NU];
     hs_actuators(&m->p, (m->opt.components & HS_COMP_ACTUATORS) != 0, x, in->controls, pos, xd, sat);
     hs_main_rotor_kinematics(m, x, in, pos, k, out);
+    const double *v[] = {out->T_bl, out->P0, out->P1, out->Pd0, out->Pd1, out->V0, out->V1,
+                         out->dbeta1, out->dzeta0, out->dzeta1};
+    if (!all_finite(out->T_bl, 9)) return HS_EDIVERGED;
+    for (size_t i = 1; i < sizeof v / sizeof v[0]; ++i)
+        if (!all_finite(v[i], 3)) return HS_EDIVERGED;
+    const double s[] = {out->psi, out->theta, out->beta, out->zeta, out->beta_dot, out->zeta_dot};
+    if (!all_finite(s, 6)) return HS_EDIVERGED;
     return HS_OK;
 }

@@ -17,7 +17,7 @@ int hs_rigid_body_derivative(const hs_params_t *p, const hs_derived_t *d,
     const double om[3] = {x[HS_P], x[HS_Q], x[HS_R]};
 
     double E[9];
-    if (hs_euler_rate_matrix(phi, theta, E) != 0) return HS_ESINGULAR;
+    if (hs_euler_rate_matrix(phi, theta, E) != 0) return HS_EDOMAIN;   /* |theta| = 90 deg */
 
     /* Eq. 1: position rates are the body velocity rotated into F_o */
     double T[9];

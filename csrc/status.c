@@ -5,13 +5,16 @@ const char *hs_strerror(int status)
 {
     switch (status) {
     case HS_OK: return "success";
-    case HS_EINVAL: return "invalid argument";
+    case HS_EINVAL: return "invalid argument (NULL, bad size or count, value out of range, uninitialised object)";
     case HS_EPARAM: return "invalid model parameter";
-    case HS_ENONFINITE: return "non-finite value (NaN or Inf) in an input, state or result";
-    case HS_ESINGULAR: return "singular configuration (Euler-angle singularity at |theta| = 90 deg, or singular matrix)";
+    case HS_ENONFINITE: return "non-finite value (NaN or Inf) passed in (argument, state or input)";
+    case HS_ESINGULAR: return "singular linear system";
     case HS_ENOCONV: return "iteration did not converge";
     case HS_ENOMEM: return "out of memory";
-    case HS_ELAPACK: return "LAPACKE reported an illegal argument";
+    case HS_ELAPACK: return "LAPACKE reported an illegal argument (internal error)";
+    case HS_EINTERRUPTED: return "interrupted by the caller";
+    case HS_EDIVERGED: return "a computed value became NaN or Inf from finite inputs (the state diverged)";
+    case HS_EDOMAIN: return "state outside the domain of the equations (rotor speed < 0, or |theta| = 90 deg)";
     default: return "unknown status code";
     }
 }

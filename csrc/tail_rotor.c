@@ -111,9 +111,15 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     const double A = p->rho * HS_PI * Om * Om * R * R * R * R;    /* T = C_T A */
     const double k_cpl = p->dbeta0_dT_TR * tan(p->delta3_TR);
     const double D = 1.0 + 0.5 * a * sigma * k_cpl * A * t2;
-    if (!(D > 0.0) || !isfinite(D)) {
+    if (!isfinite(D)) {   /* overflow from a diverging state (mu2 or Omega) */
         zero_out(out);
-        return HS_EPARAM;
+        return HS_ENONFINITE;
+    }
+    if (!(D > 0.0)) {
+        /* the pitch-flap coupling (negative for delta3 * dbeta0/dT < 0) exceeds the
+         * thrust slope at this speed: no thrust solves Eq. 74, outside the model */
+        zero_out(out);
+        return HS_EDOMAIN;
     }
 
     tr_ctx_t k;

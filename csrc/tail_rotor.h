@@ -120,8 +120,9 @@ typedef struct hs_tail_rotor_out {
  * converged = 0); HS_EINVAL for a NULL pointer or Omega_MR < 0;
  * HS_ENONFINITE for a non-finite input; HS_EPARAM for tail-rotor parameters
  * that make the model meaningless (R_TR, c_TR, B_TR, cl_alpha_TR, Omega_nom
- * not > 0, N_b_TR < 1, |Gamma| != 1, or a pitch-coning feedback that
- * reverses the sign of the thrust slope).  On every error except HS_ENOCONV
+ * not > 0, N_b_TR < 1, |Gamma| != 1); HS_EDOMAIN for a pitch-coning feedback
+ * that reverses the sign of the thrust slope at this speed (it grows with
+ * Omega^2, so it depends on the state).  On every error except HS_ENOCONV
  * out (when not NULL) is zeroed.  A tip speed below HS_TR_TIP_SPEED_MIN gives
  * zero loads with converged = 1 and HS_OK.
  */

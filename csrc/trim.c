@@ -27,6 +27,7 @@
 #include "frames.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
@@ -47,6 +48,8 @@ static int held_derivative(const hs_model_t *m, const double *x, const hs_input_
     return HS_OK;
 }
 
+/* n RK4 steps with the body held; x is finite on entry (checked by the
+ * caller), so any non-finite value on the way is a divergence. */
 static int held_rk4(const hs_model_t *m, double *x, const hs_input_t *in, int hold_omega,
                     double dt, int n)
 {
@@ -54,39 +57,64 @@ static int held_rk4(const hs_model_t *m, double *x, const hs_input_t *in, int ho
     double k1[HS_NX_MAX], k2[HS_NX_MAX], k3[HS_NX_MAX], k4[HS_NX_MAX], xt[HS_NX_MAX];
     for (int s = 0; s < n; ++s) {
         int st = held_derivative(m, x, in, hold_omega, k1);
+        if (st == HS_OK) {
+            for (int i = 0; i < nx; ++i) xt[i] = x[i] + 0.5 * dt * k1[i];
+            st = held_derivative(m, xt, in, hold_omega, k2);
+        }
+        if (st == HS_OK) {
+            for (int i = 0; i < nx; ++i) xt[i] = x[i] + 0.5 * dt * k2[i];
+            st = held_derivative(m, xt, in, hold_omega, k3);
+        }
+        if (st == HS_OK) {
+            for (int i = 0; i < nx; ++i) xt[i] = x[i] + dt * k3[i];
+            st = held_derivative(m, xt, in, hold_omega, k4);
+        }
+        if (st == HS_ENONFINITE) return HS_EDIVERGED;
         if (st != HS_OK) return st;
-        for (int i = 0; i < nx; ++i) xt[i] = x[i] + 0.5 * dt * k1[i];
-        if ((st = held_derivative(m, xt, in, hold_omega, k2)) != HS_OK) return st;
-        for (int i = 0; i < nx; ++i) xt[i] = x[i] + 0.5 * dt * k2[i];
-        if ((st = held_derivative(m, xt, in, hold_omega, k3)) != HS_OK) return st;
-        for (int i = 0; i < nx; ++i) xt[i] = x[i] + dt * k3[i];
-        if ((st = held_derivative(m, xt, in, hold_omega, k4)) != HS_OK) return st;
         for (int i = 0; i < nx; ++i) {
             x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            if (!isfinite(x[i])) return HS_ENONFINITE;
+            if (!isfinite(x[i])) return HS_EDIVERGED;
         }
     }
     return HS_OK;
 }
 
-int hs_periodic_average(const hs_model_t *m, double *x, const hs_input_t *in, int settle_revs,
-                        int hold_omega, hs_average_t *avg)
+static int finite_n(const double *v, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+/* hs_periodic_average with a 64-bit revolution count (trim settles for
+ * 3 settle_revs revolutions, which overflows an int near INT_MAX / 3). */
+static int periodic_average(const hs_model_t *m, double *x, const hs_input_t *in, int64_t settle_revs,
+                            int hold_omega, hs_interrupt_fn interrupt, void *ctx, hs_average_t *avg)
 {
     if (m == NULL || x == NULL || in == NULL || avg == NULL || settle_revs < 0) return HS_EINVAL;
     if (!(m->opt.components & HS_COMP_RIGID_BODY)) return HS_EINVAL;
     const int nx = m->d.nx;
+    if (!finite_n(x, nx) || !finite_n(in->controls, HS_NU) || !finite_n(in->wind_E, 3)
+        || !finite_n(in->force_b, 3) || !finite_n(in->moment_b, 3))
+        return HS_ENONFINITE;
     const double Om = x[HS_OMEGA];
-    if (!(Om > 0.0) || !isfinite(Om)) return HS_EINVAL;
-    /* one revolution at the current rotor speed in 24 steps */
+    if (!(Om > 0.0)) return HS_EINVAL;
+    /* one revolution at the current rotor speed in 24 steps, revolution by
+     * revolution so that the caller can interrupt between them */
     const double dt = 2.0 * PI / (24.0 * Om);
-    int st = held_rk4(m, x, in, hold_omega, dt, 24 * settle_revs);
-    if (st != HS_OK) return st;
+    int st;
+    for (int64_t rev = 0; rev < settle_revs; ++rev) {
+        if (interrupt != NULL && interrupt(ctx)) return HS_EINTERRUPTED;
+        if ((st = held_rk4(m, x, in, hold_omega, dt, 24)) != HS_OK) return st;
+    }
+    if (interrupt != NULL && interrupt(ctx)) return HS_EINTERRUPTED;
     memset(avg, 0, sizeof *avg);
     memcpy(avg->x_start, x, (size_t)nx * sizeof(double));
     double xd[HS_NX_MAX];
     hs_loads_t L;
     for (int s = 0; s < 24; ++s) {
         st = hs_model_evaluate(m, 0.0, x, in, xd, &L);
+        if (st == HS_ENONFINITE) st = HS_EDIVERGED;
         if (st != HS_OK) return st;
         for (int i = 0; i < nx; ++i) avg->xdot[i] += xd[i] / 24.0;
         avg->power += L.power / 24.0;
@@ -104,7 +132,18 @@ int hs_periodic_average(const hs_model_t *m, double *x, const hs_input_t *in, in
         st = held_rk4(m, x, in, hold_omega, dt, 1);
         if (st != HS_OK) return st;
     }
+    if (!finite_n(avg->xdot, nx) || !isfinite(avg->power) || !isfinite(avg->thrust)
+        || !isfinite(avg->torque) || !isfinite(avg->power_TR) || !finite_n(avg->F_MR, 3)
+        || !finite_n(avg->M_MR, 3) || !finite_n(avg->lambda, 3) || !isfinite(avg->beta_0)
+        || !isfinite(avg->beta_1c) || !isfinite(avg->beta_1s))
+        return HS_EDIVERGED;
     return HS_OK;
+}
+
+int hs_periodic_average(const hs_model_t *m, double *x, const hs_input_t *in, int settle_revs,
+                        int hold_omega, hs_interrupt_fn interrupt, void *ctx, hs_average_t *avg)
+{
+    return periodic_average(m, x, in, settle_revs, hold_omega, interrupt, ctx, avg);
 }
 
 /* ------------------------------------------------------------------- trim */
@@ -148,14 +187,14 @@ static void build(const trim_ctx_t *c, const double *z, const double *x_warm, do
 }
 
 /* Averaged residual at z; x_warm is updated to the settled periodic state. */
-static int residual(const trim_ctx_t *c, const double *z, double *x_warm, int revs, double *r,
+static int residual(const trim_ctx_t *c, const double *z, double *x_warm, int64_t revs, double *r,
                     hs_average_t *avg)
 {
     const hs_model_t *m = c->m;
     double x[HS_NX_MAX];
     hs_input_t in;
     build(c, z, x_warm, x, &in);
-    int st = hs_periodic_average(m, x, &in, revs, 1, avg);
+    int st = periodic_average(m, x, &in, revs, 1, c->spec->interrupt, c->spec->interrupt_ctx, avg);
     if (st != HS_OK) return st;
     memcpy(x_warm, avg->x_start, (size_t)m->d.nx * sizeof(double));
     /* inertial acceleration in F_o: T_ob (dV_b/dt + omega x V_b) */
@@ -202,8 +241,8 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     for (int i = 0; i < 3; ++i)
         if (!isfinite(spec->V_ned[i]) || !isfinite(spec->pqr[i]) || !isfinite(spec->wind_E[i]))
             return HS_ENONFINITE;
-    if (!isfinite(spec->psi) || !isfinite(spec->altitude) || !(spec->tol > 0.0)
-        || spec->settle_revs < 1 || spec->max_iter < 1)
+    if (!isfinite(spec->psi) || !isfinite(spec->altitude)) return HS_ENONFINITE;
+    if (!(spec->tol > 0.0) || !isfinite(spec->tol) || spec->settle_revs < 1 || spec->max_iter < 1)
         return HS_EINVAL;
     const hs_params_t *p = &m->p;
     trim_ctx_t c;
@@ -220,6 +259,7 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     /* initial guess: given, or hover momentum theory for the collective */
     double z[7];
     if (spec->use_guess) {
+        if (!finite_n(spec->guess, 7)) return HS_ENONFINITE;
         for (int i = 0; i < 7; ++i) z[i] = spec->guess[i];
         if (!(z[6] > 0.0)) z[6] = p->Omega_nom;
     } else {
@@ -252,11 +292,12 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     double r[7], rn;
     hs_average_t avg;
     /* first evaluation settles from scratch: more revolutions */
-    int st = residual(&c, z, xw, spec->use_x_guess ? spec->settle_revs : 3 * spec->settle_revs, r, &avg);
+    const int64_t revs = spec->settle_revs;
+    int st = residual(&c, z, xw, spec->use_x_guess ? revs : 3 * revs, r, &avg);
     if (st != HS_OK) return st;
     rn = norm_inf(r, c.n);
     int it = 0, ok = 0;
-    const int fd_revs = spec->settle_revs > 3 ? spec->settle_revs / 2 : 2;
+    const int64_t fd_revs = revs > 3 ? revs / 2 : 2;
     for (; it < spec->max_iter; ++it) {
         if (rn < spec->tol) {
             ok = 1;
@@ -293,7 +334,8 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
         for (int ls = 0; ls < 6; ++ls) {
             for (int i = 0; i < c.n; ++i) zn[i] = fmin(fmax(z[i] + scale * dz[i], c.lo[i]), c.hi[i]);
             memcpy(xn, xw, sizeof xn);
-            st = residual(&c, zn, xn, spec->settle_revs, rnew, &an);
+            st = residual(&c, zn, xn, revs, rnew, &an);
+            if (st == HS_EINTERRUPTED) return st;
             if (st == HS_OK) {
                 rnn = norm_inf(rnew, c.n);
                 if (rnn < rn) break;
@@ -329,8 +371,9 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
                 }
                 for (int i = 0; i < c.n; ++i) zn[i] = fmin(fmax(z[i] + sc * d[i], c.lo[i]), c.hi[i]);
                 memcpy(xn, xw, sizeof xn);
-                if (residual(&c, zn, xn, spec->settle_revs, rnew, &an) == HS_OK)
-                    rnn = norm_inf(rnew, c.n);
+                st = residual(&c, zn, xn, revs, rnew, &an);
+                if (st == HS_EINTERRUPTED) return st;
+                if (st == HS_OK) rnn = norm_inf(rnew, c.n);
             }
         }
         if (!(rnn < rn)) break;   /* no decrease: stuck (bounds or noise) */

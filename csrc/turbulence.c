@@ -24,6 +24,7 @@ static inline uint64_t rotl64(uint64_t x, int k)
 
 void hs_rng_seed(uint64_t s[4], uint64_t seed)
 {
+    if (s == NULL) return;
     /* splitmix64 (Steele, Lea & Flood 2014): Weyl sequence with golden-ratio
      * increment, then a bijective 64-bit mixer; four consecutive outputs are
      * distinct, so the xoshiro state is never all zero. */
@@ -39,6 +40,7 @@ void hs_rng_seed(uint64_t s[4], uint64_t seed)
 
 uint64_t hs_rng_next(uint64_t s[4])
 {
+    if (s == NULL) return 0;
     /* xoshiro256** (Blackman & Vigna 2021): scrambler rotl(5 s1, 7) * 9 on the
      * xoshiro256 linear engine (shift 17, rotation 45). */
     const uint64_t result = rotl64(s[1] * 5u, 7) * 9u;
@@ -58,8 +60,15 @@ double hs_rng_uniform(uint64_t s[4])
     return (double)(hs_rng_next(s) >> 11) * (1.0 / 9007199254740992.0);
 }
 
-void hs_rng_normal2(uint64_t s[4], double *z0, double *z1)
+int hs_rng_normal2(uint64_t s[4], double *z0, double *z1)
 {
+    /* the all-zero state is xoshiro's fixed point: it outputs 0 forever, u = v = -1
+     * is always rejected and the loop below would never end */
+    if (s == NULL || (s[0] | s[1] | s[2] | s[3]) == 0) {
+        if (z0 != NULL) *z0 = NAN;
+        if (z1 != NULL) *z1 = NAN;
+        return HS_EINVAL;
+    }
     /* Marsaglia's polar method: (u, v) uniform in the unit disk (accepted with
      * probability pi/4), then (u, v) sqrt(-2 ln r2 / r2) are two independent
      * N(0, 1).  r2 > 0 also excludes the (probability 2^-106) origin. */
@@ -70,8 +79,9 @@ void hs_rng_normal2(uint64_t s[4], double *z0, double *z1)
         r2 = u * u + v * v;
     } while (r2 >= 1.0 || r2 == 0.0);
     const double f = sqrt(-2.0 * log(r2) / r2);
-    *z0 = u * f;
-    *z1 = v * f;
+    if (z0 != NULL) *z0 = u * f;
+    if (z1 != NULL) *z1 = v * f;
+    return HS_OK;
 }
 
 /* ------------------------------------------------------- exact transitions
@@ -226,7 +236,11 @@ int hs_dryden_set(hs_dryden_t *d, double altitude_m, double W20_mps)
     if (d == NULL) return HS_EINVAL;
     if (!isfinite(altitude_m) || !isfinite(W20_mps)) return HS_ENONFINITE;
     if (W20_mps < 0.0) return HS_EINVAL;
-    low_altitude(altitude_m, W20_mps, d->sigma, d->L);
+    double sigma[3], L[3];
+    low_altitude(altitude_m, W20_mps, sigma, L);
+    for (int i = 0; i < 3; ++i)
+        if (!isfinite(sigma[i])) return HS_EDIVERGED;   /* W20 near DBL_MAX overflows */
+    for (int i = 0; i < 3; ++i) { d->sigma[i] = sigma[i]; d->L[i] = L[i]; }
     return HS_OK;
 }
 
@@ -243,24 +257,49 @@ int hs_dryden_set_params(hs_dryden_t *d, const double sigma[3], const double L[3
 
 void hs_dryden_get_params(const hs_dryden_t *d, double sigma[3], double L[3])
 {
+    if (d == NULL) return;
     for (int i = 0; i < 3; ++i) {
         if (sigma != NULL) sigma[i] = d->sigma[i];
         if (L != NULL) L[i] = d->L[i];
     }
 }
 
+static void gust_of(const hs_dryden_t *d, const double s[5], double gust[3])
+{
+    gust[0] = d->sigma[0] * s[0];
+    gust[1] = d->sigma[1] * (HS_DRYDEN_C1 * s[1] + HS_DRYDEN_C2 * s[2]);
+    gust[2] = d->sigma[2] * (HS_DRYDEN_C1 * s[3] + HS_DRYDEN_C2 * s[4]);
+}
+
 void hs_dryden_gust(const hs_dryden_t *d, double gust[3])
 {
-    gust[0] = d->sigma[0] * d->s[0];
-    gust[1] = d->sigma[1] * (HS_DRYDEN_C1 * d->s[1] + HS_DRYDEN_C2 * d->s[2]);
-    gust[2] = d->sigma[2] * (HS_DRYDEN_C1 * d->s[3] + HS_DRYDEN_C2 * d->s[4]);
+    if (d == NULL || gust == NULL) return;
+    gust_of(d, d->s, gust);
+}
+
+/* A generator hs_dryden_init set up (and the setters kept valid): a nonzero
+ * RNG state, finite filter states, intensities finite >= 0, scales finite > 0.
+ * A zeroed, never-initialised struct fails on the RNG state. */
+static int dryden_valid(const hs_dryden_t *d)
+{
+    if ((d->rng[0] | d->rng[1] | d->rng[2] | d->rng[3]) == 0) return 0;
+    for (int i = 0; i < 5; ++i)
+        if (!isfinite(d->s[i])) return 0;
+    for (int i = 0; i < 3; ++i)
+        if (!(isfinite(d->sigma[i]) && d->sigma[i] >= 0.0 && isfinite(d->L[i]) && d->L[i] > 0.0))
+            return 0;
+    return !isnan(d->v_min);
 }
 
 int hs_dryden_step(hs_dryden_t *d, double airspeed_mps, double dt, double gust[3])
 {
     if (d == NULL || gust == NULL) return HS_EINVAL;
     if (isnan(dt) || !isfinite(airspeed_mps)) return HS_ENONFINITE;
-    if (dt < 0.0) return HS_EINVAL;
+    if (dt < 0.0 || !dryden_valid(d)) return HS_EINVAL;
+    double s[5];
+    for (int i = 0; i < 5; ++i) s[i] = d->s[i];
+    uint64_t rng[4];
+    for (int i = 0; i < 4; ++i) rng[i] = d->rng[i];
     if (dt > 0.0) {
         double V = fabs(airspeed_mps);
         if (!(V >= d->v_min)) V = d->v_min;   /* airspeed floor */
@@ -271,19 +310,25 @@ int hs_dryden_step(hs_dryden_t *d, double airspeed_mps, double dt, double gust[3
             k[i] = (ki < HS_DRYDEN_K_MAX) ? ki : HS_DRYDEN_K_MAX;
         }
         double n[6];
-        hs_rng_normal2(d->rng, &n[0], &n[1]);
-        hs_rng_normal2(d->rng, &n[2], &n[3]);
-        hs_rng_normal2(d->rng, &n[4], &n[5]);   /* n[5] unused: fixed draw count */
-        d->s[0] = step1(d->s[0], k[0], n[0]);
-        step2(&d->s[1], k[1], n[1], n[2]);
-        step2(&d->s[3], k[2], n[3], n[4]);
+        hs_rng_normal2(rng, &n[0], &n[1]);   /* rng is nonzero: always HS_OK */
+        hs_rng_normal2(rng, &n[2], &n[3]);
+        hs_rng_normal2(rng, &n[4], &n[5]);   /* n[5] unused: fixed draw count */
+        s[0] = step1(s[0], k[0], n[0]);
+        step2(&s[1], k[1], n[1], n[2]);
+        step2(&s[3], k[2], n[3], n[4]);
     }
-    hs_dryden_gust(d, gust);
+    double g[3];
+    gust_of(d, s, g);
+    if (!(isfinite(g[0]) && isfinite(g[1]) && isfinite(g[2]))) return HS_EDIVERGED;
+    for (int i = 0; i < 5; ++i) d->s[i] = s[i];
+    for (int i = 0; i < 4; ++i) d->rng[i] = rng[i];
+    for (int i = 0; i < 3; ++i) gust[i] = g[i];
     return HS_OK;
 }
 
 void hs_dryden_to_earth(const double gust[3], double chi, double gust_E[3])
 {
+    if (gust == NULL || gust_E == NULL) return;
     const double c = cos(chi), s = sin(chi);
     const double u = gust[0], v = gust[1], w = gust[2];
     gust_E[0] = c * u - s * v;

@@ -6,6 +6,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from ._args import real
 from .params import Params
 from .state import StateIndex
 
@@ -89,6 +90,9 @@ class Helicopter:
         if not isinstance(params, Params):
             raise TypeError(f"params must be a helisim.Params, got {type(params).__name__}")
         mask = _core.COMP_DEFAULT
+        if components is not None and not isinstance(components, dict):
+            raise TypeError("components must be a dict of component name -> True/False, e.g. "
+                            f"{{'rotor_aero': False}}; got {type(components).__name__}")
         for name, on in (components or {}).items():
             if name not in self.COMPONENTS:
                 raise ValueError(f"unknown component {name!r}; known: {', '.join(self.COMPONENTS)}")
@@ -210,8 +214,7 @@ class Helicopter:
         if Omega is not None:
             vals["Omega"] = Omega
         for k, val in vals.items():
-            if isinstance(val, (bool, complex, str)) or not np.isfinite(val):
-                raise ValueError(f"argument '{k}' must be a finite real number, got {val!r}")
+            real(k, val)
         if abs(theta) >= np.pi / 2:
             raise ValueError(f"argument 'theta' must satisfy |theta| < pi/2 (Euler singularity), got {theta!r}")
         if Omega is not None and Omega < 0:
@@ -228,8 +231,8 @@ class Helicopter:
             A = np.pi * P.R_rot**2
             OR = x[S.Omega] * P.R_rot
             lambda_0 = np.sqrt(P.mass * P.g / (2 * P.rho * A)) / OR if OR > 0 else 0.0
-        elif isinstance(lambda_0, (bool, complex, str)) or not np.isfinite(lambda_0):
-            raise ValueError(f"argument 'lambda_0' must be a finite real number, got {lambda_0!r}")
+        else:
+            lambda_0 = real("lambda_0", lambda_0)
         x[S.lambda_0] = lambda_0
         if controls is not None:
             c = np.asarray(controls, dtype=float)
@@ -239,9 +242,7 @@ class Helicopter:
             lo = [P.theta_0_min, P.theta_1c_min, P.theta_1s_min, P.theta_TR_min]
             hi = [P.theta_0_max, P.theta_1c_max, P.theta_1s_max, P.theta_TR_max]
             x[S.act_theta_0:S.act_theta_TR + 1] = np.clip(c, lo, hi)
-        if isinstance(P_shaft, (bool, complex, str)) or not np.isfinite(P_shaft):
-            raise ValueError(f"argument 'P_shaft' must be a finite power [W], got {P_shaft!r}")
-        x[S.P_shaft] = P_shaft
+        x[S.P_shaft] = real("P_shaft", P_shaft)
         return x
 
     def derivative(self, x, u, *, t: float = 0.0, wind=None, force=None, moment=None,
@@ -267,10 +268,13 @@ class Helicopter:
         Raises
         ------
         ValueError, TypeError
-            Wrong shape, a dtype that does not cast safely to float64, or NaN/Inf,
-            naming the argument (and the state entry).
+            Wrong shape, a dtype that does not cast safely to float64, NaN/Inf,
+            or ``engine_failed`` not a bool, naming the argument (and the state entry).
         helisim.SimulationError
-            Euler-angle singularity (|theta| = 90 deg) or a non-finite result.
+            A state outside the equations' domain (rotor speed ``Omega < 0``, the
+            Euler-angle singularity |theta| = 90 deg) or a non-finite result (the
+            state diverged), naming the state entry and its value; see the status
+            table in the README ("Errors").
         """
         return self._model.derivative(x, u, t=t, wind=wind, force=force, moment=moment,
                                       engine_failed=engine_failed)
@@ -282,11 +286,11 @@ class Helicopter:
         ``dt`` defaults to :attr:`dt_default` (1/24 rotor revolution, the paper's
         setting).  Inputs are held constant over the ``n`` steps.  The input ``x``
         is not modified.  Raises like :meth:`derivative`; on divergence
-        :class:`helisim.SimulationError` says at which time.
+        :class:`helisim.SimulationError` says at which time.  ``n`` is an int in
+        0..2**53 (not a bool or float); a long call stops on Ctrl-C
+        (KeyboardInterrupt) within one chunk of 64 steps.
         """
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
-            raise TypeError(f"argument 'n' must be an int, got {type(n).__name__}")
-        return self._model.step(x, u, dt, int(n), t=t, wind=wind, force=force, moment=moment,
+        return self._model.step(x, u, dt, n, t=t, wind=wind, force=force, moment=moment,
                                 engine_failed=engine_failed)
 
     def loads(self, x, u, *, t: float = 0.0, wind=None, force=None, moment=None,

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._args import real
 from .helicopter import Helicopter
 
 from typing import Any, Union
@@ -141,15 +142,16 @@ def simulate(heli: Helicopter, x0, t_end: float, *, u: Signal = None, dt: float 
     """
     if not isinstance(heli, Helicopter):
         raise TypeError("heli must be a helisim.Helicopter")
-    if not np.isfinite(t_end) or t_end <= 0:
+    if real("t_end", t_end) <= 0:
         raise ValueError(f"argument 't_end' must be a finite duration > 0 s, got {t_end!r}")
-    t_fail = np.inf if engine_failure_time is None else float(engine_failure_time)
+    t_fail = np.inf if engine_failure_time is None else real("engine_failure_time", engine_failure_time,
+                                                               finite=False)
     if np.isnan(t_fail):
         raise ValueError("argument 'engine_failure_time' must be a time [s] or None")
-    if not isinstance(record_every, int) or record_every < 1:
+    if isinstance(record_every, bool) or not isinstance(record_every, int) or record_every < 1:
         raise ValueError(f"argument 'record_every' must be an int >= 1, got {record_every!r}")
-    dt = heli.dt_default if dt is None else float(dt)
-    if not np.isfinite(dt) or dt <= 0:
+    dt = heli.dt_default if dt is None else real("dt", dt)
+    if dt <= 0:
         raise ValueError(f"argument 'dt' must be > 0 s, got {dt!r}")
     n = int(np.ceil(t_end / dt - 1e-9))
     uf = _signal(np.zeros(4) if u is None else u, "u", 4)

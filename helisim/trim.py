@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from ._args import real
 from ._core import HelisimError
 
 DEG = np.pi / 180.0
@@ -154,8 +155,7 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         raise ValueError("trim needs the rigid body free (components rigid_body=True)")
     vals = dict(V_N=V_N, V_E=V_E, V_Z=V_Z, p=p, q=q, r=r, psi=psi, altitude=altitude, tol=tol)
     for k, v in vals.items():
-        if isinstance(v, (bool, complex, str)) or not np.isfinite(v):
-            raise ValueError(f"argument {k!r} must be a finite real number, got {v!r}")
+        real(k, v)
     kw = {}
     if guess is not None:
         if not isinstance(guess, TrimResult):

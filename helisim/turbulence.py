@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from . import _core
+from ._args import real, vector
 
 
 class Dryden:
@@ -36,13 +37,13 @@ class Dryden:
                  sigma=None, L=None) -> None:
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**64:
             raise ValueError(f"seed must be an int in 0..2**64-1, got {seed!r}")
-        self._g = _core.Dryden(int(seed))
         if (sigma is None) != (L is None):
             raise ValueError("give both 'sigma' and 'L', or neither")
+        self._g = _core.Dryden(int(seed))
         if sigma is not None:
             self._g.set_params(sigma, L)
         else:
-            self._g.set_low_altitude(float(altitude), float(W20))
+            self._g.set_low_altitude(real("altitude", altitude), real("W20", W20))
 
     @property
     def sigma(self) -> np.ndarray:
@@ -57,12 +58,12 @@ class Dryden:
     def step(self, airspeed: float, dt: float) -> np.ndarray:
         """Advance by ``dt`` [s] at ``airspeed`` [m/s]; gust (u_g, v_g, w_g) [m/s] in
         turbulence axes (u along the horizontal relative wind, w down)."""
-        return self._g.step(float(airspeed), float(dt))
+        return self._g.step(real("airspeed", airspeed), real("dt", dt))
 
     def step_earth(self, v_rel_E, dt: float) -> np.ndarray:
         """Advance and return the gust in F_E (north, east, down) [m/s] for a vehicle
         moving at ``v_rel_E`` (3,) relative to the mean air, F_E axes."""
-        v = np.asarray(v_rel_E, dtype=float)
+        v = vector("v_rel_E", v_rel_E, 3)
         g = self.step(float(np.linalg.norm(v)), dt)
         chi = math.atan2(v[1], v[0]) if math.hypot(v[0], v[1]) > 0 else 0.0
         c, s = math.cos(chi), math.sin(chi)

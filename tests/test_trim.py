@@ -123,7 +123,7 @@ def test_unreachable_trim_raises_with_best_point(heli):
 def test_trim_argument_errors(heli):
     with pytest.raises(ValueError, match="engine must be"):
         heli.trim(engine="idle")
-    with pytest.raises(ValueError, match="'V_N' must be a finite"):
+    with pytest.raises(ValueError, match="'V_N' must be finite"):
         heli.trim(V_N=float("nan"))
     with pytest.raises(ValueError, match="rigid body free"):
         hs.Helicopter(components={"rigid_body": False}).trim()

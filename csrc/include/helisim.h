@@ -31,14 +31,30 @@ extern "C" {
 /* ------------------------------------------------------------------ status */
 enum hs_status {
     HS_OK = 0,
-    HS_EINVAL = 1,      /* invalid argument (NULL pointer, bad size, dt <= 0) */
-    HS_EPARAM = 2,      /* a model parameter breaks its rule */
-    HS_ENONFINITE = 3,  /* NaN or Inf in an input, state or result */
-    HS_ESINGULAR = 4,   /* singular configuration (|theta| = 90 deg, singular matrix) */
+    HS_EINVAL = 1,      /* invalid argument: NULL pointer, bad size or count, a value
+                           outside its documented range, an uninitialised object */
+    HS_EPARAM = 2,      /* a model parameter or model option breaks its rule */
+    HS_ENONFINITE = 3,  /* NaN or Inf in a value the caller passed in (argument,
+                           state or input); computed values give HS_EDIVERGED */
+    HS_ESINGULAR = 4,   /* a linear system is singular (exactly, or its solution
+                           is not finite) */
     HS_ENOCONV = 5,     /* an iteration did not converge */
     HS_ENOMEM = 6,      /* allocation failed (model creation only) */
-    HS_ELAPACK = 7      /* LAPACKE reported an illegal argument */
+    HS_ELAPACK = 7,     /* LAPACKE reported an illegal argument (an internal error) */
+    /* 8, 9: the flight envelope (HS_EENVELOPE, HS_ECRASHED) */
+    HS_EINTERRUPTED = 10, /* the caller's interrupt callback asked to stop (hs_interrupt_fn) */
+    HS_EDIVERGED = 11,  /* a computed value became NaN or Inf from finite inputs:
+                           the state diverged or a result overflowed */
+    HS_EDOMAIN = 12     /* a state outside the domain of the equations: rotor speed
+                           Omega < 0, or the Euler-angle singularity |theta| = 90 deg */
 };
+
+/* Interrupt callback of the long calls (hs_periodic_average, hs_trim): polled
+ * once per rotor revolution of work; a nonzero return stops the call with
+ * HS_EINTERRUPTED.  A binding implements it with its own signal check (the
+ * Python binding: PyErr_CheckSignals under the GIL).  NULL: never polled.
+ * hs_step is not polled: a caller wanting to interrupt steps in chunks. */
+typedef int (*hs_interrupt_fn)(void *ctx);
 
 /* Human-readable explanation of a status code (never NULL, static storage). */
 const char *hs_strerror(int status);
@@ -258,8 +274,8 @@ const hs_airfoil_t *hs_airfoil_naca0015(void);
 int hs_airfoil_check(const hs_airfoil_t *af);
 
 /* Coefficients at angle of attack alpha [rad] and Reynolds number re; any
- * output may be NULL.  NaN alpha or re gives NaN.  The table must have passed
- * hs_airfoil_check. */
+ * output may be NULL.  NaN alpha or re gives NaN, and so does af == NULL.
+ * The table must have passed hs_airfoil_check. */
 void hs_airfoil_eval(const hs_airfoil_t *af, double alpha, double re,
                      double *cl, double *cd, double *cm);
 
@@ -400,7 +416,9 @@ typedef struct hs_blade_kin {
     double dzeta0[3], dzeta1[3];/* dP/dzeta = dzeta0 + r dzeta1 (Eqs. 45-46) */
 } hs_blade_kin_t;
 
-/* Kinematics of blade k (0..N_b-1) at state x with the input's controls. */
+/* Kinematics of blade k (0..N_b-1) at state x with the input's controls.
+ * HS_EINVAL for NULL or k out of range, HS_ENONFINITE for a non-finite x or
+ * control, HS_EDIVERGED for a non-finite result. */
 int hs_blade_kinematics(const hs_model_t *m, const double *x, const hs_input_t *in, int k,
                         hs_blade_kin_t *out);
 
@@ -415,14 +433,18 @@ int hs_loads(const hs_model_t *m, double t, const double *x, const hs_input_t *i
  * inflow (Eq. 62); rotor speed and engine (Eqs. 70-73); actuators.  States
  * of switched-off components are held constant; the rotor azimuth always
  * integrates the rotor speed.
- * Returns HS_ENONFINITE for a non-finite state or input, HS_ESINGULAR at
- * |theta| = 90 deg (Euler-angle kinematics, Eq. 4). */
+ * Returns HS_ENONFINITE for a non-finite t, state or input; HS_EDOMAIN for
+ * x[HS_OMEGA] < 0 or |theta| = 90 deg (Euler-angle kinematics, Eq. 4);
+ * HS_EDIVERGED when a computed value (derivative or, for hs_loads, any load)
+ * is not finite; HS_ESINGULAR when the coupled blade-body system is. */
 int hs_derivative(const hs_model_t *m, double t, const double *x,
                   const hs_input_t *in, double *xdot);
 
 /* Advance x (in place) and *t by nsteps fixed RK4 steps of size dt [s].
  * dt <= 0 selects the default step hs_model_derived(m)->dt_default.
- * On error x and *t hold the last good step. */
+ * On error x and *t hold the last good step: HS_ENONFINITE for a non-finite
+ * x, input, t or dt passed in; HS_EDIVERGED when the state becomes non-finite
+ * within a step; the statuses of hs_derivative otherwise. */
 int hs_step(const hs_model_t *m, double *t, double *x, const hs_input_t *in,
             double dt, int nsteps);
 
@@ -443,10 +465,12 @@ typedef struct hs_average {
  * actuator states for settle_revs revolutions (RK4, 24 steps a revolution at
  * the rotor speed of x), then average the free vehicle's derivative over one
  * more revolution.  x is advanced (to the end of the averaged revolution).
- * HS_EINVAL when the model holds the body (HS_COMP_RIGID_BODY off) or
- * x[HS_OMEGA] <= 0. */
+ * interrupt (may be NULL) is polled with ctx once per revolution.
+ * HS_EINVAL when the model holds the body (HS_COMP_RIGID_BODY off),
+ * settle_revs < 0 or x[HS_OMEGA] <= 0; HS_ENONFINITE for a non-finite x or
+ * input; HS_EDIVERGED when the march diverges; HS_EINTERRUPTED. */
 int hs_periodic_average(const hs_model_t *m, double *x, const hs_input_t *in, int settle_revs,
-                        int hold_omega, hs_average_t *avg);
+                        int hold_omega, hs_interrupt_fn interrupt, void *ctx, hs_average_t *avg);
 
 typedef struct hs_trim_spec {
     double V_ned[3];     /* inertial velocity (V_N, V_E, V_Z) in F_o, V_Z DOWN positive [m/s] */
@@ -463,7 +487,10 @@ typedef struct hs_trim_spec {
     double x_guess[HS_NX_MAX];
     int settle_revs;     /* revolutions of time-marching before averaging (default 8) */
     int max_iter;        /* Newton iterations (default 40) */
-    double tol;          /* on the largest averaged acceleration [m/s^2, rad/s^2] (default 1e-4) */
+    double tol;          /* on the largest averaged acceleration [m/s^2, rad/s^2] (default 1e-4);
+                            finite and > 0 */
+    hs_interrupt_fn interrupt;  /* polled once per revolution of work (NULL: never) */
+    void *interrupt_ctx;        /* its argument */
 } hs_trim_spec_t;
 
 typedef struct hs_trim_result {
@@ -486,7 +513,9 @@ typedef struct hs_trim_result {
 void hs_trim_spec_default(hs_trim_spec_t *spec);
 
 /* Newton trim.  HS_OK when the residual is below spec->tol; HS_ENOCONV with
- * the best point found (and its residuals) in res otherwise. */
+ * the best point found (and its residuals) in res otherwise; HS_EINVAL for a
+ * bad spec (settle_revs, max_iter < 1, tol not finite > 0); HS_EINTERRUPTED
+ * when spec->interrupt asked to stop. */
 int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *res);
 
 /* ------------------------------------------------------------- turbulence
@@ -537,7 +566,7 @@ int hs_dryden_set(hs_dryden_t *d, double altitude_m, double W20_mps);
  * above; on error *d is unchanged. */
 int hs_dryden_set_params(hs_dryden_t *d, const double sigma[3], const double L[3]);
 
-/* Current intensities and scales (either pointer may be NULL). */
+/* Current intensities and scales (any pointer may be NULL: nothing written). */
 void hs_dryden_get_params(const hs_dryden_t *d, double sigma[3], double L[3]);
 
 /* Advance the three shaping filters over dt [s] at airspeed airspeed_mps
@@ -546,43 +575,50 @@ void hs_dryden_get_params(const hs_dryden_t *d, double sigma[3], double L[3]);
  * returns the current gust without advancing; dt = +Inf draws a new,
  * independent stationary sample.  Consumes exactly 6 Gaussian samples
  * (3 polar pairs, 5 used) per call with dt > 0.
- * HS_EINVAL: NULL pointer or dt < 0; HS_ENONFINITE: NaN dt or NaN/Inf
- * airspeed.  On error the state is unchanged and gust is not written. */
+ * HS_EINVAL: NULL pointer, dt < 0, or a generator that hs_dryden_init never
+ * set up (all-zero RNG state, scales not > 0, intensities not finite >= 0);
+ * HS_ENONFINITE: NaN dt or NaN/Inf airspeed; HS_EDIVERGED: the gust overflows.
+ * On error the state is unchanged and gust is not written. */
 int hs_dryden_step(hs_dryden_t *d, double airspeed_mps, double dt, double gust[3]);
 
-/* The gust of the current state, without advancing. */
+/* The gust of the current state, without advancing (NULL pointers: no-op). */
 void hs_dryden_gust(const hs_dryden_t *d, double gust[3]);
 
 /* Rotate a turbulence-axes gust into F_E (north-east-down): chi is the
  * azimuth of the turbulence x axis (direction the mean relative wind blows
  * along the vehicle's path, i.e. the horizontal flight-path/track angle
- * relative to the air) from north, positive towards east [rad]. */
+ * relative to the air) from north, positive towards east [rad].  NULL
+ * pointers: no-op. */
 void hs_dryden_to_earth(const double gust[3], double chi, double gust_E[3]);
 
 /* ---- the RNG, exposed for tests and other stochastic components ---- */
-/* Seed a xoshiro256** state from a 64-bit seed with splitmix64. */
+/* Seed a xoshiro256** state from a 64-bit seed with splitmix64 (s NULL: no-op). */
 void hs_rng_seed(uint64_t s[4], uint64_t seed);
-/* Next 64-bit output of xoshiro256**. */
+/* Next 64-bit output of xoshiro256** (s NULL: 0). */
 uint64_t hs_rng_next(uint64_t s[4]);
 /* Uniform double in [0, 1) from the top 53 bits. */
 double hs_rng_uniform(uint64_t s[4]);
-/* Two independent standard normal samples (Marsaglia's polar method). */
-void hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
+/* Two independent standard normal samples (Marsaglia's polar method).
+ * HS_EINVAL (and NaN samples) for NULL pointers or the all-zero state of a
+ * never-seeded generator, which would make the rejection loop endless. */
+int hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
 
 
 /* ------------------------------------------------------------ frames, maths */
-/* T_ob of Eq. 5 (body -> F_o), row-major. */
+/* T_ob of Eq. 5 (body -> F_o), row-major (T NULL: no-op). */
 void hs_T_ob(double phi, double theta, double psi, double T[9]);
 
 /* Eigenvalues (wr + i wi) and right eigenvectors of the n x n row-major A
  * (LAPACKE dgeev; A is overwritten), n <= 64.  vr (n x n, row-major, may be
  * NULL): column j is the eigenvector of eigenvalue j; for a complex pair
- * (j, j+1) columns j and j+1 hold its real and imaginary parts. */
+ * (j, j+1) columns j and j+1 hold its real and imaginary parts.
+ * HS_ENONFINITE for a non-finite A, HS_EDIVERGED for a non-finite result. */
 int hs_linalg_eig(int n, double *A, double *wr, double *wi, double *vr);
 
 /* Solve A X = B for X (LAPACKE dgesv), n <= 64.  A is n x n row-major and is
  * overwritten by its LU factors; B is n x nrhs row-major and is
- * overwritten by X.  HS_ESINGULAR for a singular A. */
+ * overwritten by X.  HS_ENONFINITE for a non-finite A or B; HS_ESINGULAR for
+ * a singular A, or when X is not finite (A numerically singular for B). */
 int hs_linalg_solve(int n, int nrhs, double *A, double *B);
 
 #ifdef __cplusplus

@@ -12,6 +12,7 @@
 #define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
 #include <numpy/arrayobject.h>
 
+#include <limits.h>
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
@@ -124,16 +125,31 @@ static int get_vector(PyObject *obj, const char *arg, npy_intp n, double *out,
     return 0;
 }
 
+/* A bool (Python's or NumPy's): never silently a number. */
+static int is_bool(PyObject *obj)
+{
+    return PyBool_Check(obj) || PyArray_IsScalar(obj, Bool);
+}
+
+/* A finite real number (int, float, NumPy real scalar; not bool, str, complex).
+ * Returns 1 when obj is NULL or None (absent: *out untouched), 0 on success,
+ * -1 with a TypeError/ValueError naming arg. */
 static int get_finite_double(PyObject *obj, const char *arg, double *out)
 {
     if (obj == NULL || obj == Py_None) return 1; /* absent */
-    if (PyComplex_Check(obj) || PyUnicode_Check(obj) || PyBytes_Check(obj)) {
+    if (is_bool(obj) || PyComplex_Check(obj) || PyUnicode_Check(obj) || PyBytes_Check(obj)
+        || PyArray_IsScalar(obj, ComplexFloating)) {
         PyErr_Format(PyExc_TypeError, "argument '%s' must be a real number, got %s",
                      arg, Py_TYPE(obj)->tp_name);
         return -1;
     }
     double v = PyFloat_AsDouble(obj);
     if (v == -1.0 && PyErr_Occurred()) {
+        if (PyErr_ExceptionMatches(PyExc_OverflowError)) {
+            PyErr_Clear();
+            PyErr_Format(PyExc_ValueError, "argument '%s' must be finite, got %R", arg, obj);
+            return -1;
+        }
         PyErr_Clear();
         PyErr_Format(PyExc_TypeError, "argument '%s' must be a real number, got %s",
                      arg, Py_TYPE(obj)->tp_name);
@@ -147,6 +163,78 @@ static int get_finite_double(PyObject *obj, const char *arg, double *out)
     return 0;
 }
 
+/* A required finite real number: absent (None) is a TypeError naming arg. */
+static int get_real(PyObject *obj, const char *arg, double *out)
+{
+    int r = get_finite_double(obj, arg, out);
+    if (r == 1) {
+        PyErr_Format(PyExc_TypeError, "argument '%s' must be a real number, got None", arg);
+        return -1;
+    }
+    return r;
+}
+
+/* An int (Python or NumPy integer; not bool, not float) in lo..hi.  Returns 1
+ * when obj is NULL or None (absent), 0 on success, -1 with an error naming arg. */
+static int get_int_in(PyObject *obj, const char *arg, long long lo, long long hi, long long *out)
+{
+    if (obj == NULL || obj == Py_None) return 1;
+    if (is_bool(obj) || !PyIndex_Check(obj)) {
+        PyErr_Format(PyExc_TypeError, "argument '%s' must be an int, got %s", arg, Py_TYPE(obj)->tp_name);
+        return -1;
+    }
+    PyObject *i = PyNumber_Index(obj);
+    if (i == NULL) return -1;
+    int overflow = 0;
+    long long v = PyLong_AsLongLongAndOverflow(i, &overflow);
+    Py_DECREF(i);
+    if (v == -1 && PyErr_Occurred()) return -1;
+    if (overflow != 0 || v < lo || v > hi) {
+        PyErr_Format(PyExc_ValueError, "argument '%s' must be an int in %lld..%lld, got %R",
+                     arg, lo, hi, obj);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+/* An int argument into a C int. */
+static int get_int(PyObject *obj, const char *arg, long long lo, long long hi, int *out)
+{
+    long long v;
+    int r = get_int_in(obj, arg, lo, hi, &v);
+    if (r == 0) *out = (int)v;
+    return r;
+}
+
+/* True or False (Python's or NumPy's bool); anything else is a TypeError:
+ * "False" or 0.0 would otherwise be silently truthy or falsy. */
+static int get_bool(PyObject *obj, const char *arg, int *out)
+{
+    if (obj == NULL || obj == Py_None) return 1;
+    if (!is_bool(obj)) {
+        PyErr_Format(PyExc_TypeError, "argument '%s' must be True or False, got %R (%s)",
+                     arg, obj, Py_TYPE(obj)->tp_name);
+        return -1;
+    }
+    int v = PyObject_IsTrue(obj);
+    if (v < 0) return -1;
+    *out = v;
+    return 0;
+}
+
+/* Interrupt callback of the long C calls (hs_interrupt_fn): runs the Python
+ * signal handlers with the GIL; a handler that raised (KeyboardInterrupt on
+ * Ctrl-C) stops the call with HS_EINTERRUPTED and leaves its exception set. */
+static int py_interrupt(void *ctx)
+{
+    (void)ctx;
+    PyGILState_STATE g = PyGILState_Ensure();
+    int r = PyErr_CheckSignals();
+    PyGILState_Release(g);
+    return r < 0;
+}
+
 /* Build an hs_input_t from the Python arguments (u required, others optional). */
 static const char *const CONTROL_NAMES[HS_NU] = {"theta_0", "theta_1c", "theta_1s", "theta_TR"};
 static const char *const XYZ[3] = {"x", "y", "z"};
@@ -155,11 +243,7 @@ static int get_input(PyObject *u, PyObject *wind, PyObject *force, PyObject *mom
                      PyObject *failed, hs_input_t *in)
 {
     memset(in, 0, sizeof *in);
-    if (failed != NULL && failed != Py_None) {
-        int f = PyObject_IsTrue(failed);
-        if (f < 0) return -1;
-        in->engine_failed = f;
-    }
+    if (get_bool(failed, "engine_failed", &in->engine_failed) < 0) return -1;
     if (get_vector(u, "u", HS_NU, in->controls, CONTROL_NAMES) < 0) return -1;
     if (wind != NULL && wind != Py_None && get_vector(wind, "wind", 3, in->wind_E, XYZ) < 0) return -1;
     if (force != NULL && force != Py_None && get_vector(force, "force", 3, in->force_b, XYZ) < 0) return -1;
@@ -252,21 +336,66 @@ static PyObject *params_to_dict(const hs_params_t *p)
     return d;
 }
 
-static PyObject *raise_status(PyObject *module, int st, const char *what)
+/* What went wrong with state x (nx entries, may be NULL) for status st, for
+ * the message: the state entry and its value. */
+static void describe_state(int st, const double *x, int nx, char *buf, size_t len)
+{
+    buf[0] = '\0';
+    if (x == NULL || nx <= HS_X_BLADE0) return;
+    if (st == HS_EDOMAIN) {
+        if (x[HS_OMEGA] < 0.0)
+            snprintf(buf, len, ": rotor speed 'Omega' = %.6g rad/s is below 0 (a rotor turning "
+                     "backwards is not modelled)", x[HS_OMEGA]);
+        else if (fabs(cos(x[HS_THETA])) < 1e-9)
+            snprintf(buf, len, ": pitch angle 'theta' = %.6g rad is at the Euler-angle singularity "
+                     "|theta| = 90 deg", x[HS_THETA]);
+        else
+            snprintf(buf, len, ": the tail-rotor pitch-flap coupling reverses the thrust slope at "
+                     "'Omega' = %.6g rad/s", x[HS_OMEGA]);
+    } else if (st == HS_EDIVERGED) {
+        int imax = 0;
+        for (int i = 1; i < nx; ++i)
+            if (fabs(x[i]) > fabs(x[imax])) imax = i;
+        char nbuf[24];
+        snprintf(buf, len, "; largest state entry: '%s' = %.6g", state_entry_name(imax, nbuf), x[imax]);
+    }
+}
+
+/* Raise the Python exception of C status st (see the status table in the
+ * README): what names the call; x (may be NULL) is the state it ran at. */
+static PyObject *raise_status_at(PyObject *module, int st, const char *what, const double *x, int nx)
 {
     core_state *s = get_state(module);
-    PyObject *exc = s->SimulationError;
-    if (st == HS_EINVAL || st == HS_EPARAM) exc = PyExc_ValueError;
-    PyErr_Format(exc, "%s failed: %s (status %d)", what, hs_strerror(st), st);
+    PyObject *exc;
+    switch (st) {
+    case HS_EINTERRUPTED:
+        /* the signal handler's exception (KeyboardInterrupt for Ctrl-C) is set */
+        if (!PyErr_Occurred()) PyErr_SetNone(PyExc_KeyboardInterrupt);
+        return NULL;
+    case HS_EINVAL: case HS_ENONFINITE: exc = PyExc_ValueError; break;
+    case HS_EPARAM: exc = s->ParameterError; break;
+    case HS_ENOMEM: return PyErr_NoMemory();
+    case HS_ELAPACK: exc = s->HelisimError; break;
+    default: exc = s->SimulationError; break;   /* the state: diverged, domain, envelope, ... */
+    }
+    char detail[200];
+    describe_state(st, x, nx, detail, sizeof detail);
+    PyErr_Format(exc, "%s: %s (status %d)%s", what, hs_strerror(st), st, detail);
     return NULL;
+}
+
+static PyObject *raise_status(PyObject *module, int st, const char *what)
+{
+    return raise_status_at(module, st, what, NULL, 0);
 }
 
 /* ------------------------------------------------------------ Model type */
 typedef struct {
     PyObject_HEAD
-    hs_model_t *model;
+    hs_model_t *model;  /* set once by __init__, freed only by dealloc */
     PyObject *module;  /* owning module, for the exception types */
     int nx;
+    unsigned components;  /* enum hs_component bits of the model */
 } ModelObject;
 
 /* airfoil = (n_alpha, alpha0, dalpha, re, cl, cd, cm) with float64 arrays
@@ -275,10 +404,20 @@ static int parse_airfoil(PyObject *obj, hs_airfoil_t *af, PyObject *keep[4])
 {
     int n_alpha;
     double alpha0, dalpha;
-    PyObject *re_o, *cl_o, *cd_o, *cm_o;
-    if (!PyArg_ParseTuple(obj, "iddOOOO;airfoil must be (n_alpha, alpha0, dalpha, re, cl, cd, cm)",
-                          &n_alpha, &alpha0, &dalpha, &re_o, &cl_o, &cd_o, &cm_o))
+    PyObject *na_o, *a0_o, *da_o, *re_o, *cl_o, *cd_o, *cm_o;
+    if (!PyTuple_Check(obj)) {
+        PyErr_Format(PyExc_TypeError, "argument 'airfoil' must be a tuple (n_alpha, alpha0, dalpha, "
+                     "re, cl, cd, cm), got %s", Py_TYPE(obj)->tp_name);
         return -1;
+    }
+    if (!PyArg_ParseTuple(obj, "OOOOOOO;airfoil must be (n_alpha, alpha0, dalpha, re, cl, cd, cm)",
+                          &na_o, &a0_o, &da_o, &re_o, &cl_o, &cd_o, &cm_o))
+        return -1;
+    if (get_int(na_o, "airfoil n_alpha", 2, INT_MAX, &n_alpha) != 0
+        || get_real(a0_o, "airfoil alpha0", &alpha0) < 0 || get_real(da_o, "airfoil dalpha", &dalpha) < 0) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "argument 'airfoil n_alpha' must be an int");
+        return -1;
+    }
     PyObject *src[4] = {re_o, cl_o, cd_o, cm_o};
     const char *names[4] = {"re", "cl", "cd", "cm"};
     for (int i = 0; i < 4; ++i) {
@@ -287,8 +426,13 @@ static int parse_airfoil(PyObject *obj, hs_airfoil_t *af, PyObject *keep[4])
         if (keep[i] == NULL) return -1;
     }
     npy_intp n_re = PyArray_SIZE((PyArrayObject *)keep[0]);
+    if (n_re < 1 || n_re > INT_MAX || n_re > NPY_MAX_INTP / n_alpha) {
+        PyErr_Format(PyExc_ValueError, "airfoil 're' must hold 1..%d values and n_re * n_alpha must "
+                     "be addressable, got n_re = %zd, n_alpha = %d", INT_MAX, (Py_ssize_t)n_re, n_alpha);
+        return -1;
+    }
     for (int i = 1; i < 4; ++i)
-        if (PyArray_SIZE((PyArrayObject *)keep[i]) != n_re * n_alpha || n_alpha < 2) {
+        if (PyArray_SIZE((PyArrayObject *)keep[i]) != n_re * n_alpha) {
             PyErr_Format(PyExc_ValueError, "airfoil '%s' must hold n_re * n_alpha = %zd values",
                          names[i], (Py_ssize_t)(n_re * n_alpha));
             return -1;
@@ -315,14 +459,33 @@ static int parse_fuselage(PyObject *obj, hs_fuselage_table_t *ft, PyObject **kee
 {
     int na, nb;
     double a0, da, b0, db;
-    PyObject *co;
-    if (!PyArg_ParseTuple(obj, "iddiddO;fuselage must be (n_alpha, alpha0, dalpha, n_beta, beta0, dbeta, c)",
-                          &na, &a0, &da, &nb, &b0, &db, &co))
+    PyObject *o[6], *co;
+    if (!PyTuple_Check(obj)) {
+        PyErr_Format(PyExc_TypeError, "argument 'fuselage' must be a tuple (n_alpha, alpha0, dalpha, "
+                     "n_beta, beta0, dbeta, c), got %s", Py_TYPE(obj)->tp_name);
         return -1;
+    }
+    if (!PyArg_ParseTuple(obj, "OOOOOOO;fuselage must be (n_alpha, alpha0, dalpha, n_beta, beta0, dbeta, c)",
+                          &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &co))
+        return -1;
+    if (get_int(o[0], "fuselage n_alpha", 2, INT_MAX, &na) != 0 || get_real(o[1], "fuselage alpha0", &a0) < 0
+        || get_real(o[2], "fuselage dalpha", &da) < 0 || get_int(o[3], "fuselage n_beta", 2, INT_MAX, &nb) != 0
+        || get_real(o[4], "fuselage beta0", &b0) < 0 || get_real(o[5], "fuselage dbeta", &db) < 0) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "fuselage n_alpha and n_beta must be ints");
+        return -1;
+    }
+    /* 6 * n_alpha * n_beta without wrapping: beyond NPY_MAX_INTP no array can match */
+    if ((npy_intp)nb > NPY_MAX_INTP / 6 / (npy_intp)na) {
+        PyErr_Format(PyExc_ValueError, "fuselage table too large: 6 * n_beta * n_alpha overflows "
+                     "(n_alpha = %d, n_beta = %d)", na, nb);
+        return -1;
+    }
     *keep = PyArray_FromAny(co, PyArray_DescrFromType(NPY_DOUBLE), 1, 3, NPY_ARRAY_IN_ARRAY, NULL);
     if (*keep == NULL) return -1;
-    if (na < 2 || nb < 2 || PyArray_SIZE((PyArrayObject *)*keep) != 6 * (npy_intp)na * nb) {
-        PyErr_Format(PyExc_ValueError, "fuselage 'c' must hold 6 * n_beta * n_alpha values");
+    if (PyArray_SIZE((PyArrayObject *)*keep) != 6 * (npy_intp)na * (npy_intp)nb) {
+        PyErr_Format(PyExc_ValueError, "fuselage 'c' must hold 6 * n_beta * n_alpha = %zd values, got %zd",
+                     (Py_ssize_t)(6 * (npy_intp)na * (npy_intp)nb),
+                     (Py_ssize_t)PyArray_SIZE((PyArrayObject *)*keep));
         return -1;
     }
     ft->n_alpha = na;
@@ -339,26 +502,27 @@ static int parse_fuselage(PyObject *obj, hs_fuselage_table_t *ft, PyObject **kee
 static int Model_init(ModelObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"params", "components", "airfoil", "inflow", "engine", "fuselage", NULL};
-    PyObject *dict = NULL, *comp_o = NULL, *af_o = NULL, *fus_o = NULL;
-    int inflow = HS_INFLOW_DYNAMIC, engine = HS_ENGINE_GOVERNED;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|O$OOiiO:Model", kwlist, &dict, &comp_o, &af_o,
-                                     &inflow, &engine, &fus_o))
+    PyObject *dict = NULL, *comp_o = NULL, *af_o = NULL, *fus_o = NULL, *inflow_o = NULL, *engine_o = NULL;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|O$OOOOO:Model", kwlist, &dict, &comp_o, &af_o,
+                                     &inflow_o, &engine_o, &fus_o))
         return -1;
+    if (self->model != NULL) {
+        /* Another thread may be inside step/trim on this model with the GIL
+         * released: replacing (freeing) the C model under it would be a use
+         * after free.  A Model is immutable: build a new one instead. */
+        PyErr_SetString(PyExc_TypeError, "Model is already initialised and immutable: "
+                        "__init__ cannot be called again (create a new Model)");
+        return -1;
+    }
     hs_params_t p;
     if (params_from_dict(dict, &p) < 0) return -1;
     hs_options_t opt;
     hs_options_default(&opt);
-    if (comp_o != NULL && comp_o != Py_None) {
-        long c = PyLong_AsLong(comp_o);
-        if (c == -1 && PyErr_Occurred()) return -1;
-        if (c < 0 || c > (long)HS_COMP_ALL) {
-            PyErr_Format(PyExc_ValueError, "components must be a bit mask in 0..%ld", (long)HS_COMP_ALL);
-            return -1;
-        }
-        opt.components = (unsigned)c;
-    }
-    opt.inflow = inflow;
-    opt.engine = engine;
+    int comp = (int)opt.components;
+    if (get_int(comp_o, "components", 0, HS_COMP_ALL, &comp) < 0) return -1;
+    opt.components = (unsigned)comp;
+    if (get_int(inflow_o, "inflow", INT_MIN, INT_MAX, &opt.inflow) < 0) return -1;
+    if (get_int(engine_o, "engine", INT_MIN, INT_MAX, &opt.engine) < 0) return -1;
     hs_airfoil_t af;
     PyObject *keep[4] = {NULL, NULL, NULL, NULL};
     if (af_o != NULL && af_o != Py_None) {
@@ -392,9 +556,9 @@ static int Model_init(ModelObject *self, PyObject *args, PyObject *kwds)
             PyErr_Format(PyExc_RuntimeError, "model creation failed: %s", hs_strerror(st));
         return -1;
     }
-    hs_model_free(self->model);
     self->model = m;
     self->nx = hs_model_nx(m);
+    self->components = opt.components;
     PyObject *mod = PyType_GetModule(Py_TYPE(self));
     Py_XINCREF(mod);
     Py_XSETREF(self->module, mod);
@@ -446,7 +610,7 @@ static PyObject *Model_derivative(ModelObject *self, PyObject *args, PyObject *k
     Py_END_ALLOW_THREADS
     if (st != HS_OK) {
         Py_DECREF(out);
-        return raise_status(self->module, st, "derivative");
+        return raise_status_at(self->module, st, "derivative failed", x, self->nx);
     }
     return out;
 }
@@ -454,17 +618,14 @@ static PyObject *Model_derivative(ModelObject *self, PyObject *args, PyObject *k
 static PyObject *Model_step(ModelObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"x", "u", "dt", "n", "t", "wind", "force", "moment", "engine_failed", NULL};
-    PyObject *xo, *uo, *dto = NULL, *to = NULL, *wind = NULL, *force = NULL, *moment = NULL;
+    PyObject *xo, *uo, *dto = NULL, *no = NULL, *to = NULL, *wind = NULL, *force = NULL, *moment = NULL;
     PyObject *failed = NULL;
-    Py_ssize_t n = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "OO|On$OOOOO:step", kwlist,
-                                     &xo, &uo, &dto, &n, &to, &wind, &force, &moment, &failed))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "OO|OO$OOOOO:step", kwlist,
+                                     &xo, &uo, &dto, &no, &to, &wind, &force, &moment, &failed))
         return NULL;
     if (check_model(self) < 0) return NULL;
-    if (n < 0 || n > 1000000000) {
-        PyErr_Format(PyExc_ValueError, "argument 'n' must be in 0..1e9, got %zd", n);
-        return NULL;
-    }
+    long long n = 1;
+    if (get_int_in(no, "n", 0, (long long)1 << 53, &n) < 0) return NULL;
     double x[HS_NX_MAX], t = 0.0, dt = hs_model_derived(self->model)->dt_default;
     hs_input_t in;
     if (get_vector(xo, "x", self->nx, x, STATE_ENTRIES) < 0) return NULL;
@@ -476,17 +637,23 @@ static PyObject *Model_step(ModelObject *self, PyObject *args, PyObject *kwds)
         PyErr_Format(PyExc_ValueError, "argument 'dt' must be > 0 s, got %R", dto);
         return NULL;
     }
-    int st;
-    Py_BEGIN_ALLOW_THREADS
-    st = hs_step(self->model, &t, x, &in, dt, (int)n);
-    Py_END_ALLOW_THREADS
+    /* chunks of STEP_CHUNK steps with the GIL released, the Python signal
+     * handlers run between them: Ctrl-C stops a long call within one chunk
+     * (about 2 ms of T-REX steps); the result does not depend on the chunking */
+    enum { STEP_CHUNK = 64 };
+    int st = HS_OK;
+    for (long long done = 0; done < n && st == HS_OK;) {
+        const int k = n - done < STEP_CHUNK ? (int)(n - done) : STEP_CHUNK;
+        Py_BEGIN_ALLOW_THREADS
+        st = hs_step(self->model, &t, x, &in, dt, k);
+        Py_END_ALLOW_THREADS
+        done += k;
+        if (st == HS_OK && done < n && PyErr_CheckSignals() < 0) return NULL;
+    }
     if (st != HS_OK) {
-        core_state *s = get_state(self->module);
-        char when[32];
-        snprintf(when, sizeof when, "%.6g", t);
-        PyErr_Format(s->SimulationError, "step failed at t = %s s: %s (status %d)",
-                     when, hs_strerror(st), st);
-        return NULL;
+        char what[48];
+        snprintf(what, sizeof what, "step failed at t = %.6g s", t);
+        return raise_status_at(self->module, st, what, x, self->nx);
     }
     PyObject *out = new_vector(self->nx);
     if (out == NULL) return NULL;
@@ -520,7 +687,7 @@ static PyObject *Model_loads(ModelObject *self, PyObject *args, PyObject *kwds)
     Py_BEGIN_ALLOW_THREADS
     st = hs_loads(self->model, t, x, &in, &L);
     Py_END_ALLOW_THREADS
-    if (st != HS_OK) return raise_status(self->module, st, "loads");
+    if (st != HS_OK) return raise_status_at(self->module, st, "loads failed", x, self->nx);
     PyObject *blades = PyList_New(L.n_b);
     if (blades == NULL) return NULL;
     for (int k = 0; k < L.n_b; ++k) {
@@ -568,11 +735,15 @@ static PyObject *Model_loads(ModelObject *self, PyObject *args, PyObject *kwds)
 static PyObject *Model_blade_kinematics(ModelObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"x", "u", "k", NULL};
-    PyObject *xo, *uo;
+    PyObject *xo, *uo, *ko;
     int k = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "OOi:blade_kinematics", kwlist, &xo, &uo, &k))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "OOO:blade_kinematics", kwlist, &xo, &uo, &ko))
         return NULL;
     if (check_model(self) < 0) return NULL;
+    if (get_int(ko, "k", INT_MIN, INT_MAX, &k) != 0) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "argument 'k' must be an int, got None");
+        return NULL;
+    }
     double x[HS_NX_MAX];
     hs_input_t in;
     if (get_vector(xo, "x", self->nx, x, STATE_ENTRIES) < 0) return NULL;
@@ -584,7 +755,7 @@ static PyObject *Model_blade_kinematics(ModelObject *self, PyObject *args, PyObj
     }
     hs_blade_kin_t K;
     int st = hs_blade_kinematics(self->model, x, &in, k, &K);
-    if (st != HS_OK) return raise_status(self->module, st, "blade_kinematics");
+    if (st != HS_OK) return raise_status_at(self->module, st, "blade_kinematics failed", x, self->nx);
     npy_intp dims[2] = {3, 3};
     PyObject *T = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
     if (T == NULL) return NULL;
@@ -606,13 +777,27 @@ static PyObject *Model_trim(ModelObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"V_ned", "pqr", "psi", "altitude", "wind", "autorotation", "guess",
                              "x_guess", "settle_revs", "max_iter", "tol", NULL};
-    PyObject *vo, *pqo = NULL, *wo = NULL, *go = NULL, *xgo = NULL;
+    PyObject *vo, *pqo = NULL, *wo = NULL, *go = NULL, *xgo = NULL, *psio = NULL, *alto = NULL;
+    PyObject *autoo = NULL, *revso = NULL, *maxito = NULL, *tolo = NULL;
     double psi = 0.0, alt = 30.0, tol = 1e-4;
     int autorot = 0, revs = 8, maxit = 40;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O|$OddOpOOiid:trim", kwlist, &vo, &pqo, &psi, &alt,
-                                     &wo, &autorot, &go, &xgo, &revs, &maxit, &tol))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O|$OOOOOOOOOO:trim", kwlist, &vo, &pqo, &psio, &alto,
+                                     &wo, &autoo, &go, &xgo, &revso, &maxito, &tolo))
         return NULL;
     if (check_model(self) < 0) return NULL;
+    if (get_finite_double(psio, "psi", &psi) < 0 || get_finite_double(alto, "altitude", &alt) < 0
+        || get_finite_double(tolo, "tol", &tol) < 0 || get_bool(autoo, "autorotation", &autorot) < 0
+        || get_int(revso, "settle_revs", 1, INT_MAX, &revs) < 0
+        || get_int(maxito, "max_iter", 1, INT_MAX, &maxit) < 0)
+        return NULL;
+    if (!(tol > 0.0)) {
+        PyErr_Format(PyExc_ValueError, "argument 'tol' must be a finite number > 0, got %R", tolo);
+        return NULL;
+    }
+    if (!(self->components & HS_COMP_RIGID_BODY)) {
+        PyErr_SetString(PyExc_ValueError, "trim needs a model with the rigid body free");
+        return NULL;
+    }
     hs_trim_spec_t spec;
     hs_trim_spec_default(&spec);
     if (get_vector(vo, "V_ned", 3, spec.V_ned, XYZ) < 0) return NULL;
@@ -626,26 +811,19 @@ static PyObject *Model_trim(ModelObject *self, PyObject *args, PyObject *kwds)
         if (get_vector(xgo, "x_guess", self->nx, spec.x_guess, STATE_ENTRIES) < 0) return NULL;
         spec.use_x_guess = 1;
     }
-    if (!isfinite(psi) || !isfinite(alt)) {
-        PyErr_SetString(PyExc_ValueError, "arguments 'psi' and 'altitude' must be finite");
-        return NULL;
-    }
-    if (revs < 1 || maxit < 1 || !(tol > 0.0)) {
-        PyErr_SetString(PyExc_ValueError, "settle_revs and max_iter must be >= 1 and tol > 0");
-        return NULL;
-    }
     spec.psi = psi;
     spec.altitude = alt;
     spec.autorotation = autorot;
     spec.settle_revs = revs;
     spec.max_iter = maxit;
     spec.tol = tol;
+    spec.interrupt = py_interrupt;
     hs_trim_result_t r;
     int st;
     Py_BEGIN_ALLOW_THREADS
     st = hs_trim(self->model, &spec, &r);
     Py_END_ALLOW_THREADS
-    if (st != HS_OK && st != HS_ENOCONV) return raise_status(self->module, st, "trim");
+    if (st != HS_OK && st != HS_ENOCONV) return raise_status(self->module, st, "trim failed");
     return Py_BuildValue("{s:O,s:N,s:d,s:d,s:d,s:N,s:N,s:d,s:i,s:d,s:d,s:d,s:d,s:N,s:d,s:d,s:d,s:i}",
         "converged", st == HS_OK ? Py_True : Py_False,
         "controls", vec_n(r.controls, 4), "phi", r.phi, "theta", r.theta, "Omega", r.Omega,
@@ -659,34 +837,38 @@ static PyObject *Model_trim(ModelObject *self, PyObject *args, PyObject *kwds)
 static PyObject *Model_periodic_average(ModelObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"x", "u", "settle_revs", "hold_omega", "wind", "engine_failed", NULL};
-    PyObject *xo, *uo, *wo = NULL, *failed = NULL;
+    PyObject *xo, *uo, *wo = NULL, *failed = NULL, *revso = NULL, *holdo = NULL;
     int revs = 6, hold = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "OO|ip$OO:periodic_average", kwlist, &xo, &uo,
-                                     &revs, &hold, &wo, &failed))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "OO|OO$OO:periodic_average", kwlist, &xo, &uo,
+                                     &revso, &holdo, &wo, &failed))
         return NULL;
     if (check_model(self) < 0) return NULL;
+    if (get_int(revso, "settle_revs", 0, INT_MAX, &revs) < 0 || get_bool(holdo, "hold_omega", &hold) < 0)
+        return NULL;
     double x[HS_NX_MAX];
     hs_input_t in;
     if (get_vector(xo, "x", self->nx, x, STATE_ENTRIES) < 0) return NULL;
     if (get_input(uo, wo, NULL, NULL, failed, &in) < 0) return NULL;
-    if (revs < 0) {
-        PyErr_SetString(PyExc_ValueError, "argument 'settle_revs' must be >= 0");
+    if (!(self->components & HS_COMP_RIGID_BODY)) {
+        PyErr_SetString(PyExc_ValueError, "periodic_average needs a model with the rigid body free");
+        return NULL;
+    }
+    if (!(x[HS_OMEGA] > 0.0)) {
+        char val[32];
+        snprintf(val, sizeof val, "%.6g", x[HS_OMEGA]);
+        PyErr_Format(PyExc_ValueError, "argument 'x': entry %d ('Omega') must be > 0 rad/s for a "
+                     "revolution average, got %s", HS_OMEGA, val);
         return NULL;
     }
     hs_average_t *a = PyMem_Malloc(sizeof *a);
     if (a == NULL) return PyErr_NoMemory();
     int st;
     Py_BEGIN_ALLOW_THREADS
-    st = hs_periodic_average(self->model, x, &in, revs, hold, a);
+    st = hs_periodic_average(self->model, x, &in, revs, hold, py_interrupt, NULL, a);
     Py_END_ALLOW_THREADS
     if (st != HS_OK) {
         PyMem_Free(a);
-        if (st == HS_EINVAL) {
-            PyErr_SetString(PyExc_ValueError, "periodic_average needs a model with the rigid body "
-                            "free and a state with Omega > 0");
-            return NULL;
-        }
-        return raise_status(self->module, st, "periodic_average");
+        return raise_status_at(self->module, st, "periodic_average failed", x, self->nx);
     }
     PyObject *res = Py_BuildValue("{s:N,s:N,s:d,s:d,s:d,s:d,s:N,s:N,s:N,s:d,s:d,s:d}",
         "x_start", vec_n(a->x_start, self->nx), "xdot", vec_n(a->xdot, self->nx),
@@ -791,8 +973,25 @@ typedef struct {
 static int Dryden_init(DrydenObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"seed", NULL};
-    unsigned long long seed = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "K:Dryden", kwlist, &seed)) return -1;
+    PyObject *so;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O:Dryden", kwlist, &so)) return -1;
+    if (self->ready) {
+        /* one generator per vehicle, created once: re-seeding in place would
+         * change a stream other code holds; create a new Dryden instead */
+        PyErr_SetString(PyExc_TypeError, "Dryden is already initialised: __init__ cannot be called "
+                        "again (create a new Dryden)");
+        return -1;
+    }
+    if (is_bool(so) || !PyLong_Check(so)) {
+        PyErr_Format(PyExc_TypeError, "argument 'seed' must be an int, got %s", Py_TYPE(so)->tp_name);
+        return -1;
+    }
+    unsigned long long seed = PyLong_AsUnsignedLongLong(so);
+    if (seed == (unsigned long long)-1 && PyErr_Occurred()) {
+        PyErr_Clear();
+        PyErr_Format(PyExc_ValueError, "argument 'seed' must be an int in 0..2**64-1, got %R", so);
+        return -1;
+    }
     if (hs_dryden_init(&self->d, (uint64_t)seed) != HS_OK) {
         PyErr_SetString(PyExc_RuntimeError, "hs_dryden_init failed");
         return -1;
@@ -812,16 +1011,19 @@ static int dryden_ready(DrydenObject *self)
 
 static PyObject *Dryden_set_low_altitude(DrydenObject *self, PyObject *args)
 {
+    PyObject *ho, *wo;
     double h, W20;
-    if (!PyArg_ParseTuple(args, "dd:set_low_altitude", &h, &W20)) return NULL;
+    if (!PyArg_ParseTuple(args, "OO:set_low_altitude", &ho, &wo)) return NULL;
     if (dryden_ready(self) < 0) return NULL;
-    if (!isfinite(h) || !isfinite(W20) || W20 < 0.0) {
-        PyErr_Format(PyExc_ValueError, "arguments 'altitude' and 'W20' must be finite, W20 >= 0 m/s");
+    if (get_real(ho, "altitude", &h) < 0 || get_real(wo, "W20", &W20) < 0) return NULL;
+    if (W20 < 0.0) {
+        PyErr_Format(PyExc_ValueError, "argument 'W20' must be >= 0 m/s, got %R", wo);
         return NULL;
     }
     int st = hs_dryden_set(&self->d, h, W20);
     if (st != HS_OK) {
-        PyErr_Format(PyExc_ValueError, "set_low_altitude: %s", hs_strerror(st));
+        PyErr_Format(PyExc_ValueError, "set_low_altitude: argument 'W20' = %R gives non-finite "
+                     "intensities: %s (status %d)", wo, hs_strerror(st), st);
         return NULL;
     }
     Py_RETURN_NONE;
@@ -849,17 +1051,20 @@ static PyObject *Dryden_set_params(DrydenObject *self, PyObject *args)
 
 static PyObject *Dryden_step(DrydenObject *self, PyObject *args)
 {
+    PyObject *vo, *dto;
     double V, dt;
-    if (!PyArg_ParseTuple(args, "dd:step", &V, &dt)) return NULL;
+    if (!PyArg_ParseTuple(args, "OO:step", &vo, &dto)) return NULL;
     if (dryden_ready(self) < 0) return NULL;
-    if (!isfinite(V) || !(dt > 0.0) || !isfinite(dt)) {
-        PyErr_SetString(PyExc_ValueError, "argument 'airspeed' must be finite and 'dt' finite > 0 s");
+    if (get_real(vo, "airspeed", &V) < 0 || get_real(dto, "dt", &dt) < 0) return NULL;
+    if (!(dt > 0.0)) {
+        PyErr_Format(PyExc_ValueError, "argument 'dt' must be > 0 s, got %R", dto);
         return NULL;
     }
     double g[3];
     int st = hs_dryden_step(&self->d, V, dt, g);
     if (st != HS_OK) {
-        PyErr_Format(PyExc_ValueError, "step: %s", hs_strerror(st));
+        PyErr_Format(get_state(PyType_GetModule(Py_TYPE(self)))->SimulationError,
+                     "Dryden step failed: %s (status %d)", hs_strerror(st), st);
         return NULL;
     }
     return vec3(g);
@@ -954,8 +1159,12 @@ static PyObject *core_validate_params(PyObject *module, PyObject *dict)
 static PyObject *core_T_ob(PyObject *module, PyObject *args)
 {
     (void)module;
+    PyObject *o[3];
     double phi, theta, psi;
-    if (!PyArg_ParseTuple(args, "ddd:T_ob", &phi, &theta, &psi)) return NULL;
+    if (!PyArg_ParseTuple(args, "OOO:T_ob", &o[0], &o[1], &o[2])) return NULL;
+    if (get_real(o[0], "phi", &phi) < 0 || get_real(o[1], "theta", &theta) < 0
+        || get_real(o[2], "psi", &psi) < 0)
+        return NULL;
     npy_intp dims[2] = {3, 3};
     PyObject *out = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
     if (out == NULL) return NULL;
@@ -965,7 +1174,6 @@ static PyObject *core_T_ob(PyObject *module, PyObject *args)
 
 static PyObject *core_linsolve(PyObject *module, PyObject *args)
 {
-    (void)module;
     PyObject *Ao, *bo;
     if (!PyArg_ParseTuple(args, "OO:linsolve", &Ao, &bo)) return NULL;
     PyArrayObject *A = (PyArrayObject *)PyArray_FromAny(
@@ -988,17 +1196,21 @@ static PyObject *core_linsolve(PyObject *module, PyObject *args)
     if (st != HS_OK) {
         Py_DECREF(b);
         if (st == HS_ESINGULAR) {
-            PyErr_SetString(PyExc_ValueError, "linsolve: matrix 'A' is singular");
+            PyErr_SetString(PyExc_ValueError, "linsolve: matrix 'A' is singular (exactly, or to "
+                            "working precision for 'b': the solution is not finite)");
             return NULL;
         }
-        return raise_status(module, st, "linsolve");
+        if (st == HS_ENONFINITE) {
+            PyErr_SetString(PyExc_ValueError, "linsolve: arguments 'A' and 'b' must be finite");
+            return NULL;
+        }
+        return raise_status(module, st, "linsolve failed");
     }
     return (PyObject *)b;
 }
 
 static PyObject *core_eig(PyObject *module, PyObject *arg)
 {
-    (void)module;
     PyArrayObject *A = (PyArrayObject *)PyArray_FromAny(
         arg, PyArray_DescrFromType(NPY_DOUBLE), 2, 2, NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ENSURECOPY, NULL);
     if (A == NULL) return NULL;
@@ -1030,8 +1242,7 @@ static PyObject *core_eig(PyObject *module, PyObject *arg)
     Py_DECREF(A);
     if (st != HS_OK) {
         Py_DECREF(wr); Py_DECREF(wi); Py_DECREF(vr);
-        PyErr_Format(PyExc_ValueError, "eig: %s", hs_strerror(st));
-        return NULL;
+        return raise_status(module, st, "eig failed");
     }
     return Py_BuildValue("(NNN)", wr, wi, vr);
 }
@@ -1133,6 +1344,14 @@ static int core_exec(PyObject *m)
         return -1;
     if (add_int(m, "X_BLADE0", HS_X_BLADE0) < 0 || add_int(m, "BLADE_NSTATE", HS_BL_NSTATE) < 0
         || add_int(m, "MAX_BLADES", HS_MAX_BLADES) < 0 || add_int(m, "NU", HS_NU) < 0)
+        return -1;
+    /* C status codes (enum hs_status), for the error table and tests */
+    if (add_int(m, "HS_OK", HS_OK) < 0 || add_int(m, "HS_EINVAL", HS_EINVAL) < 0
+        || add_int(m, "HS_EPARAM", HS_EPARAM) < 0 || add_int(m, "HS_ENONFINITE", HS_ENONFINITE) < 0
+        || add_int(m, "HS_ESINGULAR", HS_ESINGULAR) < 0 || add_int(m, "HS_ENOCONV", HS_ENOCONV) < 0
+        || add_int(m, "HS_ENOMEM", HS_ENOMEM) < 0 || add_int(m, "HS_ELAPACK", HS_ELAPACK) < 0
+        || add_int(m, "HS_EINTERRUPTED", HS_EINTERRUPTED) < 0
+        || add_int(m, "HS_EDIVERGED", HS_EDIVERGED) < 0 || add_int(m, "HS_EDOMAIN", HS_EDOMAIN) < 0)
         return -1;
     PyObject *ver = PyUnicode_FromFormat("%d.%d.%d", HS_VERSION_MAJOR, HS_VERSION_MINOR, HS_VERSION_PATCH);
     if (add_steal(m, "C_VERSION", ver) < 0) return -1;

@@ -124,7 +124,7 @@ int main(void)
     CHECK(hs_derivative(m, 0.0, x, &in, xd) == HS_ENONFINITE, "derivative(input Inf)");
     in.moment_b[1] = 0.0;
     x[HS_THETA] = 3.14159265358979323846 / 2.0;
-    CHECK(hs_derivative(m, 0.0, x, &in, xd) == HS_ESINGULAR, "gimbal lock reported");
+    CHECK(hs_derivative(m, 0.0, x, &in, xd) == HS_EDOMAIN, "gimbal lock reported as a state outside the domain");
     x[HS_THETA] = 0.0;
 
     /* stepping */
@@ -141,7 +141,7 @@ int main(void)
     int st = hs_step(m, &t, x, &in, 1.0, 10);
     /* w grows by ~1.3e307 per 1 s step: a few steps stay finite, then it overflows */
     double done = t - t_before;
-    CHECK(st == HS_ENONFINITE && isfinite(x[HS_W]) && x[HS_W] != before && done >= 1.0
+    CHECK(st == HS_EDIVERGED && isfinite(x[HS_W]) && x[HS_W] != before && done >= 1.0
           && done < 10.0 && done == floor(done),
           "divergence reported, state and time keep the last good step");
     in.force_b[2] = 0.0;
@@ -150,6 +150,8 @@ int main(void)
     for (int s = HS_OK; s <= HS_ELAPACK; ++s)
         CHECK(hs_strerror(s) != NULL && strcmp(hs_strerror(s), "unknown status code") != 0,
               "every status has a message");
+    for (int s = HS_EINTERRUPTED; s <= HS_EDOMAIN; ++s)
+        CHECK(strcmp(hs_strerror(s), "unknown status code") != 0, "every status has a message");
     CHECK(strcmp(hs_strerror(999), "unknown status code") == 0, "unknown status");
 
     /* loads of the full model in a hover-like state: thrust up, power absorbed */
