@@ -230,7 +230,12 @@ class Helicopter:
             P = self.params
             A = np.pi * P.R_rot**2
             OR = x[S.Omega] * P.R_rot
-            lambda_0 = np.sqrt(P.mass * P.g / (2 * P.rho * A)) / OR if OR > 0 else 0.0
+            v_h = np.sqrt(P.mass * P.g / (2 * P.rho * A))   # hover induced velocity [m/s]
+            with np.errstate(over="ignore"):
+                lambda_0 = v_h / OR if OR > 0 else 0.0
+            if not np.isfinite(lambda_0):
+                raise ValueError(f"argument 'Omega' = {Omega!r} rad/s is too small for the hover inflow "
+                                 "guess v_h / (Omega R) (it overflows); give 'lambda_0'")
         else:
             lambda_0 = real("lambda_0", lambda_0)
         x[S.lambda_0] = lambda_0

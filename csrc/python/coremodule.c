@@ -338,32 +338,42 @@ static PyObject *params_to_dict(const hs_params_t *p)
 
 /* What went wrong with state x (nx entries, may be NULL) for status st, for
  * the message: the state entry and its value. */
-static void describe_state(int st, const double *x, int nx, char *buf, size_t len)
+static void describe_state(int st, const hs_model_t *m, const double *x, int nx, char *buf, size_t len)
 {
     buf[0] = '\0';
-    if (x == NULL || nx <= HS_X_BLADE0) return;
+    if (x == NULL || m == NULL || nx <= HS_X_BLADE0) return;
+    const double Om = x[HS_OMEGA], th = x[HS_THETA];
+    const double Om_nom = hs_model_params(m)->Omega_nom;
     if (st == HS_EDOMAIN) {
-        if (x[HS_OMEGA] < 0.0)
+        if (Om < 0.0)
             snprintf(buf, len, ": rotor speed 'Omega' = %.6g rad/s is below 0 (a rotor turning "
-                     "backwards is not modelled)", x[HS_OMEGA]);
-        else if (fabs(cos(x[HS_THETA])) < 1e-9)
+                     "backwards is not modelled)", Om);
+        else if (fabs(cos(th)) < 1e-9)
             snprintf(buf, len, ": pitch angle 'theta' = %.6g rad is at the Euler-angle singularity "
-                     "|theta| = 90 deg", x[HS_THETA]);
+                     "|theta| = 90 deg", th);
+        else if (Om < 0.05 * Om_nom)   /* the last good state of a step: a stage went past zero */
+            snprintf(buf, len, ": the rotor speed 'Omega' = %.6g rad/s falls through 0 within the next "
+                     "step (the rotor stops; a rotor turning backwards is not modelled)", Om);
+        else if (fabs(th) > 1.4)
+            snprintf(buf, len, ": the pitch angle 'theta' = %.6g rad reaches the Euler-angle "
+                     "singularity |theta| = 90 deg within the next step", th);
         else
             snprintf(buf, len, ": the tail-rotor pitch-flap coupling reverses the thrust slope at "
-                     "'Omega' = %.6g rad/s", x[HS_OMEGA]);
+                     "'Omega' = %.6g rad/s", Om);
     } else if (st == HS_EDIVERGED) {
         int imax = 0;
         for (int i = 1; i < nx; ++i)
             if (fabs(x[i]) > fabs(x[imax])) imax = i;
         char nbuf[24];
-        snprintf(buf, len, "; largest state entry: '%s' = %.6g", state_entry_name(imax, nbuf), x[imax]);
+        snprintf(buf, len, "; largest state entry: '%s' = %.6g; rotor speed 'Omega' = %.6g rad/s",
+                 state_entry_name(imax, nbuf), x[imax], Om);
     }
 }
 
 /* Raise the Python exception of C status st (see the status table in the
  * README): what names the call; x (may be NULL) is the state it ran at. */
-static PyObject *raise_status_at(PyObject *module, int st, const char *what, const double *x, int nx)
+static PyObject *raise_status_at(PyObject *module, int st, const char *what, const hs_model_t *m,
+                                 const double *x, int nx)
 {
     core_state *s = get_state(module);
     PyObject *exc;
@@ -379,14 +389,14 @@ static PyObject *raise_status_at(PyObject *module, int st, const char *what, con
     default: exc = s->SimulationError; break;   /* the state: diverged, domain, envelope, ... */
     }
     char detail[200];
-    describe_state(st, x, nx, detail, sizeof detail);
+    describe_state(st, m, x, nx, detail, sizeof detail);
     PyErr_Format(exc, "%s: %s (status %d)%s", what, hs_strerror(st), st, detail);
     return NULL;
 }
 
 static PyObject *raise_status(PyObject *module, int st, const char *what)
 {
-    return raise_status_at(module, st, what, NULL, 0);
+    return raise_status_at(module, st, what, NULL, NULL, 0);
 }
 
 /* ------------------------------------------------------------ Model type */
@@ -610,7 +620,7 @@ static PyObject *Model_derivative(ModelObject *self, PyObject *args, PyObject *k
     Py_END_ALLOW_THREADS
     if (st != HS_OK) {
         Py_DECREF(out);
-        return raise_status_at(self->module, st, "derivative failed", x, self->nx);
+        return raise_status_at(self->module, st, "derivative failed", self->model, x, self->nx);
     }
     return out;
 }
@@ -653,7 +663,7 @@ static PyObject *Model_step(ModelObject *self, PyObject *args, PyObject *kwds)
     if (st != HS_OK) {
         char what[48];
         snprintf(what, sizeof what, "step failed at t = %.6g s", t);
-        return raise_status_at(self->module, st, what, x, self->nx);
+        return raise_status_at(self->module, st, what, self->model, x, self->nx);
     }
     PyObject *out = new_vector(self->nx);
     if (out == NULL) return NULL;
@@ -687,7 +697,7 @@ static PyObject *Model_loads(ModelObject *self, PyObject *args, PyObject *kwds)
     Py_BEGIN_ALLOW_THREADS
     st = hs_loads(self->model, t, x, &in, &L);
     Py_END_ALLOW_THREADS
-    if (st != HS_OK) return raise_status_at(self->module, st, "loads failed", x, self->nx);
+    if (st != HS_OK) return raise_status_at(self->module, st, "loads failed", self->model, x, self->nx);
     PyObject *blades = PyList_New(L.n_b);
     if (blades == NULL) return NULL;
     for (int k = 0; k < L.n_b; ++k) {
@@ -755,7 +765,7 @@ static PyObject *Model_blade_kinematics(ModelObject *self, PyObject *args, PyObj
     }
     hs_blade_kin_t K;
     int st = hs_blade_kinematics(self->model, x, &in, k, &K);
-    if (st != HS_OK) return raise_status_at(self->module, st, "blade_kinematics failed", x, self->nx);
+    if (st != HS_OK) return raise_status_at(self->module, st, "blade_kinematics failed", self->model, x, self->nx);
     npy_intp dims[2] = {3, 3};
     PyObject *T = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
     if (T == NULL) return NULL;
@@ -823,7 +833,12 @@ static PyObject *Model_trim(ModelObject *self, PyObject *args, PyObject *kwds)
     Py_BEGIN_ALLOW_THREADS
     st = hs_trim(self->model, &spec, &r);
     Py_END_ALLOW_THREADS
-    if (st != HS_OK && st != HS_ENOCONV) return raise_status(self->module, st, "trim failed");
+    if (st != HS_OK && st != HS_ENOCONV) {
+        char what[160];
+        snprintf(what, sizeof what, "trim failed at V_ned = (%.6g, %.6g, %.6g) m/s", spec.V_ned[0],
+                 spec.V_ned[1], spec.V_ned[2]);
+        return raise_status(self->module, st, what);
+    }
     return Py_BuildValue("{s:O,s:N,s:d,s:d,s:d,s:N,s:N,s:d,s:i,s:d,s:d,s:d,s:d,s:N,s:d,s:d,s:d,s:i}",
         "converged", st == HS_OK ? Py_True : Py_False,
         "controls", vec_n(r.controls, 4), "phi", r.phi, "theta", r.theta, "Omega", r.Omega,
@@ -868,7 +883,7 @@ static PyObject *Model_periodic_average(ModelObject *self, PyObject *args, PyObj
     Py_END_ALLOW_THREADS
     if (st != HS_OK) {
         PyMem_Free(a);
-        return raise_status_at(self->module, st, "periodic_average failed", x, self->nx);
+        return raise_status_at(self->module, st, "periodic_average failed", self->model, x, self->nx);
     }
     PyObject *res = Py_BuildValue("{s:N,s:N,s:d,s:d,s:d,s:d,s:N,s:N,s:N,s:d,s:d,s:d}",
         "x_start", vec_n(a->x_start, self->nx), "xdot", vec_n(a->xdot, self->nx),
