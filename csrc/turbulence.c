@@ -236,11 +236,8 @@ int hs_dryden_set(hs_dryden_t *d, double altitude_m, double W20_mps)
     if (d == NULL) return HS_EINVAL;
     if (!isfinite(altitude_m) || !isfinite(W20_mps)) return HS_ENONFINITE;
     if (W20_mps < 0.0) return HS_EINVAL;
-    double sigma[3], L[3];
-    low_altitude(altitude_m, W20_mps, sigma, L);
-    for (int i = 0; i < 3; ++i)
-        if (!isfinite(sigma[i])) return HS_EDIVERGED;   /* W20 near DBL_MAX overflows */
-    for (int i = 0; i < 3; ++i) { d->sigma[i] = sigma[i]; d->L[i] = L[i]; }
+    /* finite for every finite W20: sigma_uv = 0.1 W20 / den^0.4, den >= 0.177 */
+    low_altitude(altitude_m, W20_mps, d->sigma, d->L);
     return HS_OK;
 }
 

@@ -1037,8 +1037,7 @@ static PyObject *Dryden_set_low_altitude(DrydenObject *self, PyObject *args)
     }
     int st = hs_dryden_set(&self->d, h, W20);
     if (st != HS_OK) {
-        PyErr_Format(PyExc_ValueError, "set_low_altitude: argument 'W20' = %R gives non-finite "
-                     "intensities: %s (status %d)", wo, hs_strerror(st), st);
+        PyErr_Format(PyExc_ValueError, "set_low_altitude: %s (status %d)", hs_strerror(st), st);
         return NULL;
     }
     Py_RETURN_NONE;
