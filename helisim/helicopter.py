@@ -293,7 +293,7 @@ class Helicopter:
         is not modified.  Raises like :meth:`derivative`; on divergence
         :class:`helisim.SimulationError` says at which time.  ``n`` is an int in
         0..2**53 (not a bool or float); a long call stops on Ctrl-C
-        (KeyboardInterrupt) within one chunk of 64 steps.
+        (KeyboardInterrupt) within one chunk of steps (10-40 ms of work).
         """
         return self._model.step(x, u, dt, n, t=t, wind=wind, force=force, moment=moment,
                                 engine_failed=engine_failed)

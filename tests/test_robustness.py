@@ -150,6 +150,8 @@ def _bad_inputs():
     d = hs.Dryden(1)
     return [
         (lambda: hs.Helicopter(components=["rotor_aero"]), TypeError, r"components must be a dict"),
+        (lambda: _core.Model({"N_b": 2**70}), ValueError, r"parameter 'N_b' is out of range"),
+        (lambda: _core.Model({"mass": 10**400}), ValueError, r"parameter 'mass' must be finite"),
         (lambda: _core.Model(components=2.5), TypeError, r"argument 'components' must be an int"),
         (lambda: _core.Model(components=True), TypeError, r"argument 'components' must be an int"),
         (lambda: _core.Model(inflow="dynamic"), TypeError, r"argument 'inflow' must be an int"),
@@ -292,8 +294,8 @@ def interrupt_latency(kind: str, wait: float = 1.0) -> float:
 @pytest.mark.parametrize("kind", ["step", "trim", "periodic_average"])
 def test_ctrl_c_stops_long_calls(kind):
     """Ctrl-C stops step(n=1e8), trim(settle_revs=1e6) and periodic_average(settle_revs=1e7),
-    which ran for hours ignoring it.  The design target is 0.2 s (one chunk of 64 steps or
-    one rotor revolution, ~2 ms here); the assertion is a generous 2 s because the test
+    which ran for hours ignoring it.  The design target is 0.2 s (one chunk of steps, sized
+    to 10-40 ms, or one rotor revolution, ~1 ms here); the assertion is a generous 2 s because the test
     machine is shared and loaded (measured: benchmarks/bench_interrupt.py)."""
     assert interrupt_latency(kind) < 2.0
 

@@ -16,6 +16,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
+#include <time.h>
 
 #include "helisim.h"
 
@@ -223,12 +224,25 @@ static int get_bool(PyObject *obj, const char *arg, int *out)
     return 0;
 }
 
-/* Interrupt callback of the long C calls (hs_interrupt_fn): runs the Python
- * signal handlers with the GIL; a handler that raised (KeyboardInterrupt on
- * Ctrl-C) stops the call with HS_EINTERRUPTED and leaves its exception set. */
+/* Wall-clock seconds (C11 timespec_get), to size the chunks of long steps. */
+static double wall_seconds(void)
+{
+    struct timespec ts;
+    if (timespec_get(&ts, TIME_UTC) != TIME_UTC) return 0.0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Interrupt callback of the long C calls (hs_interrupt_fn), ctx a double
+ * holding the time of the last check: at most every 20 ms (so that taking
+ * the GIL back costs other threads little) it runs the Python signal
+ * handlers with the GIL; a handler that raised (KeyboardInterrupt on Ctrl-C)
+ * stops the call with HS_EINTERRUPTED and leaves its exception set. */
 static int py_interrupt(void *ctx)
 {
-    (void)ctx;
+    double *last = ctx;
+    const double now = wall_seconds();
+    if (now - *last < 0.020 && now >= *last) return 0;
+    *last = now;
     PyGILState_STATE g = PyGILState_Ensure();
     int r = PyErr_CheckSignals();
     PyGILState_Release(g);
@@ -284,10 +298,12 @@ static int params_from_dict(PyObject *dict, hs_params_t *p)
                 PyErr_Format(PyExc_TypeError, "parameter '%s' must be an int, got %R", name, value);
                 return -1;
             }
-            long v = PyLong_AsLong(value);
+            int overflow = 0;
+            long v = PyLong_AsLongAndOverflow(value, &overflow);
             if (v == -1 && PyErr_Occurred()) return -1;
-            if (v < -1000000 || v > 1000000) {
-                PyErr_Format(PyExc_ValueError, "parameter '%s' is out of range (got %ld)", name, v);
+            if (overflow != 0 || v < -1000000 || v > 1000000) {
+                PyErr_Format(PyExc_ValueError, "parameter '%s' is out of range -1000000..1000000 (got %R)",
+                             name, value);
                 return -1;
             }
             int iv = (int)v;
@@ -299,8 +315,11 @@ static int params_from_dict(PyObject *dict, hs_params_t *p)
             }
             double v = PyFloat_AsDouble(value);
             if (v == -1.0 && PyErr_Occurred()) {
+                const int too_big = PyErr_ExceptionMatches(PyExc_OverflowError);
                 PyErr_Clear();
-                PyErr_Format(PyExc_TypeError, "parameter '%s' must be a real number, got %R", name, value);
+                PyErr_Format(too_big ? PyExc_ValueError : PyExc_TypeError,
+                             too_big ? "parameter '%s' must be finite, got %R"
+                                     : "parameter '%s' must be a real number, got %R", name, value);
                 return -1;
             }
             memcpy(dst, &v, sizeof v);
@@ -647,18 +666,24 @@ static PyObject *Model_step(ModelObject *self, PyObject *args, PyObject *kwds)
         PyErr_Format(PyExc_ValueError, "argument 'dt' must be > 0 s, got %R", dto);
         return NULL;
     }
-    /* chunks of STEP_CHUNK steps with the GIL released, the Python signal
-     * handlers run between them: Ctrl-C stops a long call within one chunk
-     * (about 2 ms of T-REX steps); the result does not depend on the chunking */
-    enum { STEP_CHUNK = 64 };
+    /* chunks of steps with the GIL released, the Python signal handlers run
+     * between them: Ctrl-C stops a long call within one chunk.  The chunk
+     * adapts to last 10-40 ms (from 16 steps, doubling or halving), so the GIL
+     * is taken back rarely and the latency stays far below 0.2 s for any
+     * model; the result does not depend on the chunking. */
     int st = HS_OK;
+    long long chunk = 16;
     for (long long done = 0; done < n && st == HS_OK;) {
-        const int k = n - done < STEP_CHUNK ? (int)(n - done) : STEP_CHUNK;
+        const int k = (int)(n - done < chunk ? n - done : chunk);
+        const double t0 = wall_seconds();
         Py_BEGIN_ALLOW_THREADS
         st = hs_step(self->model, &t, x, &in, dt, k);
         Py_END_ALLOW_THREADS
+        const double el = wall_seconds() - t0;
         done += k;
         if (st == HS_OK && done < n && PyErr_CheckSignals() < 0) return NULL;
+        if (el < 0.010 && chunk < (1 << 20)) chunk *= 2;
+        else if (el > 0.040 && chunk > 1) chunk /= 2;
     }
     if (st != HS_OK) {
         char what[48];
@@ -827,7 +852,9 @@ static PyObject *Model_trim(ModelObject *self, PyObject *args, PyObject *kwds)
     spec.settle_revs = revs;
     spec.max_iter = maxit;
     spec.tol = tol;
+    double last_check = wall_seconds();
     spec.interrupt = py_interrupt;
+    spec.interrupt_ctx = &last_check;
     hs_trim_result_t r;
     int st;
     Py_BEGIN_ALLOW_THREADS
@@ -878,8 +905,9 @@ static PyObject *Model_periodic_average(ModelObject *self, PyObject *args, PyObj
     hs_average_t *a = PyMem_Malloc(sizeof *a);
     if (a == NULL) return PyErr_NoMemory();
     int st;
+    double last_check = wall_seconds();
     Py_BEGIN_ALLOW_THREADS
-    st = hs_periodic_average(self->model, x, &in, revs, hold, py_interrupt, NULL, a);
+    st = hs_periodic_average(self->model, x, &in, revs, hold, py_interrupt, &last_check, a);
     Py_END_ALLOW_THREADS
     if (st != HS_OK) {
         PyMem_Free(a);
