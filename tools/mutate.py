@@ -172,8 +172,8 @@ MUTATIONS: tuple[Mutation, ...] = (
              "const double z1 = e * z[0];",
              "Dryden second-order transition loses its coupling term", T_TURB),
     Mutation("turb-gust-lateral", "csrc/turbulence.c",
-             "gust[1] = d->sigma[1] * (HS_DRYDEN_C1 * d->s[1] + HS_DRYDEN_C2 * d->s[2]);",
-             "gust[1] = d->sigma[1] * (HS_DRYDEN_C1 * d->s[1] + HS_DRYDEN_C1 * d->s[2]);",
+             "gust[1] = d->sigma[1] * (HS_DRYDEN_C1 * s[1] + HS_DRYDEN_C2 * s[2]);",
+             "gust[1] = d->sigma[1] * (HS_DRYDEN_C1 * s[1] + HS_DRYDEN_C1 * s[2]);",
              "Dryden lateral filter with the wrong numerator coefficient", T_TURB),
     # ---------------------------------------------------------------- main rotor
     Mutation("mr-omegadot-lag", "csrc/main_rotor.c",
