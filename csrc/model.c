@@ -168,18 +168,20 @@ static int input_finite(const hs_input_t *in)
         && all_finite(in->force_b, 3) && all_finite(in->moment_b, 3);
 }
 
-/* Every double of the loads finite (the ints are counts and flags). */
+/* Every double of the loads finite (the ints are counts and flags); keep in
+ * step with hs_loads_t. */
 static int loads_finite(const hs_loads_t *L)
 {
     const double *vec3s[] = {L->F_MR, L->M_MR, L->F_MR_aero, L->M_MR_aero_hub, L->F_MR_inertial,
                              L->M_MR_inertial_hub, L->lambda, L->F_total, L->M_total, L->F_TR,
                              L->M_TR, L->F_fus, L->M_fus, L->F_HT, L->M_HT, L->F_VT, L->M_VT,
-                             L->F_ground, L->M_ground};
+                             L->F_ground, L->M_ground, L->momentum_b, L->angmom_b};
     for (size_t i = 0; i < sizeof vec3s / sizeof vec3s[0]; ++i)
         if (!all_finite(vec3s[i], 3)) return 0;
     const double s[] = {L->thrust, L->torque, L->power, L->C_T, L->mu, L->mu_z, L->beta_0,
                         L->beta_1c, L->beta_1s, L->k_ground, L->P_shaft, L->Omega_dot,
-                        L->thrust_TR, L->power_TR, L->sink_rate};
+                        L->thrust_TR, L->power_TR, L->sink_rate, L->kinetic_energy,
+                        L->spring_energy, L->torque_shaft};
     if (!all_finite(s, (int)(sizeof s / sizeof s[0])) || !all_finite(L->accel_b, 6)
         || !all_finite(L->controls, HS_NU))
         return 0;
