@@ -107,12 +107,13 @@ def test_counts_out_of_range_name_the_argument(heli):
 
 # --------------------------------------------------- 3. errors that name the right thing
 def test_rotor_spinning_down_through_zero_is_a_simulation_error():
-    """Engine off from Omega = 10 rad/s with 0.1 rad collective: the rotor stops near
-    t = 3.03 s.  Was ValueError-like 'invalid argument' (the tail rotor's check of its
-    Omega argument); now a SimulationError naming Omega."""
+    """Engine off from Omega = 10 rad/s with 0.1 rad collective: the rotor stops after
+    2-3 s (3.03 s before the rotor-body inertia of issue 9, 2.38 s with it; the time is
+    physics, not checked here beyond 1-5 s).  Was 'invalid argument' (the tail rotor's
+    check of its Omega argument); now a SimulationError naming Omega."""
     heli = hs.Helicopter(engine="off")
     x = heli.initial_state(altitude=100.0, Omega=10.0)
-    with pytest.raises(hs.SimulationError, match=r"step failed at t = 3\.0\d* s: .*'Omega' = [\d.e-]+ rad/s "
+    with pytest.raises(hs.SimulationError, match=r"step failed at t = [1-4]\.\d* s: .*'Omega' = [\d.e-]+ rad/s "
                                                  r"falls through 0"):
         heli.step(x, [0.1, 0, 0, 0], n=3000)
     x[hs.StateIndex.Omega] = -1.0

@@ -64,8 +64,8 @@ int main(void)
     CHECK(hs_derivative(m, 0.0, x, &in, xd) == HS_ENONFINITE, "NaN passed in: HS_ENONFINITE");
     x[HS_U] = 0.0;
     /* engine off from Omega = 10 rad/s with 0.1 rad collective: the rotor stops
-     * near t = 3.03 s; the step through zero is HS_EDOMAIN (was HS_EINVAL from
-     * the tail rotor's argument check) */
+     * after 2-3 s; the step through zero is HS_EDOMAIN (was HS_EINVAL from the
+     * tail rotor's argument check) */
     {
         hs_model_t *off = NULL;
         hs_options_default(&opt);
@@ -79,7 +79,7 @@ int main(void)
         ino.controls[HS_THETA_0] = 0.1;
         xs[HS_ACT_THETA_0] = 0.1;
         st = hs_step(off, &t, xs, &ino, 0.0, 3000);
-        CHECK(st == HS_EDOMAIN && xs[HS_OMEGA] >= 0.0 && t > 2.0 && t < 4.0,
+        CHECK(st == HS_EDOMAIN && xs[HS_OMEGA] >= 0.0 && t > 1.0 && t < 5.0,
               "rotor spinning down through zero: HS_EDOMAIN, last good state kept");
         if (st != HS_EDOMAIN) printf("  status %d at t = %g, Omega = %g\n", st, t, xs[HS_OMEGA]);
         hs_model_free(off);
