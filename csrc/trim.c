@@ -20,7 +20,8 @@
  * for the periodic response up to the 23rd harmonic).
  *
  * Newton iteration on the averaged residual: forward-difference Jacobian
- * (each column re-settles the rotor from the base point's periodic state),
+ * (each column re-settles the rotor from the base point's periodic state;
+ * the columns run concurrently on a batch's thread pool, hs_batch_map),
  * LAPACKE solve, a step limited to a few degrees, backtracking when the
  * residual grows, Levenberg-Marquardt steps when the backtracked Newton
  * direction still fails, controls clipped to the actuator limits.
@@ -191,13 +192,15 @@ static void build(const trim_ctx_t *c, const double *z, const double *x_warm, do
 
 /* Averaged residual at z; x_warm is updated to the settled periodic state. */
 static int residual(const trim_ctx_t *c, const double *z, double *x_warm, int64_t revs, double *r,
-                    hs_average_t *avg)
+                    hs_average_t *avg, int poll)
 {
     const hs_model_t *m = c->m;
     double x[HS_NX_MAX];
     hs_input_t in;
     build(c, z, x_warm, x, &in);
-    int st = periodic_average(m, x, &in, revs, 1, c->spec->interrupt, c->spec->interrupt_ctx, avg);
+    /* the interrupt is polled on the caller's thread only (poll = 0 on the pool's workers) */
+    int st = periodic_average(m, x, &in, revs, 1, poll ? c->spec->interrupt : NULL,
+                              c->spec->interrupt_ctx, avg);
     if (st != HS_OK) return st;
     memcpy(x_warm, avg->x_start, (size_t)m->d.nx * sizeof(double));
     /* Steady flight, straight or turning: the body-axis velocity is constant,
@@ -221,6 +224,31 @@ static int residual(const trim_ctx_t *c, const double *z, double *x_warm, int64_
         r[6] = -P / (J * avg->x_start[HS_OMEGA]);
     }
     return HS_OK;
+}
+
+/* One forward-difference column of the trim Jacobian; the columns are
+ * independent, so hs_trim computes them concurrently on a batch's threads. */
+typedef struct jac_job {
+    const trim_ctx_t *c;
+    const double *z, *xw, *r, *h;
+    int64_t revs;
+    double *J;
+    int st[7];
+} jac_job_t;
+
+static void jac_column(void *ctx, int j)
+{
+    jac_job_t *jj = ctx;
+    const trim_ctx_t *c = jj->c;
+    double zj[7], rj[7], xj[HS_NX_MAX];
+    memcpy(zj, jj->z, sizeof zj);
+    memcpy(xj, jj->xw, sizeof xj);
+    zj[j] += jj->h[j];
+    hs_average_t aj;
+    jj->st[j] = residual(c, zj, xj, jj->revs, rj, &aj, 0);
+    if (jj->st[j] != HS_OK) return;
+    /* the base point re-settled for as long, so that the settling error cancels */
+    for (int i = 0; i < c->n; ++i) jj->J[c->n * i + j] = (rj[i] - jj->r[i]) / jj->h[j];
 }
 
 static double norm_inf(const double *r, int n)
@@ -299,30 +327,33 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     hs_average_t avg;
     /* first evaluation settles from scratch: more revolutions */
     const int64_t revs = spec->settle_revs;
-    int st = residual(&c, z, xw, spec->use_x_guess ? revs : 3 * revs, r, &avg);
+    int st = residual(&c, z, xw, spec->use_x_guess ? revs : 3 * revs, r, &avg, 1);
     if (st != HS_OK) return st;
     rn = norm_inf(r, c.n);
     int it = 0, ok = 0;
     const int64_t fd_revs = revs > 3 ? revs / 2 : 2;
+    hs_batch_t *pool = NULL;   /* threads for the Jacobian columns */
+    if ((st = hs_batch_create(m, c.n, 0, &pool)) != HS_OK) return st;
     for (; it < spec->max_iter; ++it) {
         if (rn < spec->tol) {
             ok = 1;
             break;
         }
-        /* Jacobian by forward differences */
+        /* Jacobian by forward differences, the columns on the pool's threads */
         double J[49], Jt[49];
         const double h[7] = {1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-2};
-        for (int j = 0; j < c.n; ++j) {
-            double zj[7], rj[7], xj[HS_NX_MAX];
-            memcpy(zj, z, sizeof zj);
-            memcpy(xj, xw, sizeof xj);
-            zj[j] += h[j];
-            hs_average_t aj;
-            st = residual(&c, zj, xj, fd_revs, rj, &aj);
-            if (st != HS_OK) return st;
-            /* the base point re-settled for as long, so that the settling error cancels */
-            for (int i = 0; i < c.n; ++i) J[c.n * i + j] = (rj[i] - r[i]) / h[j];
+        jac_job_t jj = {&c, z, xw, r, h, fd_revs, J, {0}};
+        hs_batch_map(pool, c.n, jac_column, &jj);
+        /* the columns ran on worker threads, unpolled: poll once they are done */
+        if (spec->interrupt != NULL && spec->interrupt(spec->interrupt_ctx)) {
+            hs_batch_free(pool);
+            return HS_EINTERRUPTED;
         }
+        for (int j = 0; j < c.n; ++j)
+            if (jj.st[j] != HS_OK) {
+                hs_batch_free(pool);
+                return jj.st[j];
+            }
         memcpy(Jt, J, sizeof J);
         double dz[7];
         for (int i = 0; i < c.n; ++i) dz[i] = -r[i];
@@ -340,8 +371,11 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
         for (int ls = 0; ls < 6; ++ls) {
             for (int i = 0; i < c.n; ++i) zn[i] = fmin(fmax(z[i] + scale * dz[i], c.lo[i]), c.hi[i]);
             memcpy(xn, xw, sizeof xn);
-            st = residual(&c, zn, xn, revs, rnew, &an);
-            if (st == HS_EINTERRUPTED) return st;
+            st = residual(&c, zn, xn, revs, rnew, &an, 1);
+            if (st == HS_EINTERRUPTED) {
+                hs_batch_free(pool);
+                return st;
+            }
             if (st == HS_OK) {
                 rnn = norm_inf(rnew, c.n);
                 if (rnn < rn) break;
@@ -377,8 +411,11 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
                 }
                 for (int i = 0; i < c.n; ++i) zn[i] = fmin(fmax(z[i] + sc * d[i], c.lo[i]), c.hi[i]);
                 memcpy(xn, xw, sizeof xn);
-                st = residual(&c, zn, xn, revs, rnew, &an);
-                if (st == HS_EINTERRUPTED) return st;
+                st = residual(&c, zn, xn, revs, rnew, &an, 1);
+                if (st == HS_EINTERRUPTED) {
+                    hs_batch_free(pool);
+                    return st;
+                }
                 if (st == HS_OK) rnn = norm_inf(rnew, c.n);
             }
         }
@@ -389,15 +426,18 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
         avg = an;
         rn = rnn;
     }
+    hs_batch_free(pool);
     /* result: the best point */
     for (int i = 0; i < 4; ++i) res->controls[i] = z[i];
     res->phi = z[4];
     res->theta = z[5];
     res->Omega = c.n == 7 ? z[6] : p->Omega_nom;
     memcpy(res->x, avg.x_start, (size_t)nx * sizeof(double));
-    /* the shaft delivers the trimmed power (engine on), so that a simulation from
+    /* the shaft delivers the trimmed power (engine on: the main rotor's, and the
+     * tail rotor's when it is geared to the main rotor), so that a simulation from
      * the trim with a power-limited governor or an engine failure starts right */
-    res->x[HS_P_SHAFT] = spec->autorotation ? 0.0 : avg.power;
+    res->x[HS_P_SHAFT] = spec->autorotation ? 0.0
+                       : avg.power + (p->tail_rotor_drive ? avg.power_TR : 0.0);
     for (int i = 0; i < c.n; ++i) res->residual[i] = r[i];
     res->residual_norm = rn;
     res->iterations = it;
