@@ -260,7 +260,7 @@ int main(void)
             memset(&hin, 0, sizeof hin);
             memcpy(hin.controls, in.u + i * HS_NU, sizeof hin.controls);
             memcpy(hin.wind_E, in.wind + 3 * i, sizeof hin.wind_E);
-            same &= hs_periodic_average(m, x, &hin, 2, 1, &ref) == HS_OK && st4[i] == HS_OK;
+            same &= hs_periodic_average(m, x, &hin, 2, 1, NULL, NULL, &ref) == HS_OK && st4[i] == HS_OK;
             same &= memcmp(ref.xdot, avg[i].xdot, (size_t)nx * sizeof(double)) == 0;
             same &= memcmp(x, xs + i * nx, (size_t)nx * sizeof(double)) == 0;
         }
