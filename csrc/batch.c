@@ -321,7 +321,7 @@ static void average_one(void *ctx, int i)
         for (int c = 0; c < 3; ++c) in.wind_E[c] = j->wind_E[(size_t)i * 3 + c];
     in.engine_failed = j->engine_failed ? (j->engine_failed[i] != 0) : 0;
     j->status[i] = hs_periodic_average(b->m, b->x + (size_t)i * (size_t)b->nx, &in, j->settle_revs,
-                                       j->hold_omega, &j->avg[i]);
+                                       j->hold_omega, NULL, NULL, &j->avg[i]);
 }
 
 int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const double *wind_E,
