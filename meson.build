@@ -39,6 +39,7 @@ core_sources = files(
   'csrc/rigid_body.c',
   'csrc/model.c',
   'csrc/integrate.c',
+  'csrc/envelope.c',
   'csrc/linalg.c',
   'csrc/airfoil.c',
   'csrc/naca0015_table.c',

@@ -18,6 +18,7 @@
 #include "frames.h"
 #include "tail_rotor.h"
 #include "fuselage.h"
+#include "envelope.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -32,6 +33,7 @@ void hs_options_default(hs_options_t *opt)
     opt->components = HS_COMP_DEFAULT;
     opt->inflow = HS_INFLOW_DYNAMIC;
     opt->engine = HS_ENGINE_GOVERNED;
+    hs_envelope_default(&opt->envelope);
 }
 
 static int set_msg(char *msg, size_t n, const char *text)
@@ -117,6 +119,7 @@ int hs_model_create(const hs_params_t *p, const hs_options_t *opt, hs_model_t **
         return set_msg(msg, msglen, "option 'engine' must be one of enum hs_engine_mode");
     if (o.components & ~(unsigned)HS_COMP_ALL)
         return set_msg(msg, msglen, "option 'components' has unknown bits (see enum hs_component)");
+    if (hs_envelope_validate(&o.envelope, msg, msglen) != HS_OK) return HS_EPARAM;
     const hs_airfoil_t *af = o.airfoil != NULL ? o.airfoil : hs_airfoil_naca0015();
     if (hs_airfoil_check(af) != HS_OK)
         return set_msg(msg, msglen, "option 'airfoil': the table is inconsistent (see hs_airfoil_check)");
@@ -153,6 +156,7 @@ void hs_model_free(hs_model_t *m)
 const hs_params_t *hs_model_params(const hs_model_t *m) { return m ? &m->p : NULL; }
 const hs_derived_t *hs_model_derived(const hs_model_t *m) { return m ? &m->d : NULL; }
 int hs_model_nx(const hs_model_t *m) { return m ? m->d.nx : 0; }
+const hs_envelope_t *hs_model_envelope(const hs_model_t *m) { return m ? &m->opt.envelope : NULL; }
 
 static int all_finite(const double *v, int n)
 {

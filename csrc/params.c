@@ -342,9 +342,40 @@ int hs_params_validate(const hs_params_t *p, char *msg, size_t n)
         return fail(msg, n, "parameter '%s' must exceed the flap-hinge offset e_P + e_L + e_F = %g m",
                     "R_rot", delta_e);
     double R_bl = p->R_rot - delta_e;
-    if (!(p->y_G_bl <= R_bl))
-        return fail(msg, n, "parameter '%s' must not exceed the blade radius R_rot - e_P - e_L - e_F = %g m",
-                    "y_G_bl", R_bl);
+    /* The flap inertia is the uniform blade's, I_beta = M_bl R_bl^2 / 3 (hs_derive).  Any
+     * mass distribution on [0, R_bl] with first moment M_bl y_G has M_bl y_G^2 <= I_beta
+     * (Cauchy-Schwarz) and I_beta <= M_bl R_bl y_G (r^2 <= R_bl r): no blade has both
+     * unless R_bl / 3 <= y_G_bl <= R_bl / sqrt(3). */
+    if (!(p->y_G_bl <= R_bl / sqrt(3.0)))
+        return fail(msg, n, "parameter '%s' must not exceed R_bl / sqrt(3) = %g m: with the flap "
+                    "inertia M_bl R_bl^2 / 3 no mass distribution has its CG further out", "y_G_bl",
+                    R_bl / sqrt(3.0));
+    if (!(p->y_G_bl >= R_bl / 3.0))
+        return fail(msg, n, "parameter '%s' must be at least R_bl / 3 = %g m: with the flap inertia "
+                    "M_bl R_bl^2 / 3 no mass distribution has its CG further in", "y_G_bl", R_bl / 3.0);
+    /* A rotor that cannot fly: at Omega_nom even a lift coefficient of 2 on every
+     * section (beyond any single-element airfoil's maximum) gives the hover thrust
+     * rho sigma pi R^2 (Omega R)^2 c_l / 6 (blade-element theory, no inflow), which
+     * must carry the weight; and the tip must stay subsonic (incompressible tables). */
+    {
+        const double pi = 3.14159265358979323846, cl_max = 2.0;
+        const double OR = p->Omega_nom * p->R_rot;
+        const double sigma = p->N_b * p->c_bl / (pi * p->R_rot);
+        const double T_max = p->rho * sigma * pi * p->R_rot * p->R_rot * OR * OR * cl_max / 6.0;
+        if (!(T_max >= p->mass * p->g)) {
+            if (msg != NULL && n > 0)
+                snprintf(msg, n, "parameter 'Omega_nom' (%g rad/s) is too low to fly: the rotor's "
+                         "largest hover thrust rho sigma pi R^2 (Omega_nom R)^2 c_l,max / 6 with "
+                         "c_l,max = 2 is %g N, below the weight mass * g = %g N",
+                         p->Omega_nom, T_max, p->mass * p->g);
+            return HS_EPARAM;
+        }
+        const double a = sqrt(p->gamma_air * p->R_air * p->T_static);
+        if (!(OR < a))
+            return fail(msg, n, "parameter '%s' gives a supersonic blade tip: Omega_nom * R_rot must "
+                        "be below the speed of sound sqrt(gamma R T) = %g m/s (the airfoil tables "
+                        "are incompressible)", "Omega_nom", a);
+    }
     if (!(p->r_c < p->B_tip * R_bl))
         return fail(msg, n, "parameter '%s' must be below the tip-loss radius B_tip * R_bl = %g m",
                     "r_c", p->B_tip * R_bl);

@@ -12,6 +12,8 @@ const char *hs_strerror(int status)
     case HS_ENOCONV: return "iteration did not converge";
     case HS_ENOMEM: return "out of memory";
     case HS_ELAPACK: return "LAPACKE reported an illegal argument";
+    case HS_EENVELOPE: return "state outside the model's envelope";
+    case HS_ECRASHED: return "crashed on the ground (touchdown sink rate above params.crash_speed)";
     default: return "unknown status code";
     }
 }

@@ -205,6 +205,7 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     if (!isfinite(spec->psi) || !isfinite(spec->altitude) || !(spec->tol > 0.0)
         || spec->settle_revs < 1 || spec->max_iter < 1)
         return HS_EINVAL;
+    if (spec->altitude < 0.0) return HS_EINVAL;   /* the CG below the ground */
     const hs_params_t *p = &m->p;
     trim_ctx_t c;
     c.m = m;

@@ -17,6 +17,7 @@ _preload()
 
 from . import _core  # noqa: E402,F401  (helisim._core: the C binding)
 from ._core import HelisimError, ParameterError, SimulationError  # noqa: E402
+from ._core import CrashError, EnvelopeError  # noqa: E402
 from .params import Params  # noqa: E402
 from .state import (  # noqa: E402
     CONTROL_NAMES,
@@ -35,6 +36,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "CONTROL_NAMES",
+    "CrashError",
+    "EnvelopeError",
     "Dryden",
     "LinearModel",
     "Linearization",

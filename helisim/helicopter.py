@@ -39,6 +39,33 @@ class Helicopter:
         "dynamic": the three Pitt-Peters states (hub axes) are integrated;
         "uniform": quasi-steady uniform inflow solved in every call from the
         blade-element thrust (the inflow states are then held).
+    envelope : dict, optional
+        Limits of the state envelope that :meth:`step` (and everything built
+        on it: :func:`helisim.simulate`) checks after every RK4 step and at
+        the RK4 stage states, overriding the defaults (see :attr:`ENVELOPE`;
+        ``float("inf")`` or ``-inf`` switches a limit off, ``crash=False`` the
+        crash check).  Leaving it raises :class:`helisim.EnvelopeError` (a
+        :class:`helisim.SimulationError`) naming the state, its value and the
+        limit, with the last good state in ``.x`` and its time in ``.t``; a
+        touchdown faster than ``params.crash_speed`` (ground contact on)
+        raises :class:`helisim.CrashError` (an EnvelopeError).  The limits:
+
+        ============  ======  =========  ==============================================
+        name          unit    default    limit
+        ============  ======  =========  ==============================================
+        Omega_min     -       0.2        lowest rotor speed / Omega_nom (rotor aero on)
+        Omega_max     -       1.5        highest rotor speed / Omega_nom (rotor aero on)
+        beta_max      rad     30 deg     largest abs. flap angle (rotor dynamics on)
+        zeta_max      rad     30 deg     largest abs. lag angle (rotor dynamics on)
+        mu_max        -       0.5        largest advance ratio (rotor aero on)
+        theta_max     rad     85 deg     largest abs. pitch attitude (Euler singularity)
+        h_min         m       0.0        lowest CG height above ground (ground contact on)
+        crash         bool    True       touchdown sink rate > params.crash_speed
+        ============  ======  =========  ==============================================
+
+        The reasons for the defaults are in csrc/envelope.c.  :meth:`derivative`,
+        :meth:`loads` and trim evaluate the model at any state; only stepping
+        is checked.
 
     Notes
     -----
@@ -78,12 +105,15 @@ class Helicopter:
     ENGINE_MODES = {"governed": _core.ENGINE_GOVERNED, "limited": _core.ENGINE_LIMITED,
                     "off": _core.ENGINE_OFF}
 
+    #: Envelope limits accepted by ``envelope=``: name -> (unit, description, default).
+    ENVELOPE = {name: (unit, doc, default) for name, unit, doc, default in _core.envelope_table()}
+
     #: Inflow models accepted by ``inflow=``.
     INFLOW_MODELS = {"dynamic": _core.INFLOW_DYNAMIC, "uniform": _core.INFLOW_UNIFORM}
 
     def __init__(self, params: Params | None = None, *, components: dict[str, bool] | None = None,
                  airfoil=None, fuselage=None, inflow: str = "dynamic",
-                 engine: str = "governed") -> None:
+                 engine: str = "governed", envelope: dict[str, float] | None = None) -> None:
         if params is None:
             params = Params.trex()
         if not isinstance(params, Params):
@@ -122,8 +152,11 @@ class Helicopter:
         self._params = params
         self._inflow = inflow
         self._components = {n: bool(mask & b) for n, b in self.COMPONENTS.items()}
+        if envelope is not None and not isinstance(envelope, dict):
+            raise TypeError(f"envelope must be a dict of limits, got {type(envelope).__name__}")
         self._model = _core.Model(params.to_dict(), components=mask, airfoil=af_args, fuselage=fus_args,
-                                  inflow=self.INFLOW_MODELS[inflow], engine=self.ENGINE_MODES[engine])
+                                  inflow=self.INFLOW_MODELS[inflow], engine=self.ENGINE_MODES[engine],
+                                  envelope=envelope)
         self._derived = self._model.derived
 
     # ------------------------------------------------------------ properties
@@ -163,6 +196,13 @@ class Helicopter:
     def engine(self) -> str:
         """Engine model: "governed", "limited" (governor up to P_max) or "off"."""
         return self._engine
+
+    @property
+    def envelope(self) -> dict[str, float]:
+        """The state envelope checked by :meth:`step` (a copy; see ``envelope=`` above):
+        Omega_min, Omega_max [fractions of Omega_nom], beta_max, zeta_max, theta_max
+        [rad], mu_max [-], h_min [m], crash [bool]."""
+        return self._model.envelope
 
     @property
     def components(self) -> dict[str, bool]:
@@ -282,7 +322,11 @@ class Helicopter:
         ``dt`` defaults to :attr:`dt_default` (1/24 rotor revolution, the paper's
         setting).  Inputs are held constant over the ``n`` steps.  The input ``x``
         is not modified.  Raises like :meth:`derivative`; on divergence
-        :class:`helisim.SimulationError` says at which time.
+        :class:`helisim.SimulationError` says at which time; a state that
+        leaves the envelope (see ``envelope=``) raises
+        :class:`helisim.EnvelopeError` (:class:`helisim.CrashError` for a
+        crash) naming the state, its value and the limit, with the last good
+        state and its time as the exception's ``x`` and ``t``.
         """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"argument 'n' must be an int, got {type(n).__name__}")

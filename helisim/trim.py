@@ -125,7 +125,8 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
     psi : float
         Heading [rad].
     altitude : float
-        CG height above the ground [m].
+        CG height above the ground [m], >= 0 (the ground plane z = 0 is the
+        one of the ground effect and the skid contact).
     engine : {"on", "off"}
         "off": steady autorotation, the rotor speed is solved with dOmega/dt = 0.
     wind : array_like (3,), optional
@@ -143,6 +144,8 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
     TrimError
         When the residual stays above ``tol`` (e.g. a condition beyond the
         actuator range); ``err.result`` is the best point found.
+    ValueError
+        A non-finite argument, or ``altitude < 0`` (the CG below the ground).
     """
     from .helicopter import Helicopter
 

@@ -43,7 +43,10 @@ def energy_momentum(h, x):
 
 @pytest.fixture(scope="module")
 def free():
-    return hs.Helicopter(hs.Params.trex(g=0.0), components=RIGID_BODY_ONLY)
+    # the tumbling body passes 86 deg of pitch: beyond the flight envelope's attitude
+    # limit (85 deg, csrc/envelope.c), which a torque-free rigid-body study switches off
+    return hs.Helicopter(hs.Params.trex(g=0.0), components=RIGID_BODY_ONLY,
+                         envelope={"theta_max": float("inf")})
 
 
 def test_torque_free_body_conserves_energy_and_angular_momentum(free):

@@ -37,7 +37,9 @@ enum hs_status {
     HS_ESINGULAR = 4,   /* singular configuration (|theta| = 90 deg, singular matrix) */
     HS_ENOCONV = 5,     /* an iteration did not converge */
     HS_ENOMEM = 6,      /* allocation failed (model creation only) */
-    HS_ELAPACK = 7      /* LAPACKE reported an illegal argument */
+    HS_ELAPACK = 7,     /* LAPACKE reported an illegal argument */
+    HS_EENVELOPE = 8,   /* the state left the model's envelope (hs_envelope_t) */
+    HS_ECRASHED = 9     /* touchdown faster than params.crash_speed (ground contact on) */
 };
 
 /* Human-readable explanation of a status code (never NULL, static storage). */
@@ -318,15 +320,41 @@ typedef struct hs_fuselage_table {
 /* The built-in scaled Bo-105 table (static, read-only; see helisim/data/fuselage_bo105.csv). */
 const hs_fuselage_table_t *hs_fuselage_bo105(void);
 
+/* ---------------------------------------------------------------- envelope
+ * The region of states in which the model is valid, checked by hs_step (and
+ * the batch) after every RK4 step and at the RK4 stage states (see
+ * hs_envelope_check).  Every limit can be switched off: +INFINITY for an
+ * upper limit, -INFINITY for a lower one (crash: 0).  NaN is rejected.
+ * Defaults (hs_options_default; judgments, reasons in csrc/envelope.c):
+ * Omega in [0.2, 1.5] Omega_nom, |beta| and |zeta| <= 30 deg, mu <= 0.5,
+ * |theta| <= 85 deg, CG height >= 0 m, crash on.
+ * Rotor limits (Omega, mu) apply when HS_COMP_ROTOR_AERO is on, the blade
+ * limits (beta, zeta) when HS_COMP_ROTOR_DYNAMICS is on, the ground limits
+ * (h_min, crash) when HS_COMP_GROUND_CONTACT is on; theta always. */
+typedef struct hs_envelope {
+    double Omega_min;   /* lowest rotor speed, as a fraction of Omega_nom [-] */
+    double Omega_max;   /* highest rotor speed, as a fraction of Omega_nom [-] */
+    double beta_max;    /* largest |flap angle| of any blade [rad] */
+    double zeta_max;    /* largest |lag angle| of any blade [rad] */
+    double mu_max;      /* largest advance ratio |hub velocity in the disk plane wrt the
+                           air| / (Omega R_rot) [-] */
+    double theta_max;   /* largest |pitch attitude| [rad] (Euler singularity at pi/2, Eq. 4) */
+    double h_min;       /* lowest CG height above the ground plane, -x_Z [m] */
+    int crash;          /* nonzero: a touching skid end sinking faster than
+                           params.crash_speed ends the step with HS_ECRASHED */
+} hs_envelope_t;
+
 typedef struct hs_options {
     const hs_airfoil_t *airfoil;  /* main-rotor section table; NULL: built-in NACA 0015 */
     const hs_fuselage_table_t *fuselage;  /* NULL: built-in scaled Bo-105 */
     unsigned components;          /* enum hs_component bits; HS_COMP_DEFAULT by default */
     int inflow;                   /* enum hs_inflow_model */
     int engine;                   /* enum hs_engine_mode */
+    hs_envelope_t envelope;       /* state envelope checked in hs_step (defaults above) */
 } hs_options_t;
 
-/* Default options: built-in airfoil, HS_COMP_DEFAULT, dynamic inflow, governed engine. */
+/* Default options: built-in airfoil, HS_COMP_DEFAULT, dynamic inflow, governed engine,
+ * the default envelope. */
 void hs_options_default(hs_options_t *opt);
 
 /* Validate p (and opt; NULL = defaults), compute derived constants, copy the
@@ -339,6 +367,7 @@ void hs_model_free(hs_model_t *m);
 const hs_params_t *hs_model_params(const hs_model_t *m);
 const hs_derived_t *hs_model_derived(const hs_model_t *m);
 int hs_model_nx(const hs_model_t *m);
+const hs_envelope_t *hs_model_envelope(const hs_model_t *m);   /* the model's envelope */
 
 /* ------------------------------------------------------------- diagnostics */
 typedef struct hs_blade_loads {
@@ -422,9 +451,58 @@ int hs_derivative(const hs_model_t *m, double t, const double *x,
 
 /* Advance x (in place) and *t by nsteps fixed RK4 steps of size dt [s].
  * dt <= 0 selects the default step hs_model_derived(m)->dt_default.
- * On error x and *t hold the last good step. */
+ * The state x is checked against the envelope first, then every step as in
+ * hs_rk4_step: HS_EENVELOPE / HS_ECRASHED at the first step that leaves it.
+ * On error x and *t hold the last good step (hs_rk4_step from there tells
+ * what left the envelope). */
 int hs_step(const hs_model_t *m, double *t, double *x, const hs_input_t *in,
             double dt, int nsteps);
+
+/* ------------------------------------------------------ envelope checks */
+/* Codes of *which for quantities derived from the state (state entries use
+ * their index, enum hs_state_index / HS_X_BLADE0 + 4 k + enum hs_blade_index). */
+enum hs_envelope_which {
+    HS_ENV_NONE = -1,        /* no violation */
+    HS_ENV_MU = -2,          /* advance ratio */
+    HS_ENV_SINK_RATE = -3    /* touchdown sink rate of a skid end [m/s] */
+};
+
+/* What left the envelope, and where. */
+typedef struct hs_violation {
+    int status;     /* HS_OK, HS_EENVELOPE, HS_ECRASHED or HS_ENONFINITE */
+    int which;      /* state index, or enum hs_envelope_which */
+    double value;   /* the offending value, in the unit of the limit: Omega [rad/s],
+                       angles [rad], mu [-], CG height above ground [m], sink rate [m/s] */
+    double limit;   /* the limit it crossed, same unit (Omega limits as rad/s) */
+    int stage;      /* where hs_step / hs_rk4_step found it: 0 the state the step
+                       starts from, 1..3 the RK4 stage state of k2..k4, 4 the step's result */
+} hs_violation_t;
+
+/* Check state x against the model's envelope (opt.envelope).  in (may be NULL:
+ * still air) gives the wind for the advance ratio.  Returns HS_OK,
+ * HS_ENONFINITE (a NaN/Inf state entry), HS_EENVELOPE or HS_ECRASHED; v (may
+ * be NULL) says which quantity, its value and the limit (v->stage = 0).
+ * HS_EINVAL for m or x NULL.  No allocation; safe from any thread. */
+int hs_envelope_check(const hs_model_t *m, const double *x, const hs_input_t *in,
+                      hs_violation_t *v);
+
+/* The envelope's fields, for bindings (group "envelope"; offsets into hs_envelope_t,
+ * kind HS_PARAM_DOUBLE or HS_PARAM_INT). */
+int hs_envelope_field_count(void);
+const hs_param_info_t *hs_envelope_field_info(int i);   /* NULL when out of range */
+
+/* Check an envelope's own rules (no NaN; Omega_min < Omega_max; beta_max,
+ * zeta_max, mu_max, theta_max > 0; h_min < +Inf).  HS_EPARAM with a message
+ * naming the field otherwise. */
+int hs_envelope_validate(const hs_envelope_t *e, char *msg, size_t msglen);
+
+/* One RK4 step of size dt > 0 from (t, x) into xnew (x is not changed), with
+ * the envelope checked at the stage states (state limits only) and at xnew
+ * (every limit).  Returns HS_OK, a status of hs_derivative, HS_ENONFINITE,
+ * HS_EENVELOPE or HS_ECRASHED; v (may be NULL) tells what and at which stage.
+ * hs_step is this in a loop; the batch steps each vehicle with it. */
+int hs_rk4_step(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
+                double dt, double *xnew, hs_violation_t *v);
 
 /* ------------------------------------------------------- trim (Section 7.1) */
 /* Revolution average of the free vehicle's derivative along the periodic
@@ -452,7 +530,7 @@ typedef struct hs_trim_spec {
     double V_ned[3];     /* inertial velocity (V_N, V_E, V_Z) in F_o, V_Z DOWN positive [m/s] */
     double pqr[3];       /* body rates [rad/s] (zero, or a steady turn) */
     double psi;          /* heading [rad] */
-    double altitude;     /* CG height above the ground [m] */
+    double altitude;     /* CG height above the ground [m], >= 0 (else HS_EINVAL) */
     double wind_E[3];    /* constant wind in F_E [m/s] */
     int autorotation;    /* 0: engine on, Omega = Omega_nom; 1: engine off, Omega solved
                             with the extra equation dOmega/dt = 0 */

@@ -23,6 +23,8 @@ typedef struct {
     PyObject *HelisimError;     /* base class */
     PyObject *ParameterError;   /* ValueError subclass: a bad model parameter */
     PyObject *SimulationError;  /* RuntimeError subclass: the state diverged / singular */
+    PyObject *EnvelopeError;    /* SimulationError subclass: the state left the envelope */
+    PyObject *CrashError;       /* EnvelopeError subclass: touchdown above crash_speed */
     PyTypeObject *ModelType;
     PyTypeObject *DrydenType;
 } core_state;
@@ -252,6 +254,196 @@ static PyObject *params_to_dict(const hs_params_t *p)
     return d;
 }
 
+/* ------------------------------------------------------------- envelope */
+
+/* Fill e: the defaults overridden by the entries of dict (may be NULL). */
+static int envelope_from_dict(PyObject *dict, hs_envelope_t *e)
+{
+    if (dict == NULL || dict == Py_None) return 0;
+    if (!PyDict_Check(dict)) {
+        PyErr_Format(PyExc_TypeError, "envelope must be a dict, got %s", Py_TYPE(dict)->tp_name);
+        return -1;
+    }
+    PyObject *key, *value;
+    Py_ssize_t pos = 0;
+    while (PyDict_Next(dict, &pos, &key, &value)) {
+        const char *name = PyUnicode_Check(key) ? PyUnicode_AsUTF8(key) : NULL;
+        if (name == NULL) {
+            PyErr_Clear();
+            PyErr_Format(PyExc_TypeError, "envelope names must be str, got %R", key);
+            return -1;
+        }
+        const hs_param_info_t *info = NULL;
+        for (int i = 0; i < hs_envelope_field_count(); ++i)
+            if (strcmp(hs_envelope_field_info(i)->name, name) == 0) { info = hs_envelope_field_info(i); break; }
+        if (info == NULL) {
+            PyErr_Format(PyExc_ValueError, "unknown envelope limit '%s'", name);
+            return -1;
+        }
+        char *dst = (char *)e + info->offset;
+        if (info->kind == HS_PARAM_INT) {
+            if (!PyBool_Check(value) && !PyLong_Check(value)) {
+                PyErr_Format(PyExc_TypeError, "envelope '%s' must be a bool, got %R", name, value);
+                return -1;
+            }
+            int iv = PyObject_IsTrue(value);
+            if (iv < 0) return -1;
+            if (!PyBool_Check(value)) {
+                long lv = PyLong_AsLong(value);
+                if (lv == -1 && PyErr_Occurred()) PyErr_Clear();
+                if (lv != 0 && lv != 1) {
+                    PyErr_Format(PyExc_ValueError, "envelope '%s' must be 0 or 1, got %R", name, value);
+                    return -1;
+                }
+            }
+            memcpy(dst, &iv, sizeof iv);
+        } else {
+            if (PyBool_Check(value) || PyComplex_Check(value) || PyUnicode_Check(value)
+                || PyBytes_Check(value)) {
+                PyErr_Format(PyExc_TypeError, "envelope '%s' must be a real number [%s], got %R",
+                             name, info->unit, value);
+                return -1;
+            }
+            double v = PyFloat_AsDouble(value);
+            if (v == -1.0 && PyErr_Occurred()) {
+                PyErr_Clear();
+                PyErr_Format(PyExc_TypeError, "envelope '%s' must be a real number [%s], got %R",
+                             name, info->unit, value);
+                return -1;
+            }
+            memcpy(dst, &v, sizeof v);
+        }
+    }
+    return 0;
+}
+
+static PyObject *envelope_to_dict(const hs_envelope_t *e)
+{
+    PyObject *d = PyDict_New();
+    if (d == NULL) return NULL;
+    for (int i = 0; i < hs_envelope_field_count(); ++i) {
+        const hs_param_info_t *info = hs_envelope_field_info(i);
+        const char *src = (const char *)e + info->offset;
+        PyObject *v;
+        if (info->kind == HS_PARAM_INT) {
+            int iv;
+            memcpy(&iv, src, sizeof iv);
+            v = PyBool_FromLong(iv);
+        } else {
+            double dv;
+            memcpy(&dv, src, sizeof dv);
+            v = PyFloat_FromDouble(dv);
+        }
+        if (v == NULL || PyDict_SetItemString(d, info->name, v) < 0) {
+            Py_XDECREF(v);
+            Py_DECREF(d);
+            return NULL;
+        }
+        Py_DECREF(v);
+    }
+    return d;
+}
+
+static const char *const STAGE_TEXT[5] = {
+    "the state given", "in the RK4 stage state of k2", "in the RK4 stage state of k3",
+    "in the RK4 stage state of k4", "at the end of the step"};
+
+/* Raise EnvelopeError / CrashError / SimulationError for violation v found in the step
+ * from (t, x) (the last good state, kept in the exception as .x and .t). */
+static PyObject *raise_violation(PyObject *module, const hs_model_t *m, const hs_violation_t *v,
+                                 double t, const double *x, int nx)
+{
+    core_state *s = get_state(module);
+    const hs_envelope_t *e = hs_model_envelope(m);
+    const double Onom = hs_model_params(m)->Omega_nom;
+    char nbuf[24], text[400], lim[120];
+    const char *name, *unit = "";
+    int stage = v->stage < 0 || v->stage > 4 ? 4 : v->stage;
+    PyObject *exc = s->EnvelopeError;
+    lim[0] = '\0';
+    if (v->which == HS_ENV_MU) {
+        name = "advance ratio mu";
+        snprintf(lim, sizeof lim, "mu_max = %.6g", e->mu_max);
+    } else if (v->which == HS_ENV_SINK_RATE) {
+        name = "touchdown sink rate";
+        unit = " m/s";
+        snprintf(lim, sizeof lim, "params.crash_speed = %.6g m/s", v->limit);
+        exc = s->CrashError;
+    } else if (v->which == HS_X_Z) {
+        name = "CG height above the ground";
+        unit = " m";
+        snprintf(lim, sizeof lim, "h_min = %.6g m", e->h_min);
+    } else if (v->which >= 0 && v->which < nx) {
+        name = state_entry_name(v->which, nbuf);
+        if (v->which == HS_OMEGA) {
+            unit = " rad/s";
+            int low = v->value < v->limit;
+            snprintf(lim, sizeof lim, "%s = %.6g (%.6g rad/s = %.6g Omega_nom)",
+                     low ? "Omega_min" : "Omega_max", low ? e->Omega_min : e->Omega_max,
+                     v->limit, v->limit / Onom);
+        } else if (v->which == HS_THETA) {
+            unit = " rad";
+            snprintf(lim, sizeof lim, "%stheta_max = %.6g rad (%.4g deg)", v->limit < 0 ? "-" : "",
+                     v->limit, v->limit * 57.29577951308232);
+        } else {
+            int blade = v->which >= HS_X_BLADE0;
+            int zeta = blade && (v->which - HS_X_BLADE0) % HS_BL_NSTATE == HS_BL_ZETA;
+            unit = " rad";
+            if (blade)
+                snprintf(lim, sizeof lim, "%s%s = %.6g rad (%.4g deg)", v->limit < 0 ? "-" : "",
+                         zeta ? "zeta_max" : "beta_max", v->limit, v->limit * 57.29577951308232);
+        }
+    } else {
+        name = "state";
+    }
+    char where[64];
+    if (stage == 0) snprintf(where, sizeof where, "at t = %.6g s, before any step", t);
+    else snprintf(where, sizeof where, "in the step from t = %.6g s", t);
+    if (v->status == HS_ENONFINITE) {
+        exc = s->SimulationError;
+        snprintf(text, sizeof text, "step failed %s: state entry '%s' became %g (%s)",
+                 where, name, v->value, STAGE_TEXT[stage]);
+    } else if (v->status == HS_ECRASHED) {
+        snprintf(text, sizeof text, "crashed %s: %s = %.6g%s exceeds %s (%s)",
+                 where, name, v->value, unit, lim, STAGE_TEXT[stage]);
+    } else {
+        snprintf(text, sizeof text, "state left the model's envelope %s: "
+                 "%s = %.6g%s %s the limit %s (%s); see Helicopter(envelope=...)",
+                 where, name, v->value, unit, v->value < v->limit ? "is below" : "exceeds", lim,
+                 STAGE_TEXT[stage]);
+    }
+    npy_intp n = nx;
+    PyObject *xa = PyArray_SimpleNew(1, &n, NPY_DOUBLE);
+    if (xa == NULL) return NULL;
+    memcpy(PyArray_DATA((PyArrayObject *)xa), x, (size_t)nx * sizeof(double));
+    PyObject *inst = PyObject_CallFunction(exc, "s", text);
+    if (inst == NULL) { Py_DECREF(xa); return NULL; }
+    int bad = PyObject_SetAttrString(inst, "x", xa) < 0;
+    Py_DECREF(xa);
+    PyObject *o = PyFloat_FromDouble(t);
+    bad = bad || o == NULL || PyObject_SetAttrString(inst, "t", o) < 0;
+    Py_XDECREF(o);
+    o = PyUnicode_FromString(name);
+    bad = bad || o == NULL || PyObject_SetAttrString(inst, "state", o) < 0;
+    Py_XDECREF(o);
+    o = PyFloat_FromDouble(v->value);
+    bad = bad || o == NULL || PyObject_SetAttrString(inst, "value", o) < 0;
+    Py_XDECREF(o);
+    o = PyFloat_FromDouble(v->limit);
+    bad = bad || o == NULL || PyObject_SetAttrString(inst, "limit", o) < 0;
+    Py_XDECREF(o);
+    o = PyLong_FromLong(v->status);
+    bad = bad || o == NULL || PyObject_SetAttrString(inst, "status", o) < 0;
+    Py_XDECREF(o);
+    o = PyLong_FromLong(stage);
+    bad = bad || o == NULL || PyObject_SetAttrString(inst, "stage", o) < 0;
+    Py_XDECREF(o);
+    if (bad) { Py_DECREF(inst); return NULL; }
+    PyErr_SetObject(exc, inst);
+    Py_DECREF(inst);
+    return NULL;
+}
+
 static PyObject *raise_status(PyObject *module, int st, const char *what)
 {
     core_state *s = get_state(module);
@@ -338,11 +530,12 @@ static int parse_fuselage(PyObject *obj, hs_fuselage_table_t *ft, PyObject **kee
 
 static int Model_init(ModelObject *self, PyObject *args, PyObject *kwds)
 {
-    static char *kwlist[] = {"params", "components", "airfoil", "inflow", "engine", "fuselage", NULL};
-    PyObject *dict = NULL, *comp_o = NULL, *af_o = NULL, *fus_o = NULL;
+    static char *kwlist[] = {"params", "components", "airfoil", "inflow", "engine", "fuselage",
+                             "envelope", NULL};
+    PyObject *dict = NULL, *comp_o = NULL, *af_o = NULL, *fus_o = NULL, *env_o = NULL;
     int inflow = HS_INFLOW_DYNAMIC, engine = HS_ENGINE_GOVERNED;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|O$OOiiO:Model", kwlist, &dict, &comp_o, &af_o,
-                                     &inflow, &engine, &fus_o))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|O$OOiiOO:Model", kwlist, &dict, &comp_o, &af_o,
+                                     &inflow, &engine, &fus_o, &env_o))
         return -1;
     hs_params_t p;
     if (params_from_dict(dict, &p) < 0) return -1;
@@ -359,6 +552,7 @@ static int Model_init(ModelObject *self, PyObject *args, PyObject *kwds)
     }
     opt.inflow = inflow;
     opt.engine = engine;
+    if (envelope_from_dict(env_o, &opt.envelope) < 0) return -1;
     hs_airfoil_t af;
     PyObject *keep[4] = {NULL, NULL, NULL, NULL};
     if (af_o != NULL && af_o != Py_None) {
@@ -480,6 +674,14 @@ static PyObject *Model_step(ModelObject *self, PyObject *args, PyObject *kwds)
     Py_BEGIN_ALLOW_THREADS
     st = hs_step(self->model, &t, x, &in, dt, (int)n);
     Py_END_ALLOW_THREADS
+    if (st == HS_EENVELOPE || st == HS_ECRASHED || st == HS_ENONFINITE) {
+        /* x, t: the last good step; find what left the envelope (deterministic) */
+        hs_violation_t v;
+        double xn[HS_NX_MAX];
+        if (hs_envelope_check(self->model, x, &in, &v) == HS_OK)
+            hs_rk4_step(self->model, t, x, &in, dt, xn, &v);
+        if (v.status == st) return raise_violation(self->module, self->model, &v, t, x, self->nx);
+    }
     if (st != HS_OK) {
         core_state *s = get_state(self->module);
         char when[32];
@@ -630,6 +832,13 @@ static PyObject *Model_trim(ModelObject *self, PyObject *args, PyObject *kwds)
         PyErr_SetString(PyExc_ValueError, "arguments 'psi' and 'altitude' must be finite");
         return NULL;
     }
+    if (alt < 0.0) {
+        char text[200];
+        snprintf(text, sizeof text, "argument 'altitude' is the CG height above the ground and "
+                 "must be >= 0 m (got %g): the CG cannot trim below the ground", alt);
+        PyErr_SetString(PyExc_ValueError, text);
+        return NULL;
+    }
     if (revs < 1 || maxit < 1 || !(tol > 0.0)) {
         PyErr_SetString(PyExc_ValueError, "settle_revs and max_iter must be >= 1 and tol > 0");
         return NULL;
@@ -711,6 +920,13 @@ static PyObject *Model_get_params(ModelObject *self, void *closure)
     return params_to_dict(hs_model_params(self->model));
 }
 
+static PyObject *Model_get_envelope(ModelObject *self, void *closure)
+{
+    (void)closure;
+    if (check_model(self) < 0) return NULL;
+    return envelope_to_dict(hs_model_envelope(self->model));
+}
+
 static PyObject *Model_get_state_names(ModelObject *self, void *closure)
 {
     (void)closure;
@@ -758,6 +974,7 @@ static PyGetSetDef Model_getset[] = {
     {"params", (getter)Model_get_params, NULL, "parameters as a dict (copy)", NULL},
     {"derived", (getter)Model_get_derived, NULL, "derived constants as a dict (copy)", NULL},
     {"state_names", (getter)Model_get_state_names, NULL, "names of the state entries", NULL},
+    {"envelope", (getter)Model_get_envelope, NULL, "the state envelope checked in step, as a dict (copy)", NULL},
     {NULL, NULL, NULL, NULL, NULL}
 };
 
@@ -1036,6 +1253,33 @@ static PyObject *core_eig(PyObject *module, PyObject *arg)
     return Py_BuildValue("(NNN)", wr, wi, vr);
 }
 
+static PyObject *core_envelope_table(PyObject *module, PyObject *noargs)
+{
+    (void)module; (void)noargs;
+    hs_options_t o;
+    hs_options_default(&o);
+    int n = hs_envelope_field_count();
+    PyObject *t = PyTuple_New(n);
+    if (t == NULL) return NULL;
+    for (int i = 0; i < n; ++i) {
+        const hs_param_info_t *p = hs_envelope_field_info(i);
+        PyObject *dv;
+        if (p->kind == HS_PARAM_INT) {
+            int iv;
+            memcpy(&iv, (const char *)&o.envelope + p->offset, sizeof iv);
+            dv = PyBool_FromLong(iv);
+        } else {
+            double v;
+            memcpy(&v, (const char *)&o.envelope + p->offset, sizeof v);
+            dv = PyFloat_FromDouble(v);
+        }
+        PyObject *e = Py_BuildValue("(sssN)", p->name, p->unit, p->doc, dv);
+        if (e == NULL) { Py_DECREF(t); return NULL; }
+        PyTuple_SET_ITEM(t, i, e);
+    }
+    return t;
+}
+
 static PyObject *core_strerror(PyObject *module, PyObject *arg)
 {
     (void)module;
@@ -1053,6 +1297,8 @@ static PyMethodDef core_methods[] = {
     {"T_ob", core_T_ob, METH_VARARGS, "T_ob(phi, theta, psi) -> (3, 3) body-to-F_o rotation (Eq. 5)"},
     {"linsolve", core_linsolve, METH_VARARGS, "linsolve(A, b) -> x solving A x = b with LAPACKE dgesv"},
     {"strerror", core_strerror, METH_O, "strerror(status) -> explanation of a C status code"},
+    {"envelope_table", core_envelope_table, METH_NOARGS,
+     "envelope_table() -> tuple of (name, unit, doc, default) for every envelope limit"},
     {"eig", core_eig, METH_O, "eig(A) -> (wr, wi, vr): eigenvalues and right eigenvectors (LAPACKE dgeev)"},
     {NULL, NULL, 0, NULL}
 };
@@ -1096,6 +1342,20 @@ static int core_exec(PyObject *m)
     if (PyModule_AddObjectRef(m, "HelisimError", s->HelisimError) < 0) return -1;
     if (PyModule_AddObjectRef(m, "ParameterError", s->ParameterError) < 0) return -1;
     if (PyModule_AddObjectRef(m, "SimulationError", s->SimulationError) < 0) return -1;
+    s->EnvelopeError = PyErr_NewExceptionWithDoc(
+        "helisim._core.EnvelopeError",
+        "The state left the model's envelope (a SimulationError).  Attributes: state (name), "
+        "value, limit (same unit), status (C status code), stage (0: the state given, 1-3: an "
+        "RK4 stage state, 4: the step's result), and x, t: the last good state and its time.",
+        s->SimulationError, NULL);
+    if (s->EnvelopeError == NULL) return -1;
+    s->CrashError = PyErr_NewExceptionWithDoc(
+        "helisim._core.CrashError",
+        "Touchdown faster than params.crash_speed with ground contact on (an EnvelopeError).",
+        s->EnvelopeError, NULL);
+    if (s->CrashError == NULL) return -1;
+    if (PyModule_AddObjectRef(m, "EnvelopeError", s->EnvelopeError) < 0) return -1;
+    if (PyModule_AddObjectRef(m, "CrashError", s->CrashError) < 0) return -1;
 
     s->ModelType = (PyTypeObject *)PyType_FromModuleAndSpec(m, &Model_spec, NULL);
     if (s->ModelType == NULL) return -1;
@@ -1145,6 +1405,8 @@ static int core_traverse(PyObject *m, visitproc visit, void *arg)
     Py_VISIT(s->HelisimError);
     Py_VISIT(s->ParameterError);
     Py_VISIT(s->SimulationError);
+    Py_VISIT(s->EnvelopeError);
+    Py_VISIT(s->CrashError);
     Py_VISIT(s->ModelType);
     Py_VISIT(s->DrydenType);
     return 0;
@@ -1156,6 +1418,8 @@ static int core_clear(PyObject *m)
     Py_CLEAR(s->HelisimError);
     Py_CLEAR(s->ParameterError);
     Py_CLEAR(s->SimulationError);
+    Py_CLEAR(s->EnvelopeError);
+    Py_CLEAR(s->CrashError);
     Py_CLEAR(s->ModelType);
     Py_CLEAR(s->DrydenType);
     return 0;
