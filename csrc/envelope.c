@@ -96,10 +96,11 @@ int hs_envelope_validate(const hs_envelope_t *e, char *msg, size_t n)
         bad = isnan(e->Omega_min) ? "Omega_min" : "Omega_max";
         v = NAN;
         rule = "must not be NaN";
-    } else if (!(e->Omega_min < e->Omega_max) || e->Omega_max == -INFINITY) {
-        bad = "Omega_min";
-        v = e->Omega_min;
-        rule = "must be below Omega_max";
+    } else if (!(e->Omega_min < e->Omega_max)) {
+        if (msg != NULL && n > 0)
+            snprintf(msg, n, "envelope 'Omega_min' (%g) must be below 'Omega_max' (%g)", e->Omega_min,
+                     e->Omega_max);
+        return HS_EPARAM;
     }
     for (size_t k = 0; bad == NULL && k < sizeof pos / sizeof pos[0]; ++k)
         if (!(pos[k].v > 0.0)) {

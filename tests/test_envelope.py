@@ -36,7 +36,7 @@ def test_envelope_is_settable_and_checked():
     assert h.envelope["Omega_max"] == 1.5  # the others keep their defaults
     with pytest.raises(hs.ParameterError, match="envelope 'mu_max' must be > 0"):
         hs.Helicopter(envelope={"mu_max": float("nan")})
-    with pytest.raises(hs.ParameterError, match="envelope 'Omega_min' must be below Omega_max"):
+    with pytest.raises(hs.ParameterError, match=r"envelope 'Omega_min' \(1.2\) must be below 'Omega_max' \(1.1\)"):
         hs.Helicopter(envelope={"Omega_min": 1.2, "Omega_max": 1.1})
     with pytest.raises(hs.ParameterError, match="envelope 'theta_max' must be > 0"):
         hs.Helicopter(envelope={"theta_max": 0.0})
