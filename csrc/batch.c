@@ -52,16 +52,24 @@ struct hs_batch {
     int started;               /* workers successfully started */
 };
 
-/* Index of the state entry that explains a failure, or -1: the first
- * non-finite entry of the (frozen) state.  The place to name the state that
- * left the model's envelope once hs_step reports it. */
-static int batch_which_state(const hs_model_t *m, const double *x, int status)
+/* Index of the state entry that explains a failure, or -1 (HS_ENV_NONE): for
+ * an envelope status (or a non-finite result) the quantity hs_rk4_step names
+ * in the step from the last good state (x, t): a state index or a negative
+ * enum hs_envelope_which code; otherwise the first non-finite entry. */
+static int batch_which_state(const hs_model_t *m, const double *x, double t, const hs_input_t *in,
+                             double dt, int status)
 {
-    (void)status;
+    if (status == HS_EENVELOPE || status == HS_ECRASHED || status == HS_ENONFINITE) {
+        hs_violation_t v;
+        double xn[HS_NX_MAX];
+        const double h = dt > 0.0 ? dt : hs_model_derived(m)->dt_default;
+        if (hs_envelope_check(m, x, in, &v) == HS_OK) hs_rk4_step(m, t, x, in, h, xn, &v);
+        if (v.status == status) return v.which;
+    }
     const int nx = hs_model_nx(m);
     for (int i = 0; i < nx; ++i)
         if (!isfinite(x[i])) return i;
-    return -1;
+    return HS_ENV_NONE;
 }
 
 /* Step vehicles [lo, hi) of b with the current job. */
@@ -84,7 +92,7 @@ static void batch_run_block(hs_batch_t *b, int lo, int hi)
         const int st = hs_step(b->m, &b->t[i], x, &in, j->dt, j->nsteps);
         if (st != HS_OK) {
             b->status[i] = st;
-            b->which[i] = batch_which_state(b->m, x, st);
+            b->which[i] = batch_which_state(b->m, x, b->t[i], &in, j->dt, st);
         }
     }
 }

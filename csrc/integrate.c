@@ -14,7 +14,9 @@
 #include <math.h>
 #include <string.h>
 
-/* A stage state or result failed the envelope: record the stage. */
+/* A stage state or result failed the envelope: record the stage.  (A
+ * non-finite stage state or result is reported as HS_ENONFINITE with the
+ * entry in v->which.) */
 static int at_stage(hs_violation_t *v, int st, int stage)
 {
     if (v != NULL) v->stage = stage;

@@ -197,6 +197,7 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
         int st = hs_rigid_body_derivative(&m->p, &m->d, x, in->force_b, in->moment_b, xdot);
         if (st == HS_OK && !(comp & HS_COMP_RIGID_BODY))
             for (int j = HS_U; j <= HS_R; ++j) xdot[j] = 0.0;
+        if (st == HS_OK && !all_finite(xdot, nx)) st = HS_ENONFINITE;
         return st;
     }
 

@@ -29,7 +29,13 @@ STATUS_NAMES = {
     5: "no convergence",
     6: "out of memory",
     7: "LAPACKE error",
+    8: "left the envelope",
+    9: "crashed",
 }
+
+#: Names of the negative :attr:`Batch.which` codes for quantities derived from the state
+#: (C ``enum hs_envelope_which``): the advance ratio and the touchdown sink rate.
+WHICH_NAMES = {-2: "advance ratio mu", -3: "touchdown sink rate"}
 
 
 def status_name(code: int) -> str:
@@ -139,7 +145,8 @@ class Batch:
 
     @property
     def which(self) -> np.ndarray:
-        """``(n,)`` int32 read-only view: the state entry a failure names (-1: none)."""
+        """``(n,)`` int32 read-only view: the state entry a failure names (-1: none;
+        -2, -3: the advance ratio and the touchdown sink rate, :data:`WHICH_NAMES`)."""
         return self._b.which
 
     @property
@@ -247,7 +254,8 @@ class Batch:
         st, which, t = self.status, self.which, self.time
         for i in np.flatnonzero(st != 0):
             w = int(which[i])
-            named = f", state {self._names[w]!r}" if w >= 0 else ""
+            named = (f", state {self._names[w]!r}" if w >= 0
+                     else f", {WHICH_NAMES[w]}" if w in WHICH_NAMES else "")
             out.append(f"vehicle {i}: stopped at t = {t[i]:.6g} s: {status_name(st[i])} "
                        f"(status {int(st[i])}: {_core.strerror(int(st[i]))}){named}")
         return out
@@ -257,4 +265,4 @@ class Batch:
                 f"running={int(np.count_nonzero(self.running))})")
 
 
-__all__ = ["Batch", "STATUS_NAMES", "status_name"]
+__all__ = ["Batch", "STATUS_NAMES", "WHICH_NAMES", "status_name"]

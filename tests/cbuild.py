@@ -69,3 +69,20 @@ def build(out: Path, sources: list[Path], *, shared: bool = False,
     if proc.stderr.strip():
         raise RuntimeError(f"compiler printed diagnostics:\n{proc.stderr}")
     return out
+
+
+def build_extension(out_dir: Path, *, extra_cflags: list[str] | None = None) -> Path:
+    """Compile the binding ``helisim._core`` from ``csrc/`` (the core sources and
+    csrc/python/coremodule.c) into ``out_dir/helisim/`` beside a copy of the
+    Python package, so that ``PYTHONPATH=out_dir`` imports this build instead of
+    the installed one (e.g. an AddressSanitizer build).  Returns the module path."""
+    import numpy
+
+    pkg = out_dir / "helisim"
+    shutil.copytree(ROOT / "helisim", pkg, ignore=shutil.ignore_patterns("__pycache__", "_core*"),
+                    dirs_exist_ok=True)
+    target = pkg / ("_core" + sysconfig.get_config_var("EXT_SUFFIX"))
+    flags = ["-isystem", sysconfig.get_paths()["include"], "-isystem", numpy.get_include(), "-pthread",
+             *(extra_cflags or [])]
+    return build(target, core_sources() + [CSRC / "python" / "coremodule.c"], shared=True,
+                 extra_cflags=flags)

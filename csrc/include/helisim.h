@@ -679,7 +679,8 @@ int hs_batch_threads(const hs_batch_t *b);  /* threads in use (the caller's incl
 double *hs_batch_state(hs_batch_t *b);      /* (n, nx) row-major, writable */
 double *hs_batch_time(hs_batch_t *b);       /* (n) [s], writable */
 const int *hs_batch_status(const hs_batch_t *b); /* (n) enum hs_status */
-const int *hs_batch_which(const hs_batch_t *b);  /* (n) failing state index or -1 */
+const int *hs_batch_which(const hs_batch_t *b);  /* (n) failing state index, a negative
+                                                    enum hs_envelope_which code, or -1 */
 
 /* Advance every running vehicle by nsteps >= 0 RK4 steps of dt [s] (dt <= 0:
  * the model's dt_default) with its inputs held over the call.  Inputs, row i

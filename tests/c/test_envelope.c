@@ -103,6 +103,7 @@ int main(void)
      * may overflow: that is what the envelope is for) */
     opt.envelope.Omega_max = opt.envelope.beta_max = opt.envelope.zeta_max = INFINITY;
     opt.envelope.mu_max = opt.envelope.theta_max = INFINITY;
+    opt.envelope.Omega_min = -INFINITY;   /* the wild step swings Omega negative too */
     CHECK(hs_model_create(&p, &opt, &mo, msg, sizeof msg) == HS_OK, "envelope off");
     st = hs_rk4_step(mo, 0.0, x, &in, hs_model_derived(mo)->dt_default, xn, &v);
     CHECK(st != HS_EENVELOPE && st != HS_ECRASHED,
