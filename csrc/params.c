@@ -347,12 +347,14 @@ int hs_params_validate(const hs_params_t *p, char *msg, size_t n)
      * (Cauchy-Schwarz) and I_beta <= M_bl R_bl y_G (r^2 <= R_bl r): no blade has both
      * unless R_bl / 3 <= y_G_bl <= R_bl / sqrt(3). */
     if (!(p->y_G_bl <= R_bl / sqrt(3.0)))
-        return fail(msg, n, "parameter '%s' must not exceed R_bl / sqrt(3) = %g m: with the flap "
-                    "inertia M_bl R_bl^2 / 3 no mass distribution has its CG further out", "y_G_bl",
+        return fail(msg, n, "parameter '%s' must not exceed R_bl / sqrt(3) = %g m (R_bl = R_rot - e_P - "
+                    "e_L - e_F): with the flap inertia M_bl R_bl^2 / 3 no mass distribution has "
+                    "its CG further out", "y_G_bl",
                     R_bl / sqrt(3.0));
     if (!(p->y_G_bl >= R_bl / 3.0))
-        return fail(msg, n, "parameter '%s' must be at least R_bl / 3 = %g m: with the flap inertia "
-                    "M_bl R_bl^2 / 3 no mass distribution has its CG further in", "y_G_bl", R_bl / 3.0);
+        return fail(msg, n, "parameter '%s' must be at least R_bl / 3 = %g m (R_bl = R_rot - e_P - e_L "
+                    "- e_F): with the flap inertia M_bl R_bl^2 / 3 no mass distribution has its "
+                    "CG further in", "y_G_bl", R_bl / 3.0);
     /* A rotor that cannot fly: at Omega_nom even a lift coefficient of 2 on every
      * section (beyond any single-element airfoil's maximum) gives the hover thrust
      * rho sigma pi R^2 (Omega R)^2 c_l / 6 (blade-element theory, no inflow), which

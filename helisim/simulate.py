@@ -141,7 +141,8 @@ def simulate(heli: Helicopter, x0, t_end: float, *, u: Signal = None, dt: float 
     """
     if not isinstance(heli, Helicopter):
         raise TypeError("heli must be a helisim.Helicopter")
-    if not np.isfinite(t_end) or t_end <= 0:
+    if (isinstance(t_end, bool) or not isinstance(t_end, (int, float, np.integer, np.floating))
+            or not np.isfinite(t_end) or t_end <= 0):
         raise ValueError(f"argument 't_end' must be a finite duration > 0 s, got {t_end!r}")
     t_fail = np.inf if engine_failure_time is None else float(engine_failure_time)
     if np.isnan(t_fail):

@@ -218,7 +218,9 @@ def test_dropped_vehicle_settles_on_its_skids_without_energy_gain():
     """Rigid vehicle with skids dropped from 0.3 m: comes to rest on the skids at the
     static deflection m g / (4 k); its mechanical energy never rises."""
     comps = {**hs.Helicopter.RIGID_BODY_ONLY, "ground_contact": True}
-    h = hs.Helicopter(components=comps)
+    # from 0.3 m the skids touch down at sqrt(2 g 0.3) = 2.4 m/s, above crash_speed
+    # (2 m/s): the envelope's crash check is off for this energy test
+    h = hs.Helicopter(components=comps, envelope={"crash": False})
     p = h.params
     alt0 = p.skid_z + 0.3
     x = h.initial_state(altitude=alt0)
