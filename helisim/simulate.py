@@ -19,14 +19,20 @@ def _signal(value, name: str, size: int):
     """Turn a constant or a callable f(t, x) into a callable returning a checked vector."""
     if value is None:
         return lambda t, x: None
+    def as_float(v, what):
+        try:
+            return np.asarray(v, dtype=float)
+        except (TypeError, ValueError):
+            raise TypeError(f"{what} must be {size} real numbers, got {v!r}") from None
+
     if callable(value):
         def f(t, x):
-            out = np.asarray(value(t, x), dtype=float)
+            out = as_float(value(t, x), f"{name}(t, x)")
             if out.shape != (size,):
                 raise ValueError(f"{name}(t, x) must return shape ({size},), got {out.shape}")
             return out
         return f
-    const = np.asarray(value, dtype=float)
+    const = as_float(value, f"argument '{name}'")
     if const.shape != (size,):
         raise ValueError(f"argument '{name}' must have shape ({size},) or be a callable f(t, x)")
     return lambda t, x: const

@@ -228,3 +228,34 @@ def test_envelope_from_c(tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
     assert m is not None and int(m.group(1)) >= 20 and int(m.group(2)) == 0, proc.stdout
+
+
+#: A state random full-range actions reached in autorotation with the envelope off
+#: (hs.Batch of 512 vehicles from the trim at V = (10, 0, -5) m/s, engine off, a fresh
+#: uniform action per vehicle and step from numpy's default_rng(0): vehicle 277 at
+#: step 1230), and the action of that step.  One RK4 step from it spun the rotor from
+#: 70.7 rad/s to 4.1e111 rad/s.
+RANDOM_ACTION_STATE = [
+    18.691618777010934, 1.4629489985156545, -15.08002261479837, 32.20726085887625,
+    -12.283360375837734, -17.987793511658822, -1.320274635443466, -0.8543231376274081,
+    27.98533178316847, -562.1631059958819, -1938.3334726495468, 245.7748755960083,
+    -0.007382607904588136, -0.040568484912648375, -0.0361010494781628, 70.74399981223826,
+    582.9107311146665, 0.0, -0.010751391146050858, 0.012055735882536278,
+    -0.005474478215652883, 0.0008515257502598082, -1.3333608125916354, 0.21675052895124108,
+    567.8657378591635, 7275.039272505227, 1.1915236075380915, -1.959860326262633,
+    -657.2576128545428, 1765444.9358938013]
+RANDOM_ACTION_U = [-0.03396344888386105, -0.04699513285587821, 0.014656252533986905, -0.12954115882757544]
+
+
+def test_the_state_random_actions_overspeed_from_is_far_outside_the_envelope():
+    x, u = np.array(RANDOM_ACTION_STATE), np.array(RANDOM_ACTION_U)
+    off = hs.Helicopter(engine="off", envelope=OFF)
+    try:
+        om = off.step(x, u)[S.Omega]
+    except hs.SimulationError:
+        om = math.inf
+    assert not abs(om) < 1e6    # without the envelope: an absurd rotor speed (or overflow)
+    h = hs.Helicopter(engine="off")
+    with pytest.raises(hs.EnvelopeError) as ei:   # with it, the run had stopped long before
+        h.step(x, u)
+    assert ei.value.stage == 0 and ei.value.state == "beta_0" and ei.value.value < -1.0

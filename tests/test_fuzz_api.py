@@ -17,7 +17,7 @@ import os
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 import helisim as hs
@@ -83,16 +83,19 @@ def check_outcome(call, bad_args, nx=None):
     try:
         out = call()
     except hs.SimulationError as e:
+        event(f"raised {type(e).__name__}")   # counted by --hypothesis-show-statistics
         msg = str(e)
         assert "t = " in msg or "failed" in msg, msg
         if isinstance(e, hs.EnvelopeError):
             assert e.state in msg and np.all(np.isfinite(e.x)) and math.isfinite(e.t)
         return "simulation"
     except (TypeError, ValueError) as e:
+        event(f"raised {type(e).__name__}")
         msg = str(e)
         assert bad_args, f"valid arguments raised {type(e).__name__}: {msg}"
         assert names_argument(msg, bad_args), f"{type(e).__name__} names none of {bad_args}: {msg}"
         return "rejected"
+    event("returned")
     if isinstance(out, np.ndarray):
         assert np.all(np.isfinite(out)), out
         if nx is not None:

@@ -277,7 +277,7 @@ static int envelope_from_dict(PyObject *dict, hs_envelope_t *e)
         for (int i = 0; i < hs_envelope_field_count(); ++i)
             if (strcmp(hs_envelope_field_info(i)->name, name) == 0) { info = hs_envelope_field_info(i); break; }
         if (info == NULL) {
-            PyErr_Format(PyExc_ValueError, "unknown envelope limit '%s'", name);
+            PyErr_Format(PyExc_ValueError, "unknown envelope limit %R", key);
             return -1;
         }
         char *dst = (char *)e + info->offset;
