@@ -178,7 +178,7 @@ int hs_envelope_check(const hs_model_t *m, const double *x, const hs_input_t *in
         /* hub velocity relative to the air in body axes, as the rotor sees it
          * (main_rotor.c): V + omega x r_H - T_ob^T wind */
         double T[9], wb[3] = {0.0, 0.0, 0.0}, wxr[3];
-        if (in != NULL) {
+        if (in != NULL && (in->wind_E[0] != 0.0 || in->wind_E[1] != 0.0 || in->wind_E[2] != 0.0)) {
             if (!isfinite(in->wind_E[0]) || !isfinite(in->wind_E[1]) || !isfinite(in->wind_E[2]))
                 return violation(v, HS_ENONFINITE, HS_ENV_MU, NAN, e->mu_max);
             hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
@@ -187,7 +187,7 @@ int hs_envelope_check(const hs_model_t *m, const double *x, const hs_input_t *in
         const double omega[3] = {x[HS_P], x[HS_Q], x[HS_R]}, rH[3] = {p->x_H, p->y_H, p->z_H};
         hs_cross(omega, rH, wxr);
         const double vx = x[HS_U] + wxr[0] - wb[0], vy = x[HS_V] + wxr[1] - wb[1];
-        const double mu = hypot(vx, vy) / ORv;
+        const double mu = sqrt(vx * vx + vy * vy) / ORv;
         if (mu > e->mu_max) return violation(v, HS_EENVELOPE, HS_ENV_MU, mu, e->mu_max);
     }
     if ((comp & HS_COMP_GROUND_CONTACT) && e->crash) {

@@ -259,3 +259,19 @@ def test_the_state_random_actions_overspeed_from_is_far_outside_the_envelope():
     with pytest.raises(hs.EnvelopeError) as ei:   # with it, the run had stopped long before
         h.step(x, u)
     assert ei.value.stage == 0 and ei.value.state == "beta_0" and ei.value.value < -1.0
+
+
+def test_a_batch_freezes_the_vehicles_that_leave_and_names_what_left(heli):
+    x0 = heli.initial_state(altitude=30.0)
+    b = hs.Batch(heli, 4, threads=2)
+    b.state[:] = x0
+    b.state[1, S.Omega] = 400.0     # over-speed
+    b.state[2, S.u] = 80.0          # advance ratio 0.63
+    U = np.tile([0.1, 0.0, 0.0, 0.0], (4, 1))
+    b.step(U, n=3)
+    assert list(b.status) == [0, 8, 8, 0]
+    assert b.which[1] == S.Omega and b.which[2] == -2 and b.which[0] == b.which[3] == -1
+    lines = b.explain()
+    assert "left the envelope" in lines[0] and "'Omega'" in lines[0] and "advance ratio mu" in lines[1]
+    assert np.array_equal(b.state[0], heli.step(x0, U[0], n=3))   # the others go on, bit for bit
+    assert b.state[1, S.Omega] == 400.0                           # frozen at its last good state
