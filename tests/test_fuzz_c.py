@@ -1,7 +1,8 @@
-"""The libFuzzer harness over the C entry points (tests/fuzz/fuzz_core.c), run for a
-bounded time through tools/fuzz.sh: no crash, no sanitizer report, no broken
-contract.  ``HELISIM_FUZZ_SECONDS`` sets the time (default 45 s); for long runs
-by hand call ``tools/fuzz.sh SECONDS WORKDIR`` directly."""
+"""The libFuzzer harness over the C entry points (tests/fuzz/fuzz_core.c), run
+through tools/fuzz.sh for a fixed number of inputs from a fixed seed (so that a
+CI run is reproducible; HELISIM_FUZZ_RUNS, default 3000, and a time cap
+HELISIM_FUZZ_SECONDS, default 120 s): no crash, no sanitizer report, no broken
+contract.  For long runs by hand call ``tools/fuzz.sh SECONDS WORKDIR``."""
 from __future__ import annotations
 
 import os
@@ -13,7 +14,8 @@ import pytest
 
 from cbuild import ROOT
 
-SECONDS = int(os.environ.get("HELISIM_FUZZ_SECONDS", "45"))
+SECONDS = int(os.environ.get("HELISIM_FUZZ_SECONDS", "120"))
+RUNS = int(os.environ.get("HELISIM_FUZZ_RUNS", "3000"))
 
 
 def _libfuzzer_available() -> bool:
@@ -28,8 +30,9 @@ def _libfuzzer_available() -> bool:
 @pytest.mark.skipif(not _libfuzzer_available(),
                     reason="clang with libFuzzer is not installed (tools/install_clang.sh installs it; CI runs it)")
 def test_libfuzzer_finds_no_crash_in_the_c_core(tmp_path, record_property):
+    env = {**os.environ, "FUZZ_RUNS": str(RUNS), "FUZZ_SEED": "1"}
     proc = subprocess.run([str(ROOT / "tools" / "fuzz.sh"), str(SECONDS), str(tmp_path)],
-                          capture_output=True, text=True, timeout=SECONDS + 900)
+                          capture_output=True, text=True, timeout=SECONDS + 900, env=env)
     text = proc.stdout + proc.stderr
     crashes = sorted(p.name for p in tmp_path.glob("crash-*")) + sorted(p.name for p in tmp_path.glob("timeout-*"))
     assert proc.returncode == 0 and not crashes, text[-6000:]
@@ -37,6 +40,7 @@ def test_libfuzzer_finds_no_crash_in_the_c_core(tmp_path, record_property):
     assert m is not None, text[-3000:]
     runs = int(m.group(1))
     record_property("fuzz_executions", runs)
-    print(f"libFuzzer: {runs} executions in {SECONDS} s")
-    # at least a few hundred inputs even on a loaded machine (about 50/s under ASan here)
-    assert runs >= 5 * SECONDS
+    print(f"libFuzzer: {runs} executions")
+    # every input ran unless the time cap stopped it first (about 20-50 inputs/s under
+    # ASan on this loaded 2-core machine): at least a few hundred in any case
+    assert runs >= min(RUNS, 300)

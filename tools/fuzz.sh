@@ -4,6 +4,9 @@
 #
 #   tools/fuzz.sh [SECONDS] [WORKDIR]     default 60 s, WORKDIR a temporary folder
 #
+# FUZZ_RUNS=N stops after N inputs instead (SECONDS stays a cap) and FUZZ_SEED=S
+# fixes libFuzzer's seed (default 0: a random seed), for reproducible runs.
+#
 # CI runs it for a bounded time (tests/test_fuzz_c.py); run it for hours by
 # hand, e.g. `tools/fuzz.sh 3600 /tmp/hsfuzz` (the corpus in WORKDIR/corpus
 # is kept and grows between runs).  Prints libFuzzer's final statistics,
@@ -38,5 +41,5 @@ PYEOF
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 cd "$WORK"
-exec ./fuzz_core -max_total_time="$SECONDS_TO_RUN" -timeout=10 -rss_limit_mb=2048 -max_len=256 \
-    -print_final_stats=1 -artifact_prefix="$WORK/" corpus
+exec ./fuzz_core -max_total_time="$SECONDS_TO_RUN" -runs="${FUZZ_RUNS:--1}" -seed="${FUZZ_SEED:-0}" \
+    -timeout=10 -rss_limit_mb=2048 -max_len=256 -print_final_stats=1 -artifact_prefix="$WORK/" corpus
