@@ -275,3 +275,12 @@ def test_a_batch_freezes_the_vehicles_that_leave_and_names_what_left(heli):
     assert "left the envelope" in lines[0] and "'Omega'" in lines[0] and "advance ratio mu" in lines[1]
     assert np.array_equal(b.state[0], heli.step(x0, U[0], n=3))   # the others go on, bit for bit
     assert b.state[1, S.Omega] == 400.0                           # frozen at its last good state
+
+
+@pytest.mark.parametrize("n_b", [4, 5, 6, 7, 8])
+def test_the_trex_inertia_with_more_blades_is_refused_with_its_rule(n_b):
+    """Issue 14 item 4: the T-REX inertia with 4-8 blades diverged within 0.1 s.  The rule
+    (csrc/params.c, issue 9: the body without its blades must keep a positive inertia)
+    refuses it; here only that it does, naming the parameters."""
+    with pytest.raises(hs.ParameterError, match=r"'I_xx', 'I_yy', 'I_zz' \(with 'N_b', 'M_bl'\)"):
+        hs.Params.trex(N_b=n_b)
