@@ -6,6 +6,7 @@
 #
 # FUZZ_RUNS=N stops after N inputs instead (SECONDS stays a cap) and FUZZ_SEED=S
 # fixes libFuzzer's seed (default 0: a random seed), for reproducible runs.
+# PYTHON: an interpreter with scipy-openblas32 (default .venv/bin/python).
 #
 # CI runs it for a bounded time (tests/test_fuzz_c.py); run it for hours by
 # hand, e.g. `tools/fuzz.sh 3600 /tmp/hsfuzz` (the corpus in WORKDIR/corpus
