@@ -261,6 +261,7 @@ int hs_dryden_step(hs_dryden_t *d, double airspeed_mps, double dt, double gust[3
     if (d == NULL || gust == NULL) return HS_EINVAL;
     if (isnan(dt) || !isfinite(airspeed_mps)) return HS_ENONFINITE;
     if (dt < 0.0) return HS_EINVAL;
+    const hs_dryden_t before = *d;   /* restored when the gust overflows */
     if (dt > 0.0) {
         double V = fabs(airspeed_mps);
         if (!(V >= d->v_min)) V = d->v_min;   /* airspeed floor */
@@ -278,7 +279,13 @@ int hs_dryden_step(hs_dryden_t *d, double airspeed_mps, double dt, double gust[3
         step2(&d->s[1], k[1], n[1], n[2]);
         step2(&d->s[3], k[2], n[3], n[4]);
     }
-    hs_dryden_gust(d, gust);
+    double g[3];
+    hs_dryden_gust(d, g);
+    if (!(isfinite(g[0]) && isfinite(g[1]) && isfinite(g[2]))) {
+        *d = before;                  /* an intensity so large that the gust overflows */
+        return HS_ENONFINITE;
+    }
+    for (int i = 0; i < 3; ++i) gust[i] = g[i];
     return HS_OK;
 }
 
