@@ -128,7 +128,10 @@ def vacuum_params(n_b):
 
 
 def vacuum_errors(n_b, steps_per_rev, revs=100):
-    h = hs.Helicopter(vacuum_params(n_b), components=VACUUM, engine="off")
+    # an undamped rotor in vacuum swings its blades past the flight envelope's 30 deg
+    # lag limit (csrc/envelope.c): a mechanical test outside flight, limits off
+    h = hs.Helicopter(vacuum_params(n_b), components=VACUUM, engine="off",
+                      envelope={"beta_max": math.inf, "zeta_max": math.inf})
     x = h.initial_state(u=1.0, p=0.5, q=-0.3, r=0.4)
     for k in range(n_b):
         x[S.BLADE0 + 4 * k:S.BLADE0 + 4 * k + 4] = [0.02 * math.cos(k), 0.01 * math.sin(k), 0.5, -0.3]
