@@ -147,7 +147,7 @@ def test_continuation_sweep_along_V_E(heli):
 def test_hover_time_to_double_in_paper_range(heli, hover):
     """Paper footnote 23: time to double 0.9-2.3 s from the eigenvalues of the local
     LTI models."""
-    lin = heli.linearize(hover, full=False)
+    lin = heli.linearize(hover, floquet_model=False)
     t2 = lin.reduced.time_to_double()
     assert len(t2) >= 1
     assert all(0.9 <= t <= 2.3 for t in t2), t2
@@ -157,7 +157,7 @@ def test_reduced_model_reproduces_the_nonlinear_response(heli, hover):
     """A 0.2 m/s forward-speed perturbation: the revolution-averaged nonlinear response
     over 0.3 s matches exp(A t) dx of the reduced model.  Tolerance: 15 % of the peak
     deviation (the rotor's own dynamics, ~30 ms, lag the quasi-static model)."""
-    lin = heli.linearize(hover, full=False).reduced
+    lin = heli.linearize(hover, floquet_model=False).reduced
     dx = np.zeros(len(lin.states))
     dx[0] = 0.2
     x = hover.state.copy()
@@ -175,26 +175,8 @@ def test_reduced_model_reproduces_the_nonlinear_response(heli, hover):
         assert np.all(err < 0.15 * 0.2 + 0.15 * np.abs(linear[:6])), (t, nonlin[:6], linear[:6])
 
 
-def test_full_linearization_matches_the_derivative(heli, hover):
-    """Central differences: A dx predicts f(x0 + dx) - f(x0).  The airfoil table is
-    piecewise linear on a 1-degree grid, so a blade station whose angle of attack crosses
-    a breakpoint changes slope: the prediction holds to ~1e-4 for small dx, not to the
-    second order of a smooth model; 2e-3 bounds it."""
-    lin = heli.linearize(hover, reduced=False).full
-    assert lin.A.shape == (heli.nx, heli.nx) and lin.B.shape == (heli.nx, 4)
-    rng = np.random.default_rng(3)
-    dx = 1e-6 * rng.normal(size=heli.nx)
-    f0 = heli.derivative(hover.state, hover.controls)
-    f1 = heli.derivative(hover.state + dx, hover.controls)
-    pred = lin.A @ dx
-    assert np.linalg.norm(f1 - f0 - pred) < 2e-3 * np.linalg.norm(pred)
-    du = np.array([1e-6, -1e-6, 5e-7, 2e-6])
-    f2 = heli.derivative(hover.state, hover.controls + du)
-    assert np.linalg.norm(f2 - f0 - lin.B @ du) < 2e-3 * np.linalg.norm(lin.B @ du)
-
-
 def test_mode_table_and_eig(heli, hover):
-    lin = heli.linearize(hover, full=False).reduced
+    lin = heli.linearize(hover, floquet_model=False).reduced
     table = lin.mode_table()
     assert "T2 =" in table and "rad/s" in table
     # LAPACKE eigenvalues agree with NumPy's
@@ -219,7 +201,7 @@ def test_python_control_state_space(heli, hover):
     """The reduced model converts to a python-control StateSpace with the same poles."""
     import control
 
-    lin = heli.linearize(hover, full=False).reduced
+    lin = heli.linearize(hover, floquet_model=False).reduced
     sys_ = lin.to_statespace()
     assert isinstance(sys_, control.StateSpace)
     np.testing.assert_allclose(np.sort_complex(control.poles(sys_)),
@@ -227,10 +209,81 @@ def test_python_control_state_space(heli, hover):
 
 
 def test_trim_state_carries_the_shaft_power(heli, hover):
-    """The trimmed state's shaft power is the trimmed power: a power-limited governor
-    flying from it holds the rotor speed, and an engine failure starts the decay from it."""
-    assert hover.state[S.P_shaft] == pytest.approx(hover.power, rel=1e-12)
+    """The trimmed state's shaft power is the trimmed power (main rotor plus the geared
+    tail rotor): a power-limited governor flying from it holds the rotor speed, and an
+    engine failure starts the decay from it."""
+    assert hover.state[S.P_shaft] == pytest.approx(hover.power + hover.power_TR, rel=1e-12)
     lim = hs.Helicopter(engine="limited")
     hist = hs.simulate(lim, hover.state, 0.2, u=hover.controls)
     # governor gain 5/s and engine lag 0.05 s: within 0.2 % of the speed over 0.2 s
     assert np.max(np.abs(hist["Omega"] / heli.params.Omega_nom - 1)) < 2e-3
+
+
+# ------------------------------------------------- sideward flight (issue 9, item 4)
+def test_starboard_sideward_trims_converge_to_12_m_s(heli):
+    """Starboard flight of the CW T-REX moves the tail rotor against its thrust (its
+    vortex-ring state at ~7-8 m/s, where the pedal reverses).  With the tail rotor's
+    momentum-theory inflow (paper Eqs. 76-77) the trims failed from V_E = 9.5 m/s; with
+    Johnson's inflow (tail_rotor.h) every 0.5 m/s from 0 to 12 m/s converges, and the
+    pedal passes through the VRS continuously (steps below 7 deg per 0.5 m/s; the
+    largest, 6.1 deg, is at 7-7.5 m/s, the VRS itself)."""
+    sweep = hs.trim_sweep(heli, "V_E", np.arange(0.0, 12.01, 0.5), progress=False)
+    assert np.all(sweep["residual_norm"] < TOL)
+    assert np.max(np.abs(np.diff(sweep["theta_TR"]))) < 7 * DEG
+
+
+def test_port_sideward_trims_converge_to_the_pedal_limit(heli):
+    """Port flight moves the tail rotor along its thrust (its normal working state:
+    momentum theory, unchanged by Johnson's model), so the pedal rises steadily.  It
+    reaches the Table 1 limit of 20 deg at about 10.2 m/s: trims converge every
+    0.5 m/s to 10 m/s, and 10.5 m/s fails AT the pedal limit -- a physical limit
+    of the vehicle, not of the solver (the issue asked for 12 m/s; see the report)."""
+    sweep = hs.trim_sweep(heli, "V_E", -np.arange(0.0, 10.01, 0.5), progress=False)
+    assert np.all(sweep["residual_norm"] < TOL)
+    assert np.all(np.diff(sweep["theta_TR"]) > 0)
+    assert sweep["theta_TR"][-1] > 19 * DEG
+    with pytest.raises(hs.TrimError) as err:
+        heli.trim(V_E=-10.5, guess=sweep.results[-1])
+    assert "theta_TR" in err.value.result.at_limit
+
+
+# ------------------------------------------ axial flight through the VRS (issue 9, item 5)
+def _net_flow(heli, sweep):
+    """Revolution-averaged net flow through the disk, mu_z + lambda_0 (climb positive)."""
+    OR = heli.params.Omega_nom * heli.params.R_rot
+    return sweep.values / OR + np.array([r.inflow[0] for r in sweep.results])
+
+
+def test_axial_sweep_converges_at_every_quarter_m_s(heli):
+    """V_Z = +5 .. -10 m/s every 0.25 m/s (61 points: climb, hover, the vortex-ring
+    state, its end where the net flow through the rotor crosses zero, the windmill
+    brake) all trim by continuation (secant predictor, step halving).  Before, -6.5
+    m/s failed (a natural-parameter start from the previous collective stalls
+    where the averaged thrust is not monotonic in collective).  The net flow does
+    change sign in the sweep, and the collective stays continuous (steps below
+    2 deg per 0.25 m/s; the steepest, 1.5 deg, is at the zero-through-flow point)."""
+    sweep = hs.trim_sweep(heli, "V_Z", np.arange(5.0, -10.001, -0.25), progress=False)
+    assert len(sweep.results) == 61
+    assert np.all(sweep["residual_norm"] < TOL)
+    net = _net_flow(heli, sweep)
+    assert net[0] > 0 and net[-1] < 0
+    assert np.max(np.abs(np.diff(sweep["theta_0"]))) < 2 * DEG
+
+
+def test_sweep_through_the_zero_through_flow_point(heli):
+    """The former gap, V_Z = -6.0 .. -6.8 m/s every 0.05 m/s (trims from above
+    stalled at -6.3 .. -6.45): every point converges and the net flow changes sign
+    exactly once."""
+    start = heli.trim(V_Z=-6.0)
+    sweep = hs.trim_sweep(heli, "V_Z", np.arange(-6.0, -6.8001, -0.05), progress=False,
+                          guess=start)
+    assert np.all(sweep["residual_norm"] < TOL)
+    net = _net_flow(heli, sweep)
+    assert np.count_nonzero(net[:-1] * net[1:] < 0) == 1
+
+
+def test_sweep_argument_errors(heli):
+    with pytest.raises(ValueError, match="max_halvings"):
+        hs.trim_sweep(heli, "V_Z", [0.0], max_halvings=-1, progress=False)
+    with pytest.raises(ValueError, match="axis"):
+        hs.trim_sweep(heli, "V_X", [0.0], progress=False)

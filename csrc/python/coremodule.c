@@ -493,6 +493,7 @@ static int parse_airfoil(PyObject *obj, hs_airfoil_t *af, PyObject *keep[4])
     af->cl = (const double *)PyArray_DATA((PyArrayObject *)keep[1]);
     af->cd = (const double *)PyArray_DATA((PyArrayObject *)keep[2]);
     af->cm = (const double *)PyArray_DATA((PyArrayObject *)keep[3]);
+    af->log_re = NULL;   /* the model computes its own */
     if (hs_airfoil_check(af) != HS_OK) {
         PyErr_SetString(PyExc_ValueError, "airfoil table is inconsistent (uniform grid over [-pi, pi], "
                         "ascending positive Re, finite values, cd >= 0, equal values at +-pi)");
@@ -962,8 +963,9 @@ static PyObject *Model_get_derived(ModelObject *self, void *closure)
         PyObject *IB = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
         if (IB == NULL) { Py_DECREF(res); return NULL; }
         memcpy(PyArray_DATA((PyArrayObject *)IB), d->inertia_body, sizeof d->inertia_body);
-        PyObject *body = Py_BuildValue("{s:d,s:N,s:N}", "mass_body", d->mass_body,
-                                       "c_body", vec3(d->c_body), "inertia_body", IB);
+        PyObject *body = Py_BuildValue("{s:d,s:N,s:N,s:d}", "mass_body", d->mass_body,
+                                       "c_body", vec3(d->c_body), "inertia_body", IB,
+                                       "lambda_hub_lag", d->lambda_hub_lag);
         if (body == NULL || PyDict_Update(res, body) < 0) { Py_DECREF(res); res = NULL; }
         Py_XDECREF(body);
     }
@@ -1301,11 +1303,12 @@ static PyArrayObject *get_rows(PyObject *obj, const char *arg, int type, npy_int
 
 static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
 {
-    static char *kwlist[] = {"controls", "n", "dt", "wind", "force", "moment", "engine_failed", NULL};
-    PyObject *uo, *dto = NULL, *wo = NULL, *fo = NULL, *mo = NULL, *eo = NULL;
+    static char *kwlist[] = {"controls", "n", "dt", "wind", "force", "moment", "engine_failed", "active",
+                             NULL};
+    PyObject *uo, *dto = NULL, *wo = NULL, *fo = NULL, *mo = NULL, *eo = NULL, *ao = NULL;
     Py_ssize_t nsteps = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O|n$OOOOO:step", kwlist,
-                                     &uo, &nsteps, &dto, &wo, &fo, &mo, &eo))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O|n$OOOOOO:step", kwlist,
+                                     &uo, &nsteps, &dto, &wo, &fo, &mo, &eo, &ao))
         return NULL;
     if (batch_ready(self) < 0) return NULL;
     if (nsteps < 0 || nsteps > 1000000000) {
@@ -1320,7 +1323,7 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
         return NULL;
     }
     const npy_intp n = self->n;
-    PyArrayObject *u = NULL, *w = NULL, *f = NULL, *m = NULL, *e = NULL;
+    PyArrayObject *u = NULL, *w = NULL, *f = NULL, *m = NULL, *e = NULL, *a = NULL;
     PyObject *result = NULL;
     u = get_rows(uo, "controls", NPY_DOUBLE, n, HS_NU, CONTROL_NAMES);
     if (u == NULL) goto done;
@@ -1329,6 +1332,8 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
     if (mo != NULL && mo != Py_None && (m = get_rows(mo, "moment", NPY_DOUBLE, n, 3, XYZ)) == NULL) goto done;
     if (eo != NULL && eo != Py_None && (e = get_rows(eo, "engine_failed", NPY_INT, n, 0, NULL)) == NULL)
         goto done;
+    if (ao != NULL && ao != Py_None && (a = get_rows(ao, "active", NPY_INT, n, 0, NULL)) == NULL)
+        goto done;
     int st, nfail = 0;
     self->busy = 1;
     Py_BEGIN_ALLOW_THREADS
@@ -1336,7 +1341,8 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
                        w ? (const double *)PyArray_DATA(w) : NULL,
                        f ? (const double *)PyArray_DATA(f) : NULL,
                        m ? (const double *)PyArray_DATA(m) : NULL,
-                       e ? (const int *)PyArray_DATA(e) : NULL, dt, (int)nsteps, &nfail);
+                       e ? (const int *)PyArray_DATA(e) : NULL,
+                       a ? (const int *)PyArray_DATA(a) : NULL, dt, (int)nsteps, &nfail);
     Py_END_ALLOW_THREADS
     self->busy = 0;
     if (st != HS_OK) {
@@ -1345,7 +1351,7 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
     }
     result = PyLong_FromLong(nfail);
 done:
-    Py_XDECREF(u); Py_XDECREF(w); Py_XDECREF(f); Py_XDECREF(m); Py_XDECREF(e);
+    Py_XDECREF(u); Py_XDECREF(w); Py_XDECREF(f); Py_XDECREF(m); Py_XDECREF(e); Py_XDECREF(a);
     return result;
 }
 
@@ -1389,6 +1395,67 @@ static PyObject *Batch_reset(BatchObject *self, PyObject *args, PyObject *kwds)
     result = Py_None;
 done:
     Py_DECREF(idx); Py_XDECREF(x); Py_XDECREF(t);
+    return result;
+}
+
+/* periodic_average(controls, settle_revs, hold_omega=True, *, wind=None,
+ * engine_failed=None) -> (xdot (n, nx), power (n,), status (n,)): the
+ * revolution averages of every vehicle (hs_batch_periodic_average), its state
+ * advanced to the end of the averaged revolution. */
+static PyObject *Batch_periodic_average(BatchObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"controls", "settle_revs", "hold_omega", "wind", "engine_failed", NULL};
+    PyObject *uo, *wo = NULL, *eo = NULL;
+    int revs, hold = 1;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "Oi|p$OO:periodic_average", kwlist, &uo, &revs, &hold,
+                                     &wo, &eo))
+        return NULL;
+    if (batch_ready(self) < 0) return NULL;
+    if (revs < 0) {
+        PyErr_SetString(PyExc_ValueError, "argument 'settle_revs' must be >= 0");
+        return NULL;
+    }
+    const npy_intp n = self->n;
+    PyArrayObject *u = NULL, *w = NULL, *e = NULL;
+    PyObject *xd = NULL, *pw = NULL, *so = NULL, *result = NULL;
+    hs_average_t *avg = NULL;
+    u = get_rows(uo, "controls", NPY_DOUBLE, n, HS_NU, CONTROL_NAMES);
+    if (u == NULL) goto done;
+    if (wo != NULL && wo != Py_None && (w = get_rows(wo, "wind", NPY_DOUBLE, n, 3, XYZ)) == NULL) goto done;
+    if (eo != NULL && eo != Py_None && (e = get_rows(eo, "engine_failed", NPY_INT, n, 0, NULL)) == NULL)
+        goto done;
+    npy_intp dims[2] = {n, self->nx};
+    xd = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    pw = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    so = PyArray_SimpleNew(1, dims, NPY_INT);
+    avg = PyMem_Malloc((size_t)n * sizeof *avg);
+    if (xd == NULL || pw == NULL || so == NULL || avg == NULL) {
+        if (avg == NULL) PyErr_NoMemory();
+        goto done;
+    }
+    int st;
+    self->busy = 1;
+    Py_BEGIN_ALLOW_THREADS
+    st = hs_batch_periodic_average(self->batch, (const double *)PyArray_DATA(u),
+                                   w ? (const double *)PyArray_DATA(w) : NULL,
+                                   e ? (const int *)PyArray_DATA(e) : NULL, revs, hold, avg,
+                                   (int *)PyArray_DATA((PyArrayObject *)so));
+    Py_END_ALLOW_THREADS
+    self->busy = 0;
+    if (st != HS_OK) {
+        raise_status(self->module, st, "batch periodic_average");
+        goto done;
+    }
+    for (npy_intp i = 0; i < n; ++i) {
+        memcpy((double *)PyArray_DATA((PyArrayObject *)xd) + i * self->nx, avg[i].xdot,
+               (size_t)self->nx * sizeof(double));
+        ((double *)PyArray_DATA((PyArrayObject *)pw))[i] = avg[i].power;
+    }
+    result = Py_BuildValue("(OOO)", xd, pw, so);
+done:
+    PyMem_Free(avg);
+    Py_XDECREF(u); Py_XDECREF(w); Py_XDECREF(e);
+    Py_XDECREF(xd); Py_XDECREF(pw); Py_XDECREF(so);
     return result;
 }
 
@@ -1442,10 +1509,13 @@ static PyObject *Batch_get_threads(BatchObject *self, void *c)
 
 static PyMethodDef Batch_methods[] = {
     {"step", (PyCFunction)(void (*)(void))Batch_step, METH_VARARGS | METH_KEYWORDS,
-     "step(controls, n=1, *, dt=None, wind=None, force=None, moment=None, engine_failed=None) -> "
+     "step(controls, n=1, *, dt=None, wind=None, force=None, moment=None, engine_failed=None, active=None) -> "
      "number of stopped vehicles"},
     {"reset", (PyCFunction)(void (*)(void))Batch_reset, METH_VARARGS | METH_KEYWORDS,
      "reset(index, states=None, t=None): restart the vehicles index with status OK"},
+    {"periodic_average", (PyCFunction)(void (*)(void))Batch_periodic_average, METH_VARARGS | METH_KEYWORDS,
+     "periodic_average(controls, settle_revs, hold_omega=True, *, wind=None, engine_failed=None) -> "
+     "(xdot (n, nx), power (n,), status (n,)): revolution averages of every vehicle, concurrently"},
     {NULL, NULL, 0, NULL}
 };
 
