@@ -107,7 +107,7 @@ def _overspeed_run():
     """Engine off with a shaft-power state of 40 kW (decaying over tau_p = 0.2 s): the rotor
     spins up from the hover trim through 1.5 Omega_nom within about 40 steps."""
     h = hs.Helicopter(engine="off")
-    tr = h.trim(0.0, 0.0, 0.0)
+    tr = hs.Helicopter().trim(0.0, 0.0, 0.0)   # the powered hover trim, then no engine
     x0 = tr.state.copy()
     x0[S.P_shaft] = 4e4
     return h, tr.controls, x0
