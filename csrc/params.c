@@ -141,6 +141,11 @@ int hs_params_trex(hs_params_t *p)
      * is 7.5 % above the paper's N_b I_b (0.187 against 0.174 kg m^2), which slows
      * the rotor-speed decay after a failure by as much. */
     p->I_hub = 0.013;
+    /* no shaft tilt, tails at zero incidence (Table 1 gives none) */
+    p->gamma_s = 0.0;
+    p->i_HT = 0.0;
+    p->i_VT = 0.0;
+    p->cant_TR = 0.0;
     return HS_OK;
 }
 
@@ -263,6 +268,10 @@ static const entry_t TABLE[] = {
     D(crash_speed, "m/s", "ground", "touchdown sink rate flagged as a crash", R_POS),
     I(tail_rotor_drive, "-", "engine", "1: a free-wheeling or power-limited main rotor also drives the tail rotor (its power loads the rotor-speed equation); 0: main-rotor power only (paper Eq. 72)", R_FLAG),
     D(I_hub, "kg m^2", "main_rotor", "inertia about the shaft of the rotating parts inboard of the blades (hub, grips, main gear, tail drive referred to the main shaft; 0 in the paper)", R_NONNEG),
+    D(gamma_s, "rad", "main_rotor", "forward shaft tilt: hub axes turned nose-down about y_b (0 for the T-REX)", R_FINITE),
+    D(i_HT, "rad", "tails", "horizontal-tail incidence, leading edge up", R_FINITE),
+    D(i_VT, "rad", "tails", "vertical-tail incidence, positive: side force to starboard at zero sideslip", R_FINITE),
+    D(cant_TR, "rad", "tail_rotor", "tail-rotor cant about x_b, positive: thrust tilted up (0 for the T-REX)", R_FINITE),
 };
 #undef D
 #undef I
@@ -332,7 +341,11 @@ static void blade_share(const hs_params_t *p, double S[3], double J[9])
     const double cb = cos(p->beta_P), sb = sin(p->beta_P), nb = (double)p->N_b;
     const double ss = M * De * De + 2.0 * De * C0 * cb + Ib * cb * cb;   /* int s^2 dm */
     const double h1 = -C0 * sb, hh = Ib * sb * sb;                       /* int h dm, int h^2 dm */
-    const double rH[3] = {p->x_H, p->y_H, p->z_H};
+    /* in F_HB (body axes turned nose-down by the shaft tilt gamma_s: C = Ry(gamma_s)),
+     * then turned back to body axes */
+    const double cg = cos(p->gamma_s), sg = sin(p->gamma_s);
+    const double C[9] = {cg, 0.0, sg, 0.0, 1.0, 0.0, -sg, 0.0, cg};
+    const double rH[3] = {cg * p->x_H + sg * p->z_H, p->y_H, -sg * p->x_H + cg * p->z_H};
     double rr[9];
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
@@ -341,8 +354,18 @@ static void blade_share(const hs_params_t *p, double S[3], double J[9])
                           + 0.5 * ss * ((i == j) - zi * zj);
         }
     const double tr = rr[0] + rr[4] + rr[8];
-    for (int i = 0; i < 9; ++i) J[i] = nb * ((i % 4 == 0 ? tr : 0.0) - rr[i]);
-    for (int i = 0; i < 3; ++i) S[i] = nb * (M * rH[i] + (i == 2 ? h1 : 0.0));
+    double Js[9], Ss[3];
+    for (int i = 0; i < 9; ++i) Js[i] = nb * ((i % 4 == 0 ? tr : 0.0) - rr[i]);
+    for (int i = 0; i < 3; ++i) Ss[i] = nb * (M * rH[i] + (i == 2 ? h1 : 0.0));
+    for (int i = 0; i < 3; ++i) {   /* S = C^T Ss, J = C^T Js C */
+        S[i] = C[i] * Ss[0] + C[3 + i] * Ss[1] + C[6 + i] * Ss[2];
+        for (int j = 0; j < 3; ++j) {
+            double v = 0.0;
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) v += C[3 * a + i] * Js[3 * a + b] * C[3 * b + j];
+            J[3 * i + j] = v;
+        }
+    }
 }
 
 /* The body without the blades: mass, CG wrt O and inertia about O (and, for the

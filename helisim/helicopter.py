@@ -144,8 +144,8 @@ class Helicopter:
 
             if not isinstance(fuselage, FuselageTable):
                 raise TypeError(f"fuselage must be a helisim.fuselage.FuselageTable, got {type(fuselage).__name__}")
-            g = fuselage.grid()
-            fus_args = (g.n_alpha, g.alpha0, g.dalpha, g.n_beta, g.beta0, g.dbeta, np.ascontiguousarray(g.c))
+            fg = fuselage.grid()
+            fus_args = (fg.n_alpha, fg.alpha0, fg.dalpha, fg.n_beta, fg.beta0, fg.dbeta, np.ascontiguousarray(fg.c))
         if inflow not in self.INFLOW_MODELS:
             raise ValueError(f"inflow must be one of {', '.join(map(repr, self.INFLOW_MODELS))}, got {inflow!r}")
         if engine not in self.ENGINE_MODES:
@@ -315,7 +315,7 @@ class Helicopter:
             Wrong shape, a dtype that does not cast safely to float64, or NaN/Inf,
             naming the argument (and the state entry).
         helisim.SimulationError
-            Euler-angle singularity (|theta| = 90 deg) or a non-finite result.
+            Euler-angle singularity (``|theta|`` = 90 deg) or a non-finite result.
         """
         return self._model.derivative(x, u, t=t, wind=wind, force=force, moment=moment,
                                       engine_failed=engine_failed)

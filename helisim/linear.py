@@ -38,12 +38,14 @@ truncation error.
 """
 from __future__ import annotations
 
+import html
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import _core
 from ._core import SimulationError
+from ._display import Table, html_table
 from .batch import Batch
 from .state import StateIndex as S
 from .trim import TrimResult, _check_heli
@@ -70,6 +72,18 @@ class Mode:
              f"T1/2 = {self.time_to_half:.3f} s" if self.time_to_half is not None else "neutral")
         return (f"{s.real:+9.4f} {s.imag:+9.4f}j  wn {self.frequency:8.4f} rad/s  "
                 f"zeta {self.damping:+.3f}  {t}  [{', '.join(self.dominant)}]")
+
+
+_MODE_HEADER = ("eigenvalue [1/s]", "frequency [rad/s]", "damping", "time to double / half [s]",
+                "dominant states")
+
+
+def _mode_row(m: Mode) -> tuple[str, ...]:
+    s = m.eigenvalue
+    t = (f"T2 = {m.time_to_double:.3f}" if m.time_to_double is not None else
+         f"T1/2 = {m.time_to_half:.3f}" if m.time_to_half is not None else "neutral")
+    return (f"{s.real:+.4f} {s.imag:+.4f}j", f"{m.frequency:.4f}", f"{m.damping:+.3f}", t,
+            ", ".join(m.dominant))
 
 
 def modes(A: np.ndarray, names) -> list[Mode]:
@@ -117,17 +131,38 @@ class LinearModel:
         """Times to double amplitude [s] of the unstable modes."""
         return [m.time_to_double for m in self.modes if m.time_to_double is not None]
 
-    def mode_table(self) -> str:
-        return "\n".join(str(m) for m in self.modes)
+    def mode_table(self) -> Table:
+        """The modes, one per line (a ``str``; a notebook shows it as an HTML table)."""
+        ms = self.modes
+        return Table("\n".join(str(m) for m in ms), _MODE_HEADER, [_mode_row(m) for m in ms],
+                     f"modes of the {len(self.states)}-state model")
+
+    def __repr__(self) -> str:
+        t2 = self.time_to_double()
+        fastest = f", fastest time to double {min(t2):.3f} s" if t2 else ""
+        return (f"LinearModel({len(self.states)} states, {len(self.inputs)} inputs, "
+                f"{len(t2)} unstable modes{fastest})")
+
+    def _repr_html_(self) -> str:
+        return self.mode_table()._repr_html_()
 
     def to_statespace(self):
-        """A python-control StateSpace (C = identity, D = 0); needs python-control."""
+        """This model as a python-control ``StateSpace`` (needs ``pip install control``).
+
+        x_dot = A x + B u, y = x (C = identity, D = 0), in deviations from the trim
+        point, SI units and radians.  The signals are named: states and outputs
+        by :attr:`states` (e.g. ``"u"``, ``"q"``, ``"beta_0"``), inputs by
+        :attr:`inputs` (``"theta_0"``, ``"theta_1c"``, ``"theta_1s"``,
+        ``"theta_TR"``), so ``sys[["q"], ["theta_1s"]]``-style indexing and
+        ``control.interconnect`` can use names.
+        """
         try:
             import control
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_statespace() needs python-control (pip install control)") from e
         n, m = self.B.shape
-        return control.ss(self.A, self.B, np.eye(n), np.zeros((n, m)))
+        return control.ss(self.A, self.B, np.eye(n), np.zeros((n, m)), states=list(self.states),
+                          inputs=list(self.inputs), outputs=list(self.states))
 
 
 
@@ -188,15 +223,31 @@ class FloquetModel:
     modes: list
 
     def time_to_double(self) -> list[float]:
-        """Times to double amplitude [s] of the unstable modes (|rho| > 1)."""
+        """Times to double amplitude [s] of the unstable modes (``|rho| > 1``)."""
         return [m.time_to_double for m in self.modes if m.time_to_double is not None]
 
     def unstable(self) -> list[FloquetMode]:
-        """The modes with |rho| > 1."""
+        """The modes with ``|rho| > 1``."""
         return [m for m in self.modes if m.time_to_double is not None]
 
     def mode_table(self) -> str:
         return "\n".join(str(m) for m in self.modes)
+
+    def __repr__(self) -> str:
+        t2 = self.time_to_double()
+        fastest = f", fastest time to double {min(t2):.3f} s" if t2 else ""
+        return (f"FloquetModel({len(self.states)} states, period {self.period:.4f} s, "
+                f"{len(t2)} unstable modes{fastest})")
+
+    def _repr_html_(self) -> str:
+        rows = [(f"{abs(m.multiplier):.5f}", f"{m.exponent.real:+.4f} {m.exponent.imag:+.3f}j",
+                 f"{m.frequency:.3f}", f"{m.frequency_per_rev:.3f}", f"{m.damping:+.3f}",
+                 f"T2 = {m.time_to_double:.3f}" if m.time_to_double is not None else
+                 f"T1/2 = {m.time_to_half:.4f}" if m.time_to_half is not None else "neutral",
+                 ", ".join(m.dominant)) for m in self.modes]
+        return html_table(("|rho|", "exponent [1/s]", "frequency [rad/s]", "per rev", "damping",
+                           "time to double / half [s]", "dominant states"), rows,
+                          f"Floquet modes of the {len(self.states)}-state periodic system")
 
 
 @dataclass(frozen=True)
@@ -207,6 +258,18 @@ class Linearization:
     floquet: FloquetModel | None
     reduced: LinearModel | None
     trim: object
+
+    def __repr__(self) -> str:
+        return (f"Linearization(floquet={self.floquet!r}, reduced={self.reduced!r}, "
+                f"trim={self.trim!r})")
+
+    def _repr_html_(self) -> str:
+        parts = [f"<p>{html.escape(repr(self.trim))}</p>"]
+        if self.reduced is not None:
+            parts.append(self.reduced._repr_html_())
+        if self.floquet is not None:
+            parts.append(self.floquet._repr_html_())
+        return "".join(parts)
 
 
 def _central(f, x0, h):
@@ -279,7 +342,7 @@ def floquet(heli, x0, u, *, engine_failed: bool = False, steps_per_rev: int = 24
     steps_per_rev : int
         RK4 steps per revolution (24: the simulation's default step).
     h : float
-        Relative central-difference step, h max(1, |x_j|).
+        Relative central-difference step, h max(1, ``|x_j|``).
 
     The period is T = 2 pi / Omega(x0).  Left out of the monodromy matrix:
     position and heading (:data:`NOT_DYNAMIC`), and, repeatedly, every state
@@ -436,7 +499,7 @@ def linearize(heli, trim_result, *, floquet_model: bool = True, reduced: bool = 
         if failed:
             idx.append(S.Omega)
             names.append("Omega")
-        idx = np.array(idx)
+        idx = np.array(idx)  # type: ignore[assignment]
         # Euler-angle rates come from the kinematics (Eq. 4), averaged with the rest
 
         # central differences of the revolution averages: the 2 (n_z + 4) perturbed

@@ -12,10 +12,11 @@ import json
 import math
 import tomllib
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import _core
 from ._core import ParameterError
+from ._display import Table, html_table
 
 _TABLE = _core.param_table()  # (name, unit, group, doc, kind)
 _TREX = _core.trex_params()
@@ -71,12 +72,33 @@ class _ParamsMethods:
         8.0
         """
         _unknown(overrides)
-        return cls(**{**_TREX, **overrides})
+        return cls(**{**_TREX, **overrides})  # type: ignore[return-value]
+
+    @classmethod
+    def bo105(cls, **overrides: Any) -> "Params":
+        """The MBB Bo-105 from Padfield's configuration data (bo105_params_padfield.csv in
+        :mod:`helisim.data`), with keyword overrides.
+
+        Every value cites its row of the file or states its assumption:
+        ``print(helisim.bo105.describe())``; the modelling choices (centre-spring
+        hingeless rotor, assumed lag, section model) are in :mod:`helisim.bo105`.
+
+        >>> Params.bo105().N_b, Params.bo105().Gamma
+        (4, 1)
+        """
+        from . import bo105
+
+        _unknown(overrides)
+        vals = {k: v for k, (v, _src) in bo105.values().items()}
+        missing = [n for n in _NAMES if n not in vals]
+        if missing:   # a parameter appended to the C table needs its Bo-105 value in helisim/bo105.py
+            raise ParameterError(f"helisim.bo105 gives no value for {', '.join(missing)}")
+        return cls(**{**vals, **overrides})
 
     def replace(self, **changes: Any) -> "Params":
         """A copy with some parameters changed (validated)."""
         _unknown(changes)
-        return dataclasses.replace(self, **changes)
+        return dataclasses.replace(self, **changes)  # type: ignore[type-var,return-value]
 
     def to_dict(self) -> dict[str, Any]:
         """All parameters as a flat ``{name: value}`` dict."""
@@ -99,7 +121,7 @@ class _ParamsMethods:
             missing = [n for n in _NAMES if n not in flat]
             if missing:
                 raise ParameterError(f"missing parameters: {', '.join(missing)}")
-        return cls(**{**_TREX, **flat})
+        return cls(**{**_TREX, **flat})  # type: ignore[return-value]
 
     def to_file(self, path: str | Path) -> Path:
         """Write to ``.json`` or ``.toml`` (chosen by the suffix); round-trips exactly."""
@@ -133,12 +155,20 @@ class _ParamsMethods:
         return cls.from_dict(data, strict=strict)
 
     @staticmethod
-    def describe() -> str:
-        """A table of every parameter: group, name, T-REX value, unit, description."""
+    def describe() -> Table:
+        """A table of every parameter: group, name, T-REX value, unit, description.
+
+        A ``str`` (print it); a notebook shows it as an HTML table."""
         rows = [f"{'group':<12} {'name':<18} {'T-REX':>12}  {'unit':<10} description"]
         for name, unit, group, doc, kind in _TABLE:
             rows.append(f"{group:<12} {name:<18} {_TREX[name]!s:>12}  {unit:<10} {doc}")
-        return "\n".join(rows)
+        return Table("\n".join(rows), ("group", "name", "T-REX", "unit", "description"),
+                     [(g, n, _TREX[n], u, d) for n, u, g, d, k in _TABLE], "helisim parameters")
+
+    def _repr_html_(self) -> str:
+        """These parameters as an HTML table (name, value, unit, T-REX default, description)."""
+        rows = [(n, getattr(self, n), u, _TREX[n], d) for n, u, g, d, k in _TABLE]
+        return html_table(("name", "value", "unit", "T-REX", "description"), rows, "Params")
 
 
 def _make_params_class():
@@ -169,4 +199,12 @@ def _make_params_class():
     return cls
 
 
-Params = _make_params_class()
+if TYPE_CHECKING:
+    class Params(_ParamsMethods):
+        """Static view of the generated dataclass for type checkers: one attribute
+        per entry of the C core's parameter table (float, or int for counts)."""
+
+        def __init__(self, **values: float | int) -> None: ...
+        def __getattr__(self, name: str) -> Any: ...
+else:
+    Params = _make_params_class()
