@@ -12,7 +12,9 @@ from helisim.state import StateIndex as S
 def dropper():
     """The T-REX rigid body with skids: it falls from 0.5 m (skids 0.25 m below the CG)."""
     comps = {**hs.Helicopter.RIGID_BODY_ONLY, "ground_contact": True}
-    return hs.Helicopter(components=comps)
+    # it touches down at 2.2 m/s, above crash_speed: the envelope's crash check (which
+    # would stop the run with CrashError) is off so that the recorded flags can be tested
+    return hs.Helicopter(components=comps, envelope={"crash": False})
 
 
 def test_free_fall_sink_rate_and_ground_contact(dropper):
