@@ -15,6 +15,8 @@ const char *hs_strerror(int status)
     case HS_EINTERRUPTED: return "interrupted by the caller";
     case HS_EDIVERGED: return "a computed value became NaN or Inf from finite inputs (the state diverged)";
     case HS_EDOMAIN: return "state outside the domain of the equations (rotor speed < 0, or |theta| = 90 deg)";
+    case HS_EENVELOPE: return "state outside the model's envelope";
+    case HS_ECRASHED: return "crashed on the ground (touchdown sink rate above params.crash_speed)";
     default: return "unknown status code";
     }
 }

@@ -29,6 +29,7 @@ except ModuleNotFoundError as _e:
         "with the build requirements: see README)") from None
 
 from ._core import HelisimError, ParameterError, SimulationError  # noqa: E402
+from ._core import CrashError, EnvelopeError  # noqa: E402
 from .params import Params  # noqa: E402
 from .state import (  # noqa: E402
     CONTROL_NAMES,
@@ -57,6 +58,8 @@ else:
 __all__ = [
     "Batch",
     "CONTROL_NAMES",
+    "CrashError",
+    "EnvelopeError",
     "Dryden",
     "FloquetModel",
     "floquet",
