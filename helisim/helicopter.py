@@ -8,6 +8,7 @@ import numpy as np
 from . import _core
 from . import linear as _linear
 from . import trim as _trim
+from ._args import real
 from .params import Params
 from .state import StateIndex
 
@@ -41,6 +42,33 @@ class Helicopter:
         "dynamic": the three Pitt-Peters states (hub axes) are integrated;
         "uniform": quasi-steady uniform inflow solved in every call from the
         blade-element thrust (the inflow states are then held).
+    envelope : dict, optional
+        Limits of the state envelope that :meth:`step` (and everything built
+        on it: :func:`helisim.simulate`) checks after every RK4 step and at
+        the RK4 stage states, overriding the defaults (see :attr:`ENVELOPE`;
+        ``float("inf")`` or ``-inf`` switches a limit off, ``crash=False`` the
+        crash check).  Leaving it raises :class:`helisim.EnvelopeError` (a
+        :class:`helisim.SimulationError`) naming the state, its value and the
+        limit, with the last good state in ``.x`` and its time in ``.t``; a
+        touchdown faster than ``params.crash_speed`` (ground contact on)
+        raises :class:`helisim.CrashError` (an EnvelopeError).  The limits:
+
+        ============  ======  =========  ==============================================
+        name          unit    default    limit
+        ============  ======  =========  ==============================================
+        Omega_min     -       0.2        lowest rotor speed / Omega_nom (rotor aero on)
+        Omega_max     -       1.5        highest rotor speed / Omega_nom (rotor aero on)
+        beta_max      rad     30 deg     largest abs. flap angle (rotor dynamics on)
+        zeta_max      rad     30 deg     largest abs. lag angle (rotor dynamics on)
+        mu_max        -       0.5        largest advance ratio (rotor aero on)
+        theta_max     rad     85 deg     largest abs. pitch attitude (Euler singularity)
+        h_min         m       0.0        lowest CG height above ground (ground contact on)
+        crash         bool    True       touchdown sink rate > params.crash_speed
+        ============  ======  =========  ==============================================
+
+        The reasons for the defaults are in csrc/envelope.c.  :meth:`derivative`,
+        :meth:`loads` and trim evaluate the model at any state; only stepping
+        is checked.
 
     Notes
     -----
@@ -80,17 +108,23 @@ class Helicopter:
     ENGINE_MODES = {"governed": _core.ENGINE_GOVERNED, "limited": _core.ENGINE_LIMITED,
                     "off": _core.ENGINE_OFF}
 
+    #: Envelope limits accepted by ``envelope=``: name -> (unit, description, default).
+    ENVELOPE = {name: (unit, doc, default) for name, unit, doc, default in _core.envelope_table()}
+
     #: Inflow models accepted by ``inflow=``.
     INFLOW_MODELS = {"dynamic": _core.INFLOW_DYNAMIC, "uniform": _core.INFLOW_UNIFORM}
 
     def __init__(self, params: Params | None = None, *, components: dict[str, bool] | None = None,
                  airfoil=None, fuselage=None, inflow: str = "dynamic",
-                 engine: str = "governed") -> None:
+                 engine: str = "governed", envelope: dict[str, float] | None = None) -> None:
         if params is None:
             params = Params.trex()
         if not isinstance(params, Params):
             raise TypeError(f"params must be a helisim.Params, got {type(params).__name__}")
         mask = _core.COMP_DEFAULT
+        if components is not None and not isinstance(components, dict):
+            raise TypeError("components must be a dict of component name -> True/False, e.g. "
+                            f"{{'rotor_aero': False}}; got {type(components).__name__}")
         for name, on in (components or {}).items():
             if name not in self.COMPONENTS:
                 raise ValueError(f"unknown component {name!r}; known: {', '.join(self.COMPONENTS)}")
@@ -124,8 +158,11 @@ class Helicopter:
         self._params = params
         self._inflow = inflow
         self._components = {n: bool(mask & b) for n, b in self.COMPONENTS.items()}
+        if envelope is not None and not isinstance(envelope, dict):
+            raise TypeError(f"envelope must be a dict of limits, got {type(envelope).__name__}")
         self._model = _core.Model(params.to_dict(), components=mask, airfoil=af_args, fuselage=fus_args,
-                                  inflow=self.INFLOW_MODELS[inflow], engine=self.ENGINE_MODES[engine])
+                                  inflow=self.INFLOW_MODELS[inflow], engine=self.ENGINE_MODES[engine],
+                                  envelope=envelope)
         self._derived = self._model.derived
 
     # ------------------------------------------------------------ properties
@@ -168,6 +205,13 @@ class Helicopter:
     def engine(self) -> str:
         """Engine model: "governed", "limited" (governor up to P_max) or "off"."""
         return self._engine
+
+    @property
+    def envelope(self) -> dict[str, float]:
+        """The state envelope checked by :meth:`step` (a copy; see ``envelope=`` above):
+        Omega_min, Omega_max [fractions of Omega_nom], beta_max, zeta_max, theta_max
+        [rad], mu_max [-], h_min [m], crash [bool]."""
+        return self._model.envelope
 
     @property
     def components(self) -> dict[str, bool]:
@@ -215,8 +259,7 @@ class Helicopter:
         if Omega is not None:
             vals["Omega"] = Omega
         for k, val in vals.items():
-            if isinstance(val, (bool, complex, str)) or not np.isfinite(val):
-                raise ValueError(f"argument '{k}' must be a finite real number, got {val!r}")
+            real(k, val)
         if abs(theta) >= np.pi / 2:
             raise ValueError(f"argument 'theta' must satisfy |theta| < pi/2 (Euler singularity), got {theta!r}")
         if Omega is not None and Omega < 0:
@@ -232,9 +275,14 @@ class Helicopter:
             P = self.params
             A = np.pi * P.R_rot**2
             OR = x[S.Omega] * P.R_rot
-            lambda_0 = np.sqrt(P.mass * P.g / (2 * P.rho * A)) / OR if OR > 0 else 0.0
-        elif isinstance(lambda_0, (bool, complex, str)) or not np.isfinite(lambda_0):
-            raise ValueError(f"argument 'lambda_0' must be a finite real number, got {lambda_0!r}")
+            v_h = np.sqrt(P.mass * P.g / (2 * P.rho * A))   # hover induced velocity [m/s]
+            with np.errstate(over="ignore"):
+                lambda_0 = v_h / OR if OR > 0 else 0.0
+            if not np.isfinite(lambda_0):
+                raise ValueError(f"argument 'Omega' = {Omega!r} rad/s is too small for the hover inflow "
+                                 "guess v_h / (Omega R) (it overflows); give 'lambda_0'")
+        else:
+            lambda_0 = real("lambda_0", lambda_0)
         x[S.lambda_0] = lambda_0
         if controls is not None:
             c = np.asarray(controls, dtype=float)
@@ -244,9 +292,7 @@ class Helicopter:
             lo = [P.theta_0_min, P.theta_1c_min, P.theta_1s_min, P.theta_TR_min]
             hi = [P.theta_0_max, P.theta_1c_max, P.theta_1s_max, P.theta_TR_max]
             x[S.act_theta_0:S.act_theta_TR + 1] = np.clip(c, lo, hi)
-        if isinstance(P_shaft, (bool, complex, str)) or not np.isfinite(P_shaft):
-            raise ValueError(f"argument 'P_shaft' must be a finite power [W], got {P_shaft!r}")
-        x[S.P_shaft] = P_shaft
+        x[S.P_shaft] = real("P_shaft", P_shaft)
         return x
 
     def derivative(self, x, u, *, t: float = 0.0, wind=None, force=None, moment=None,
@@ -272,10 +318,13 @@ class Helicopter:
         Raises
         ------
         ValueError, TypeError
-            Wrong shape, a dtype that does not cast safely to float64, or NaN/Inf,
-            naming the argument (and the state entry).
+            Wrong shape, a dtype that does not cast safely to float64, NaN/Inf,
+            or ``engine_failed`` not a bool, naming the argument (and the state entry).
         helisim.SimulationError
-            Euler-angle singularity (``|theta|`` = 90 deg) or a non-finite result.
+            A state outside the equations' domain (rotor speed ``Omega < 0``, the
+            Euler-angle singularity ``|theta|`` = 90 deg) or a non-finite result (the
+            state diverged), naming the state entry and its value; see the status
+            table in the README ("Errors").
         """
         return self._model.derivative(x, u, t=t, wind=wind, force=force, moment=moment,
                                       engine_failed=engine_failed)
@@ -287,11 +336,15 @@ class Helicopter:
         ``dt`` defaults to :attr:`dt_default` (1/24 rotor revolution, the paper's
         setting).  Inputs are held constant over the ``n`` steps.  The input ``x``
         is not modified.  Raises like :meth:`derivative`; on divergence
-        :class:`helisim.SimulationError` says at which time.
+        :class:`helisim.SimulationError` says at which time; a state that
+        leaves the envelope (see ``envelope=``) raises
+        :class:`helisim.EnvelopeError` (:class:`helisim.CrashError` for a
+        crash) naming the state, its value and the limit, with the last good
+        state and its time as the exception's ``x`` and ``t``.  ``n`` is an int
+        in 0..2**53 (not a bool or float); a long call stops on Ctrl-C
+        (KeyboardInterrupt) within one chunk of steps (10-40 ms of work).
         """
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
-            raise TypeError(f"argument 'n' must be an int, got {type(n).__name__}")
-        return self._model.step(x, u, dt, int(n), t=t, wind=wind, force=force, moment=moment,
+        return self._model.step(x, u, dt, n, t=t, wind=wind, force=force, moment=moment,
                                 engine_failed=engine_failed)
 
     def loads(self, x, u, *, t: float = 0.0, wind=None, force=None, moment=None,

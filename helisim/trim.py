@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from ._args import real
 from ._core import HelisimError
 from ._display import Table, html_table
 from ._display import progress as _progress
@@ -167,7 +168,8 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
     psi : float
         Heading [rad].
     altitude : float
-        CG height above the ground [m].
+        CG height above the ground [m], >= 0 (the ground plane z = 0 is the
+        one of the ground effect and the skid contact).
     engine : {"on", "off"}, optional
         "off": steady autorotation, the rotor speed is solved with dOmega/dt = 0.
         Default: "off" for a model built with ``engine="off"``, else "on" (the
@@ -187,6 +189,8 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
     TrimError
         When the residual stays above ``tol`` (e.g. a condition beyond the
         actuator range); ``err.result`` is the best point found.
+    ValueError
+        A non-finite argument, or ``altitude < 0`` (the CG below the ground).
     """
     _check_heli(heli)
     if engine is None:
@@ -197,8 +201,7 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         raise ValueError("trim needs the rigid body free (components rigid_body=True)")
     vals = dict(V_N=V_N, V_E=V_E, V_Z=V_Z, p=p, q=q, r=r, psi=psi, altitude=altitude, tol=tol)
     for k, v in vals.items():
-        if isinstance(v, (bool, complex, str)) or not np.isfinite(v):
-            raise ValueError(f"argument {k!r} must be a finite real number, got {v!r}")
+        real(k, v)
     kw = {}
     if guess is not None:
         if not isinstance(guess, TrimResult):

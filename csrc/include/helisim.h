@@ -31,14 +31,31 @@ extern "C" {
 /* ------------------------------------------------------------------ status */
 enum hs_status {
     HS_OK = 0,
-    HS_EINVAL = 1,      /* invalid argument (NULL pointer, bad size, dt <= 0) */
-    HS_EPARAM = 2,      /* a model parameter breaks its rule */
-    HS_ENONFINITE = 3,  /* NaN or Inf in an input, state or result */
-    HS_ESINGULAR = 4,   /* singular configuration (|theta| = 90 deg, singular matrix) */
+    HS_EINVAL = 1,      /* invalid argument: NULL pointer, bad size or count, a value
+                           outside its documented range, an uninitialised object */
+    HS_EPARAM = 2,      /* a model parameter or model option breaks its rule */
+    HS_ENONFINITE = 3,  /* NaN or Inf in a value the caller passed in (argument,
+                           state or input); computed values give HS_EDIVERGED */
+    HS_ESINGULAR = 4,   /* a linear system is singular (exactly, or its solution
+                           is not finite) */
     HS_ENOCONV = 5,     /* an iteration did not converge */
     HS_ENOMEM = 6,      /* allocation failed (model creation only) */
-    HS_ELAPACK = 7      /* LAPACKE reported an illegal argument */
+    HS_ELAPACK = 7,     /* LAPACKE reported an illegal argument (an internal error) */
+    HS_EENVELOPE = 8,   /* the state left the model's envelope (hs_envelope_t) */
+    HS_ECRASHED = 9,    /* touchdown faster than params.crash_speed (ground contact on) */
+    HS_EINTERRUPTED = 10, /* the caller's interrupt callback asked to stop (hs_interrupt_fn) */
+    HS_EDIVERGED = 11,  /* a computed value became NaN or Inf from finite inputs:
+                           the state diverged or a result overflowed */
+    HS_EDOMAIN = 12     /* a state outside the domain of the equations: rotor speed
+                           Omega < 0, or the Euler-angle singularity |theta| = 90 deg */
 };
+
+/* Interrupt callback of the long calls (hs_periodic_average, hs_trim): polled
+ * once per rotor revolution of work; a nonzero return stops the call with
+ * HS_EINTERRUPTED.  A binding implements it with its own signal check (the
+ * Python binding: PyErr_CheckSignals under the GIL).  NULL: never polled.
+ * hs_step is not polled: a caller wanting to interrupt steps in chunks. */
+typedef int (*hs_interrupt_fn)(void *ctx);
 
 /* Human-readable explanation of a status code (never NULL, static storage). */
 const char *hs_strerror(int status);
@@ -286,8 +303,8 @@ const hs_airfoil_t *hs_airfoil_naca0015(void);
 int hs_airfoil_check(const hs_airfoil_t *af);
 
 /* Coefficients at angle of attack alpha [rad] and Reynolds number re; any
- * output may be NULL.  NaN alpha or re gives NaN.  The table must have passed
- * hs_airfoil_check. */
+ * output may be NULL.  NaN alpha or re gives NaN, and so does af == NULL.
+ * The table must have passed hs_airfoil_check. */
 void hs_airfoil_eval(const hs_airfoil_t *af, double alpha, double re,
                      double *cl, double *cd, double *cm);
 
@@ -346,15 +363,41 @@ typedef struct hs_fuselage_table {
 /* The built-in scaled Bo-105 table (static, read-only; see helisim/data/fuselage_bo105.csv). */
 const hs_fuselage_table_t *hs_fuselage_bo105(void);
 
+/* ---------------------------------------------------------------- envelope
+ * The region of states in which the model is valid, checked by hs_step (and
+ * the batch) after every RK4 step and at the RK4 stage states (see
+ * hs_envelope_check).  Every limit can be switched off: +INFINITY for an
+ * upper limit, -INFINITY for a lower one (crash: 0).  NaN is rejected.
+ * Defaults (hs_options_default; judgments, reasons in csrc/envelope.c):
+ * Omega in [0.2, 1.5] Omega_nom, |beta| and |zeta| <= 30 deg, mu <= 0.5,
+ * |theta| <= 85 deg, CG height >= 0 m, crash on.
+ * Rotor limits (Omega, mu) apply when HS_COMP_ROTOR_AERO is on, the blade
+ * limits (beta, zeta) when HS_COMP_ROTOR_DYNAMICS is on, the ground limits
+ * (h_min, crash) when HS_COMP_GROUND_CONTACT is on; theta always. */
+typedef struct hs_envelope {
+    double Omega_min;   /* lowest rotor speed, as a fraction of Omega_nom [-] */
+    double Omega_max;   /* highest rotor speed, as a fraction of Omega_nom [-] */
+    double beta_max;    /* largest |flap angle| of any blade [rad] */
+    double zeta_max;    /* largest |lag angle| of any blade [rad] */
+    double mu_max;      /* largest advance ratio |hub velocity in the disk plane wrt the
+                           air| / (Omega R_rot) [-] */
+    double theta_max;   /* largest |pitch attitude| [rad] (Euler singularity at pi/2, Eq. 4) */
+    double h_min;       /* lowest CG height above the ground plane, -x_Z [m] */
+    int crash;          /* nonzero: a touching skid end sinking faster than
+                           params.crash_speed ends the step with HS_ECRASHED */
+} hs_envelope_t;
+
 typedef struct hs_options {
     const hs_airfoil_t *airfoil;  /* main-rotor section table; NULL: built-in NACA 0015 */
     const hs_fuselage_table_t *fuselage;  /* NULL: built-in scaled Bo-105 */
     unsigned components;          /* enum hs_component bits; HS_COMP_DEFAULT by default */
     int inflow;                   /* enum hs_inflow_model */
     int engine;                   /* enum hs_engine_mode */
+    hs_envelope_t envelope;       /* state envelope checked in hs_step (defaults above) */
 } hs_options_t;
 
-/* Default options: built-in airfoil, HS_COMP_DEFAULT, dynamic inflow, governed engine. */
+/* Default options: built-in airfoil, HS_COMP_DEFAULT, dynamic inflow, governed engine,
+ * the default envelope. */
 void hs_options_default(hs_options_t *opt);
 
 /* Validate p (and opt; NULL = defaults), compute derived constants, copy the
@@ -367,6 +410,7 @@ void hs_model_free(hs_model_t *m);
 const hs_params_t *hs_model_params(const hs_model_t *m);
 const hs_derived_t *hs_model_derived(const hs_model_t *m);
 int hs_model_nx(const hs_model_t *m);
+const hs_envelope_t *hs_model_envelope(const hs_model_t *m);   /* the model's envelope */
 
 /* ------------------------------------------------------------- diagnostics */
 typedef struct hs_blade_loads {
@@ -436,7 +480,9 @@ typedef struct hs_blade_kin {
     double dzeta0[3], dzeta1[3];/* dP/dzeta = dzeta0 + r dzeta1 (Eqs. 45-46) */
 } hs_blade_kin_t;
 
-/* Kinematics of blade k (0..N_b-1) at state x with the input's controls. */
+/* Kinematics of blade k (0..N_b-1) at state x with the input's controls.
+ * HS_EINVAL for NULL or k out of range, HS_ENONFINITE for a non-finite x or
+ * control, HS_EDIVERGED for a non-finite result. */
 int hs_blade_kinematics(const hs_model_t *m, const double *x, const hs_input_t *in, int k,
                         hs_blade_kin_t *out);
 
@@ -451,16 +497,69 @@ int hs_loads(const hs_model_t *m, double t, const double *x, const hs_input_t *i
  * inflow (Eq. 62); rotor speed and engine (Eqs. 70-73); actuators.  States
  * of switched-off components are held constant; the rotor azimuth always
  * integrates the rotor speed.
- * Returns HS_ENONFINITE for a non-finite state or input, HS_ESINGULAR at
- * |theta| = 90 deg (Euler-angle kinematics, Eq. 4). */
+ * Returns HS_ENONFINITE for a non-finite t, state or input; HS_EDOMAIN for
+ * x[HS_OMEGA] < 0 or |theta| = 90 deg (Euler-angle kinematics, Eq. 4);
+ * HS_EDIVERGED when a computed value (derivative or, for hs_loads, any load)
+ * is not finite; HS_ESINGULAR when the coupled blade-body system is. */
 int hs_derivative(const hs_model_t *m, double t, const double *x,
                   const hs_input_t *in, double *xdot);
 
 /* Advance x (in place) and *t by nsteps fixed RK4 steps of size dt [s].
  * dt <= 0 selects the default step hs_model_derived(m)->dt_default.
- * On error x and *t hold the last good step. */
+ * The state x is checked against the envelope first, then every step as in
+ * hs_rk4_step: HS_EENVELOPE / HS_ECRASHED at the first step that leaves it.
+ * On error x and *t hold the last good step (hs_rk4_step from there tells
+ * what left the envelope): HS_ENONFINITE for a non-finite x, input, t or dt
+ * passed in; HS_EDIVERGED when the state becomes non-finite within a step;
+ * the statuses of hs_derivative otherwise. */
 int hs_step(const hs_model_t *m, double *t, double *x, const hs_input_t *in,
             double dt, int nsteps);
+
+/* ------------------------------------------------------ envelope checks */
+/* Codes of *which for quantities derived from the state (state entries use
+ * their index, enum hs_state_index / HS_X_BLADE0 + 4 k + enum hs_blade_index). */
+enum hs_envelope_which {
+    HS_ENV_NONE = -1,        /* no violation */
+    HS_ENV_MU = -2,          /* advance ratio */
+    HS_ENV_SINK_RATE = -3    /* touchdown sink rate of a skid end [m/s] */
+};
+
+/* What left the envelope, and where. */
+typedef struct hs_violation {
+    int status;     /* HS_OK, HS_EENVELOPE, HS_ECRASHED or HS_ENONFINITE */
+    int which;      /* state index, or enum hs_envelope_which */
+    double value;   /* the offending value, in the unit of the limit: Omega [rad/s],
+                       angles [rad], mu [-], CG height above ground [m], sink rate [m/s] */
+    double limit;   /* the limit it crossed, same unit (Omega limits as rad/s) */
+    int stage;      /* where hs_step / hs_rk4_step found it: 0 the state the step
+                       starts from, 1..3 the RK4 stage state of k2..k4, 4 the step's result */
+} hs_violation_t;
+
+/* Check state x against the model's envelope (opt.envelope).  in (may be NULL:
+ * still air) gives the wind for the advance ratio.  Returns HS_OK,
+ * HS_ENONFINITE (a NaN/Inf state entry), HS_EENVELOPE or HS_ECRASHED; v (may
+ * be NULL) says which quantity, its value and the limit (v->stage = 0).
+ * HS_EINVAL for m or x NULL.  No allocation; safe from any thread. */
+int hs_envelope_check(const hs_model_t *m, const double *x, const hs_input_t *in,
+                      hs_violation_t *v);
+
+/* The envelope's fields, for bindings (group "envelope"; offsets into hs_envelope_t,
+ * kind HS_PARAM_DOUBLE or HS_PARAM_INT). */
+int hs_envelope_field_count(void);
+const hs_param_info_t *hs_envelope_field_info(int i);   /* NULL when out of range */
+
+/* Check an envelope's own rules (no NaN; Omega_min < Omega_max; beta_max,
+ * zeta_max, mu_max, theta_max > 0; h_min < +Inf).  HS_EPARAM with a message
+ * naming the field otherwise. */
+int hs_envelope_validate(const hs_envelope_t *e, char *msg, size_t msglen);
+
+/* One RK4 step of size dt > 0 from (t, x) into xnew (x is not changed), with
+ * the envelope checked at the stage states (state limits only) and at xnew
+ * (every limit).  Returns HS_OK, a status of hs_derivative, HS_ENONFINITE,
+ * HS_EENVELOPE or HS_ECRASHED; v (may be NULL) tells what and at which stage.
+ * hs_step is this in a loop; the batch steps each vehicle with it. */
+int hs_rk4_step(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
+                double dt, double *xnew, hs_violation_t *v);
 
 /* ------------------------------------------------------- trim (Section 7.1) */
 /* Revolution average of the free vehicle's derivative along the periodic
@@ -479,16 +578,18 @@ typedef struct hs_average {
  * actuator states for settle_revs revolutions (RK4, 24 steps a revolution at
  * the rotor speed of x), then average the free vehicle's derivative over one
  * more revolution.  x is advanced (to the end of the averaged revolution).
- * HS_EINVAL when the model holds the body (HS_COMP_RIGID_BODY off) or
- * x[HS_OMEGA] <= 0. */
+ * interrupt (may be NULL) is polled with ctx once per revolution.
+ * HS_EINVAL when the model holds the body (HS_COMP_RIGID_BODY off),
+ * settle_revs < 0 or x[HS_OMEGA] <= 0; HS_ENONFINITE for a non-finite x or
+ * input; HS_EDIVERGED when the march diverges; HS_EINTERRUPTED. */
 int hs_periodic_average(const hs_model_t *m, double *x, const hs_input_t *in, int settle_revs,
-                        int hold_omega, hs_average_t *avg);
+                        int hold_omega, hs_interrupt_fn interrupt, void *ctx, hs_average_t *avg);
 
 typedef struct hs_trim_spec {
     double V_ned[3];     /* inertial velocity (V_N, V_E, V_Z) in F_o, V_Z DOWN positive [m/s] */
     double pqr[3];       /* body rates [rad/s] (zero, or a steady turn) */
     double psi;          /* heading [rad] */
-    double altitude;     /* CG height above the ground [m] */
+    double altitude;     /* CG height above the ground [m], >= 0 (else HS_EINVAL) */
     double wind_E[3];    /* constant wind in F_E [m/s] */
     int autorotation;    /* 0: engine on, Omega = Omega_nom; 1: engine off, Omega solved
                             with the extra equation dOmega/dt = 0 */
@@ -499,7 +600,10 @@ typedef struct hs_trim_spec {
     double x_guess[HS_NX_MAX];
     int settle_revs;     /* revolutions of time-marching before averaging (default 8) */
     int max_iter;        /* Newton iterations (default 40) */
-    double tol;          /* on the largest averaged acceleration [m/s^2, rad/s^2] (default 1e-4) */
+    double tol;          /* on the largest averaged acceleration [m/s^2, rad/s^2] (default 1e-4);
+                            finite and > 0 */
+    hs_interrupt_fn interrupt;  /* polled once per revolution of work (NULL: never) */
+    void *interrupt_ctx;        /* its argument */
 } hs_trim_spec_t;
 
 typedef struct hs_trim_result {
@@ -522,7 +626,10 @@ typedef struct hs_trim_result {
 void hs_trim_spec_default(hs_trim_spec_t *spec);
 
 /* Newton trim.  HS_OK when the residual is below spec->tol; HS_ENOCONV with
- * the best point found (and its residuals) in res otherwise.  The Jacobian's
+ * the best point found (and its residuals) in res otherwise; HS_EINVAL for a
+ * bad spec (settle_revs, max_iter < 1, tol not finite > 0); HS_EINTERRUPTED
+ * when spec->interrupt asked to stop (polled on the caller's thread only: once
+ * per revolution of its own work, and after each Jacobian).  The Jacobian's
  * columns run concurrently on a batch thread pool made for the call (one
  * thread per CPU, at most one per unknown; results do not depend on it);
  * HS_ENOMEM when it cannot be made. */
@@ -576,7 +683,7 @@ int hs_dryden_set(hs_dryden_t *d, double altitude_m, double W20_mps);
  * above; on error *d is unchanged. */
 int hs_dryden_set_params(hs_dryden_t *d, const double sigma[3], const double L[3]);
 
-/* Current intensities and scales (either pointer may be NULL). */
+/* Current intensities and scales (any pointer may be NULL: nothing written). */
 void hs_dryden_get_params(const hs_dryden_t *d, double sigma[3], double L[3]);
 
 /* Advance the three shaping filters over dt [s] at airspeed airspeed_mps
@@ -585,28 +692,33 @@ void hs_dryden_get_params(const hs_dryden_t *d, double sigma[3], double L[3]);
  * returns the current gust without advancing; dt = +Inf draws a new,
  * independent stationary sample.  Consumes exactly 6 Gaussian samples
  * (3 polar pairs, 5 used) per call with dt > 0.
- * HS_EINVAL: NULL pointer or dt < 0; HS_ENONFINITE: NaN dt or NaN/Inf
- * airspeed.  On error the state is unchanged and gust is not written. */
+ * HS_EINVAL: NULL pointer, dt < 0, or a generator that hs_dryden_init never
+ * set up (all-zero RNG state, scales not > 0, intensities not finite >= 0);
+ * HS_ENONFINITE: NaN dt or NaN/Inf airspeed; HS_EDIVERGED: the gust overflows.
+ * On error the state is unchanged and gust is not written. */
 int hs_dryden_step(hs_dryden_t *d, double airspeed_mps, double dt, double gust[3]);
 
-/* The gust of the current state, without advancing. */
+/* The gust of the current state, without advancing (NULL pointers: no-op). */
 void hs_dryden_gust(const hs_dryden_t *d, double gust[3]);
 
 /* Rotate a turbulence-axes gust into F_E (north-east-down): chi is the
  * azimuth of the turbulence x axis (direction the mean relative wind blows
  * along the vehicle's path, i.e. the horizontal flight-path/track angle
- * relative to the air) from north, positive towards east [rad]. */
+ * relative to the air) from north, positive towards east [rad].  NULL
+ * pointers: no-op. */
 void hs_dryden_to_earth(const double gust[3], double chi, double gust_E[3]);
 
 /* ---- the RNG, exposed for tests and other stochastic components ---- */
-/* Seed a xoshiro256** state from a 64-bit seed with splitmix64. */
+/* Seed a xoshiro256** state from a 64-bit seed with splitmix64 (s NULL: no-op). */
 void hs_rng_seed(uint64_t s[4], uint64_t seed);
-/* Next 64-bit output of xoshiro256**. */
+/* Next 64-bit output of xoshiro256** (s NULL: 0). */
 uint64_t hs_rng_next(uint64_t s[4]);
 /* Uniform double in [0, 1) from the top 53 bits. */
 double hs_rng_uniform(uint64_t s[4]);
-/* Two independent standard normal samples (Marsaglia's polar method). */
-void hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
+/* Two independent standard normal samples (Marsaglia's polar method).
+ * HS_EINVAL (and NaN samples) for NULL pointers or the all-zero state of a
+ * never-seeded generator, which would make the rejection loop endless. */
+int hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
 
 
 /* ------------------------------------------------------- batched stepping
@@ -640,7 +752,8 @@ int hs_batch_threads(const hs_batch_t *b);  /* threads in use (the caller's incl
 double *hs_batch_state(hs_batch_t *b);      /* (n, nx) row-major, writable */
 double *hs_batch_time(hs_batch_t *b);       /* (n) [s], writable */
 const int *hs_batch_status(const hs_batch_t *b); /* (n) enum hs_status */
-const int *hs_batch_which(const hs_batch_t *b);  /* (n) failing state index or -1 */
+const int *hs_batch_which(const hs_batch_t *b);  /* (n) failing state index, a negative
+                                                    enum hs_envelope_which code, or -1 */
 
 /* Advance every running vehicle by nsteps >= 0 RK4 steps of dt [s] (dt <= 0:
  * the model's dt_default) with its inputs held over the call.  Inputs, row i
@@ -679,18 +792,21 @@ int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const doubl
                               hs_average_t *avg, int *status);
 
 /* ------------------------------------------------------------ frames, maths */
-/* T_ob of Eq. 5 (body -> F_o), row-major. */
+/* T_ob of Eq. 5 (body -> F_o), row-major (T NULL: no-op). */
 void hs_T_ob(double phi, double theta, double psi, double T[9]);
 
 /* Eigenvalues (wr + i wi) and right eigenvectors of the n x n row-major A
  * (LAPACKE dgeev; A is overwritten), n <= 64.  vr (n x n, row-major, may be
  * NULL): column j is the eigenvector of eigenvalue j; for a complex pair
- * (j, j+1) columns j and j+1 hold its real and imaginary parts. */
+ * (j, j+1) columns j and j+1 hold its real and imaginary parts.
+ * HS_ENONFINITE for a non-finite A, HS_EDIVERGED for a non-finite result. */
 int hs_linalg_eig(int n, double *A, double *wr, double *wi, double *vr);
 
 /* Solve A X = B for X (LAPACKE dgesv), n <= 64, nrhs <= 64.  A is n x n
  * row-major and is overwritten by its LU factors; B is n x nrhs row-major and
- * is overwritten by X.  HS_ESINGULAR for a singular A.  No allocation. */
+ * is overwritten by X.  HS_ENONFINITE for a non-finite A or B; HS_ESINGULAR
+ * for a singular A, or when X is not finite (A numerically singular for B).
+ * No allocation. */
 int hs_linalg_solve(int n, int nrhs, double *A, double *B);
 
 #ifdef __cplusplus

@@ -54,7 +54,7 @@ int main(void)
     const int nx = hs_model_nx(m);
     for (int i = 0; i < nx; ++i) x[i] = res.x[i];
     hs_average_t avg;
-    st = hs_periodic_average(m, x, &in, 2, 1, &avg);
+    st = hs_periodic_average(m, x, &in, 2, 1, NULL, NULL, &avg);
     CHECK(st == HS_OK, "periodic average");
     double amax = 0.0;
     for (int i = HS_P; i <= HS_R; ++i) amax = fmax(amax, fabs(avg.xdot[i]));
@@ -62,7 +62,7 @@ int main(void)
     CHECK(fabs(avg.thrust - res.thrust) < 1e-3 * res.thrust, "average thrust = trim thrust");
     /* rotor speed 0 is rejected */
     x[HS_OMEGA] = 0.0;
-    CHECK(hs_periodic_average(m, x, &in, 2, 1, &avg) == HS_EINVAL, "Omega = 0 rejected");
+    CHECK(hs_periodic_average(m, x, &in, 2, 1, NULL, NULL, &avg) == HS_EINVAL, "Omega = 0 rejected");
 
     /* blade kinematics: the two blades are pi apart; the blade frame is orthonormal */
     hs_blade_kin_t k0, k1;
