@@ -524,6 +524,74 @@ NOTEBOOKS.update({"05_autorotation.ipynb": AUTOROTATION, "06_linear_models.ipynb
                   "07_bo105_validation.ipynb": BO105, "08_sweeps_and_model_variants.ipynb": SWEEPS})
 
 
+HV = [
+    ("markdown", """# The T-REX's height-velocity diagram: a Monte-Carlo study on Ray
+
+An engine failure at every (height, forward speed) point of a 50 x 41 grid
+(2050 cases, heights 0.5-60 m, speeds 0-20 m/s), each flown down by the
+scripted autorotation controller (`helisim.envs.baselines.ScriptedAutorotation`:
+rotor-speed hold with collective, glide-speed hold with LQR cyclic, flare,
+cushion) in the `Autorotation-v0` environment, no wind or turbulence. The
+study was run by `python examples/hv_diagram.py` with `helisim.distributed`
+on a local Ray (two workers, one `helisim.Batch` of 128 vehicles per chunk;
+147 s on the project's loaded 2-core machine). Here we load its table, plot
+it, recompute a few of its cases live to check they reproduce exactly, and
+compare the shape with published height-velocity diagrams."""),
+    ("code", """from pathlib import Path
+import numpy as np
+import pandas as pd
+import matplotlib.pyplot as plt
+from helisim import distributed as hd
+from helisim.studies import engine_failure_chunk
+
+table = pd.read_csv(Path("..") / "examples" / "results" / "hv_diagram.csv", index_col="case")
+print(len(table), "cases; success rate", round(table.success.mean(), 3))
+print(table.groupby("reason").size())
+h, v = np.unique(table.height), np.unique(table.speed)
+ok = table.pivot(index="height", columns="speed", values="success").reindex(index=h, columns=v)
+fig, ax = plt.subplots(figsize=(7, 4.5))
+ax.pcolormesh(v, h, ok.to_numpy(float), cmap="RdYlGn", vmin=0, vmax=1, shading="nearest")
+ax.set_yscale("log"); ax.set_xlabel("forward speed at the failure [m/s]")
+ax.set_ylabel("CG height at the failure [m]"); ax.set_title("green: lands; red: crash")
+fig.tight_layout()"""),
+    ("markdown", """## The table reproduces
+
+A chunk is a deterministic C batch run: recomputing a sample of the study's
+cases (serially here, in one `Batch`) gives the stored outcomes exactly."""),
+    ("code", """sample = table.iloc[::173][["height", "speed", "seed"]]
+again = hd.run_study(sample, engine_failure_chunk, {}, chunk_size=len(sample), backend="serial",
+                     progress=False).table
+assert list(again.success) == list(table.loc[sample.index, "success"])
+assert list(again.reason) == list(table.loc[sample.index, "reason"])
+np.testing.assert_allclose(again.Omega_min, table.loc[sample.index, "Omega_min"], rtol=1e-9)
+again[["height", "speed", "success", "reason", "sink_rate"]]"""),
+    ("markdown", """## Compared with published height-velocity diagrams
+
+Published diagrams (FAA Rotorcraft Flying Handbook, Ch. 11; Johnson,
+*Rotorcraft Aeromechanics*, Sect. 11.8) have two avoid regions: a *low-speed
+knee* at intermediate heights, where a hovering failure is too high to cushion
+on the rotor's stored energy and too low to build up autorotative descent and
+flare; and a *high-speed, low-altitude* region, where there is no height to
+flare the speed away before the skids touch. Everything above the knee and
+outside the low corner is safe. The T-REX's diagram has the same two regions.
+Its knee top lies near 30 m, about 30 rotor radii, and published full-scale
+knees sit near 100-150 m, roughly 15-25 radii. The model's knee is higher in
+radii; its scripted controller is simpler than a pilot. The asserts below check
+the shape, not published numbers: no T-REX diagram has been published."""),
+    ("code", """hover = table[table.speed == 0.0].sort_values("height")
+crash_h = hover.height[~hover.success.astype(bool)]
+print("hover failures crash between %.1f and %.1f m" % (crash_h.min(), crash_h.max()))
+# low-speed knee: a hovering failure crashes at intermediate heights, lands below and above
+assert hover.success.iloc[0] and hover.success.iloc[-1] and 5.0 < crash_h.min() < crash_h.max() < 40.0
+# the knee closes with speed: at 10 m/s every height above 5 m lands
+fast = table[np.isclose(table.speed, 10.0)]
+assert fast[fast.height > 5.0].success.all()
+# high-speed corner: low failures at 10-20 m/s crash (too fast to flare), at hover they land
+low = table[table.height < 1.5]
+assert not low[low.speed >= 10.0].success.any() and low[low.speed == 0.0].success.all()"""),
+]
+NOTEBOOKS["09_height_velocity.ipynb"] = HV
+
 def render(cells) -> str:
     nb = build(cells)
     # stable cell ids so that regeneration is reproducible
