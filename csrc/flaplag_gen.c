@@ -11,6 +11,7 @@
  */
 #include "flaplag_gen.h"
 #include <math.h>
+#include <stddef.h>
 
 /* Structured kinematic pieces of one blade (see tools/derive_flaplag.py):
  *   HP     = P0 + r P1                      (position wrt hub centre, F_HB)
@@ -25,7 +26,20 @@ typedef struct hs_fl_pieces {
     double g0[7][3], g1[7][3];
 } hs_fl_pieces_t;
 
-static void hs_fl_compute_pieces(const hs_flaplag_in_t *in, hs_fl_pieces_t *k)
+void hs_flaplag_trig(const hs_flaplag_in_t *in, hs_fl_trig_t *sc)
+{
+    sc->s_psi = sin(in->psi);
+    sc->c_psi = cos(in->psi);
+    sc->s_theta = sin(in->theta);
+    sc->c_theta = cos(in->theta);
+    sc->s_beta = sin(in->beta);
+    sc->c_beta = cos(in->beta);
+    sc->s_zeta = sin(in->zeta);
+    sc->c_zeta = cos(in->zeta);
+}
+
+static void hs_fl_compute_pieces(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,
+                                 hs_fl_pieces_t *k)
 {
     const double e_P = in->e_P;
     const double e_L = in->e_L;
@@ -41,14 +55,14 @@ static void hs_fl_compute_pieces(const hs_flaplag_in_t *in, hs_fl_pieces_t *k)
     const double q = in->q;
     const double r = in->r;
     const double Omega = in->Omega;
-    const double s_psi = sin(in->psi);
-    const double c_psi = cos(in->psi);
-    const double s_theta = sin(in->theta);
-    const double c_theta = cos(in->theta);
-    const double s_beta = sin(in->beta);
-    const double c_beta = cos(in->beta);
-    const double s_zeta = sin(in->zeta);
-    const double c_zeta = cos(in->zeta);
+    const double s_psi = sc->s_psi;
+    const double c_psi = sc->c_psi;
+    const double s_theta = sc->s_theta;
+    const double c_theta = sc->c_theta;
+    const double s_beta = sc->s_beta;
+    const double c_beta = sc->c_beta;
+    const double s_zeta = sc->s_zeta;
+    const double c_zeta = sc->c_zeta;
     const double t0 = c_psi*c_zeta;
     const double t1 = s_psi*s_zeta;
     const double t2 = c_theta*t1;
@@ -203,9 +217,9 @@ static void hs_fl_compute_pieces(const hs_flaplag_in_t *in, hs_fl_pieces_t *k)
     k->g1[6][2] = 0.0;
 }
 
-void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out)
+static void hs_fl_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,
+                        const hs_fl_pieces_t *k, hs_flaplag_out_t *out)
 {
-    hs_fl_pieces_t k;
     const double e_F = in->e_F;
     const double M_bl = in->M_bl;
     const double C0 = in->C0;
@@ -219,29 +233,28 @@ void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out)
     const double qdot = in->qdot;
     const double rdot = in->rdot;
     const double Omegadot = in->Omegadot;
-    const double c_beta = cos(in->beta);
+    const double c_beta = sc->c_beta;
     double Wb0[3], Wb1[3], Wz0[3], Wz1[3], ar0[3], ar1[3];
-    hs_fl_compute_pieces(in, &k);
     /* weights: int (d0 + r d1)(1, r) dm for d = dP/dbeta (Wb) and dP/dzeta (Wz) */
-    Wb0[0] = C0*k.dB1[0];
-    Wb0[1] = C0*k.dB1[1];
-    Wb0[2] = C0*k.dB1[2];
-    Wb1[0] = I_beta*k.dB1[0];
-    Wb1[1] = I_beta*k.dB1[1];
-    Wb1[2] = I_beta*k.dB1[2];
-    Wz0[0] = C0*k.dZ1[0] + M_bl*k.dZ0[0];
-    Wz0[1] = C0*k.dZ1[1] + M_bl*k.dZ0[1];
-    Wz0[2] = C0*k.dZ1[2] + M_bl*k.dZ0[2];
-    Wz1[0] = C0*k.dZ0[0] + I_beta*k.dZ1[0];
-    Wz1[1] = C0*k.dZ0[1] + I_beta*k.dZ1[1];
-    Wz1[2] = C0*k.dZ0[2] + I_beta*k.dZ1[2];
+    Wb0[0] = C0*k->dB1[0];
+    Wb0[1] = C0*k->dB1[1];
+    Wb0[2] = C0*k->dB1[2];
+    Wb1[0] = I_beta*k->dB1[0];
+    Wb1[1] = I_beta*k->dB1[1];
+    Wb1[2] = I_beta*k->dB1[2];
+    Wz0[0] = C0*k->dZ1[0] + M_bl*k->dZ0[0];
+    Wz0[1] = C0*k->dZ1[1] + M_bl*k->dZ0[1];
+    Wz0[2] = C0*k->dZ1[2] + M_bl*k->dZ0[2];
+    Wz1[0] = C0*k->dZ0[0] + I_beta*k->dZ1[0];
+    Wz1[1] = C0*k->dZ0[1] + I_beta*k->dZ1[1];
+    Wz1[2] = C0*k->dZ0[2] + I_beta*k->dZ1[2];
     /* rate part of a common to both equations (centrifugal, body motion, quadratic rates) */
-    ar0[0] = k.a_c0[0] + k.a_zz0[0]*zeta_dot*zeta_dot;
-    ar0[1] = k.a_c0[1] + k.a_zz0[1]*zeta_dot*zeta_dot;
-    ar0[2] = k.a_c0[2] + k.a_zz0[2]*zeta_dot*zeta_dot;
-    ar1[0] = beta_dot*beta_dot*k.a_bb1[0] + beta_dot*k.a_bz1[0]*zeta_dot + k.a_c1[0] + k.a_zz1[0]*zeta_dot*zeta_dot;
-    ar1[1] = beta_dot*beta_dot*k.a_bb1[1] + beta_dot*k.a_bz1[1]*zeta_dot + k.a_c1[1] + k.a_zz1[1]*zeta_dot*zeta_dot;
-    ar1[2] = beta_dot*beta_dot*k.a_bb1[2] + beta_dot*k.a_bz1[2]*zeta_dot + k.a_c1[2] + k.a_zz1[2]*zeta_dot*zeta_dot;
+    ar0[0] = k->a_c0[0] + k->a_zz0[0]*zeta_dot*zeta_dot;
+    ar0[1] = k->a_c0[1] + k->a_zz0[1]*zeta_dot*zeta_dot;
+    ar0[2] = k->a_c0[2] + k->a_zz0[2]*zeta_dot*zeta_dot;
+    ar1[0] = beta_dot*beta_dot*k->a_bb1[0] + beta_dot*k->a_bz1[0]*zeta_dot + k->a_c1[0] + k->a_zz1[0]*zeta_dot*zeta_dot;
+    ar1[1] = beta_dot*beta_dot*k->a_bb1[1] + beta_dot*k->a_bz1[1]*zeta_dot + k->a_c1[1] + k->a_zz1[1]*zeta_dot*zeta_dot;
+    ar1[2] = beta_dot*beta_dot*k->a_bb1[2] + beta_dot*k->a_bz1[2]*zeta_dot + k->a_c1[2] + k->a_zz1[2]*zeta_dot*zeta_dot;
     /* mass matrix (closed form; equal to the structured integral, checked in the generator) */
     out->A11 = I_beta;
     out->A12 = 0.0;
@@ -251,103 +264,130 @@ void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out)
     out->G1[0] = Wb0[0];
     out->G1[1] = Wb0[1];
     out->G1[2] = Wb0[2];
-    out->G1[3] = Wb0[1]*k.g0[3][1] + Wb0[2]*k.g0[3][2] + Wb1[1]*k.g1[3][1] + Wb1[2]*k.g1[3][2];
-    out->G1[4] = Wb0[0]*k.g0[4][0] + Wb0[2]*k.g0[4][2] + Wb1[0]*k.g1[4][0] + Wb1[2]*k.g1[4][2];
-    out->G1[5] = Wb0[0]*k.g0[5][0] + Wb0[1]*k.g0[5][1] + Wb1[0]*k.g1[5][0] + Wb1[1]*k.g1[5][1];
-    out->G1[6] = Wb0[0]*k.g0[6][0] + Wb0[1]*k.g0[6][1] + Wb1[0]*k.g1[6][0] + Wb1[1]*k.g1[6][1];
+    out->G1[3] = Wb0[1]*k->g0[3][1] + Wb0[2]*k->g0[3][2] + Wb1[1]*k->g1[3][1] + Wb1[2]*k->g1[3][2];
+    out->G1[4] = Wb0[0]*k->g0[4][0] + Wb0[2]*k->g0[4][2] + Wb1[0]*k->g1[4][0] + Wb1[2]*k->g1[4][2];
+    out->G1[5] = Wb0[0]*k->g0[5][0] + Wb0[1]*k->g0[5][1] + Wb1[0]*k->g1[5][0] + Wb1[1]*k->g1[5][1];
+    out->G1[6] = Wb0[0]*k->g0[6][0] + Wb0[1]*k->g0[6][1] + Wb1[0]*k->g1[6][0] + Wb1[1]*k->g1[6][1];
     out->G2[0] = Wz0[0];
     out->G2[1] = Wz0[1];
     out->G2[2] = Wz0[2];
-    out->G2[3] = Wz0[1]*k.g0[3][1] + Wz0[2]*k.g0[3][2] + Wz1[1]*k.g1[3][1] + Wz1[2]*k.g1[3][2];
-    out->G2[4] = Wz0[0]*k.g0[4][0] + Wz0[2]*k.g0[4][2] + Wz1[0]*k.g1[4][0] + Wz1[2]*k.g1[4][2];
-    out->G2[5] = Wz0[0]*k.g0[5][0] + Wz0[1]*k.g0[5][1] + Wz1[0]*k.g1[5][0] + Wz1[1]*k.g1[5][1];
-    out->G2[6] = Wz0[0]*k.g0[6][0] + Wz0[1]*k.g0[6][1] + Wz1[0]*k.g1[6][0] + Wz1[1]*k.g1[6][1];
+    out->G2[3] = Wz0[1]*k->g0[3][1] + Wz0[2]*k->g0[3][2] + Wz1[1]*k->g1[3][1] + Wz1[2]*k->g1[3][2];
+    out->G2[4] = Wz0[0]*k->g0[4][0] + Wz0[2]*k->g0[4][2] + Wz1[0]*k->g1[4][0] + Wz1[2]*k->g1[4][2];
+    out->G2[5] = Wz0[0]*k->g0[5][0] + Wz0[1]*k->g0[5][1] + Wz1[0]*k->g1[5][0] + Wz1[1]*k->g1[5][1];
+    out->G2[6] = Wz0[0]*k->g0[6][0] + Wz0[1]*k->g0[6][1] + Wz1[0]*k->g1[6][0] + Wz1[1]*k->g1[6][1];
     /* gyroscopic coefficients (the beta_dot-linear part of LHS_beta and the
        zeta_dot-linear part of LHS_zeta vanish identically: skew symmetry) */
-    out->B12 = Wb0[0]*k.a_z0[0] + Wb0[1]*k.a_z0[1] + Wb0[2]*k.a_z0[2] + Wb1[0]*k.a_z1[0] + Wb1[1]*k.a_z1[1] + Wb1[2]*k.a_z1[2];
-    out->B21 = Wz1[0]*k.a_b1[0] + Wz1[1]*k.a_b1[1] + Wz1[2]*k.a_b1[2];
+    out->B12 = Wb0[0]*k->a_z0[0] + Wb0[1]*k->a_z0[1] + Wb0[2]*k->a_z0[2] + Wb1[0]*k->a_z1[0] + Wb1[1]*k->a_z1[1] + Wb1[2]*k->a_z1[2];
+    out->B21 = Wz1[0]*k->a_b1[0] + Wz1[1]*k->a_b1[1] + Wz1[2]*k->a_b1[2];
     /* everything else, with the supplied accelerations */
     out->F1 = Omegadot*out->G1[6] + Wb0[0]*ar0[0] + Wb0[1]*ar0[1] + Wb0[2]*ar0[2] + Wb1[0]*ar1[0] + Wb1[1]*ar1[1] + Wb1[2]*ar1[2] + out->G1[0]*udot + out->G1[1]*vdot + out->G1[2]*wdot + out->G1[3]*pdot + out->G1[4]*qdot + out->G1[5]*rdot;
     out->F2 = Omegadot*out->G2[6] + Wz0[0]*ar0[0] + Wz0[1]*ar0[1] + Wz0[2]*ar0[2] + Wz1[0]*ar1[0] + Wz1[1]*ar1[1] + Wz1[2]*ar1[2] + out->G2[0]*udot + out->G2[1]*vdot + out->G2[2]*wdot + out->G2[3]*pdot + out->G2[4]*qdot + out->G2[5]*rdot;
 }
 
-void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out)
+static void hs_fl_inertia(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,
+                          const hs_fl_pieces_t *k, hs_blade_inertia_t *out)
 {
-    hs_fl_pieces_t k;
     const double M_bl = in->M_bl;
     const double C0 = in->C0;
     const double I_beta = in->I_beta;
     const double beta_dot = in->beta_dot;
     const double zeta_dot = in->zeta_dot;
+    (void)sc;   /* the load's assembly uses no angle directly */
     double ar0[3], ar1[3];
-    hs_fl_compute_pieces(in, &k);
     /* rate part of the inertial acceleration a = ar0 + r ar1 (accelerations zero) */
-    ar0[0] = k.a_c0[0] + k.a_z0[0]*zeta_dot + k.a_zz0[0]*zeta_dot*zeta_dot;
-    ar0[1] = k.a_c0[1] + k.a_z0[1]*zeta_dot + k.a_zz0[1]*zeta_dot*zeta_dot;
-    ar0[2] = k.a_c0[2] + k.a_z0[2]*zeta_dot + k.a_zz0[2]*zeta_dot*zeta_dot;
-    ar1[0] = beta_dot*beta_dot*k.a_bb1[0] + beta_dot*k.a_b1[0] + beta_dot*k.a_bz1[0]*zeta_dot + k.a_c1[0] + k.a_z1[0]*zeta_dot + k.a_zz1[0]*zeta_dot*zeta_dot;
-    ar1[1] = beta_dot*beta_dot*k.a_bb1[1] + beta_dot*k.a_b1[1] + beta_dot*k.a_bz1[1]*zeta_dot + k.a_c1[1] + k.a_z1[1]*zeta_dot + k.a_zz1[1]*zeta_dot*zeta_dot;
-    ar1[2] = beta_dot*beta_dot*k.a_bb1[2] + beta_dot*k.a_b1[2] + beta_dot*k.a_bz1[2]*zeta_dot + k.a_c1[2] + k.a_z1[2]*zeta_dot + k.a_zz1[2]*zeta_dot*zeta_dot;
+    ar0[0] = k->a_c0[0] + k->a_z0[0]*zeta_dot + k->a_zz0[0]*zeta_dot*zeta_dot;
+    ar0[1] = k->a_c0[1] + k->a_z0[1]*zeta_dot + k->a_zz0[1]*zeta_dot*zeta_dot;
+    ar0[2] = k->a_c0[2] + k->a_z0[2]*zeta_dot + k->a_zz0[2]*zeta_dot*zeta_dot;
+    ar1[0] = beta_dot*beta_dot*k->a_bb1[0] + beta_dot*k->a_b1[0] + beta_dot*k->a_bz1[0]*zeta_dot + k->a_c1[0] + k->a_z1[0]*zeta_dot + k->a_zz1[0]*zeta_dot*zeta_dot;
+    ar1[1] = beta_dot*beta_dot*k->a_bb1[1] + beta_dot*k->a_b1[1] + beta_dot*k->a_bz1[1]*zeta_dot + k->a_c1[1] + k->a_z1[1]*zeta_dot + k->a_zz1[1]*zeta_dot*zeta_dot;
+    ar1[2] = beta_dot*beta_dot*k->a_bb1[2] + beta_dot*k->a_b1[2] + beta_dot*k->a_bz1[2]*zeta_dot + k->a_c1[2] + k->a_z1[2]*zeta_dot + k->a_zz1[2]*zeta_dot*zeta_dot;
     /* (int a dm, int HP x a dm about the hub centre) of the rate part, then per unit
        acceleration (udot, vdot, wdot, pdot, qdot, rdot, Omegadot, beta_ddot, zeta_ddot) */
     out->L0[0] = C0*ar1[0] + M_bl*ar0[0];
     out->L0[1] = C0*ar1[1] + M_bl*ar0[1];
     out->L0[2] = C0*ar1[2] + M_bl*ar0[2];
-    out->L0[3] = -C0*ar0[1]*k.P1[2] + C0*ar0[2]*k.P1[1] - C0*ar1[1]*k.P0[2] + C0*ar1[2]*k.P0[1] - I_beta*ar1[1]*k.P1[2] + I_beta*ar1[2]*k.P1[1] - M_bl*ar0[1]*k.P0[2] + M_bl*ar0[2]*k.P0[1];
-    out->L0[4] = C0*ar0[0]*k.P1[2] - C0*ar0[2]*k.P1[0] + C0*ar1[0]*k.P0[2] - C0*ar1[2]*k.P0[0] + I_beta*ar1[0]*k.P1[2] - I_beta*ar1[2]*k.P1[0] + M_bl*ar0[0]*k.P0[2] - M_bl*ar0[2]*k.P0[0];
-    out->L0[5] = -C0*ar0[0]*k.P1[1] + C0*ar0[1]*k.P1[0] - C0*ar1[0]*k.P0[1] + C0*ar1[1]*k.P0[0] - I_beta*ar1[0]*k.P1[1] + I_beta*ar1[1]*k.P1[0] - M_bl*ar0[0]*k.P0[1] + M_bl*ar0[1]*k.P0[0];
+    out->L0[3] = -C0*ar0[1]*k->P1[2] + C0*ar0[2]*k->P1[1] - C0*ar1[1]*k->P0[2] + C0*ar1[2]*k->P0[1] - I_beta*ar1[1]*k->P1[2] + I_beta*ar1[2]*k->P1[1] - M_bl*ar0[1]*k->P0[2] + M_bl*ar0[2]*k->P0[1];
+    out->L0[4] = C0*ar0[0]*k->P1[2] - C0*ar0[2]*k->P1[0] + C0*ar1[0]*k->P0[2] - C0*ar1[2]*k->P0[0] + I_beta*ar1[0]*k->P1[2] - I_beta*ar1[2]*k->P1[0] + M_bl*ar0[0]*k->P0[2] - M_bl*ar0[2]*k->P0[0];
+    out->L0[5] = -C0*ar0[0]*k->P1[1] + C0*ar0[1]*k->P1[0] - C0*ar1[0]*k->P0[1] + C0*ar1[1]*k->P0[0] - I_beta*ar1[0]*k->P1[1] + I_beta*ar1[1]*k->P1[0] - M_bl*ar0[0]*k->P0[1] + M_bl*ar0[1]*k->P0[0];
     out->Lacc[0][0] = M_bl;
     out->Lacc[0][1] = 0;
     out->Lacc[0][2] = 0;
     out->Lacc[0][3] = 0;
-    out->Lacc[0][4] = C0*k.P1[2] + M_bl*k.P0[2];
-    out->Lacc[0][5] = -C0*k.P1[1] - M_bl*k.P0[1];
+    out->Lacc[0][4] = C0*k->P1[2] + M_bl*k->P0[2];
+    out->Lacc[0][5] = -C0*k->P1[1] - M_bl*k->P0[1];
     out->Lacc[1][0] = 0;
     out->Lacc[1][1] = M_bl;
     out->Lacc[1][2] = 0;
-    out->Lacc[1][3] = -C0*k.P1[2] - M_bl*k.P0[2];
+    out->Lacc[1][3] = -C0*k->P1[2] - M_bl*k->P0[2];
     out->Lacc[1][4] = 0;
-    out->Lacc[1][5] = C0*k.P1[0] + M_bl*k.P0[0];
+    out->Lacc[1][5] = C0*k->P1[0] + M_bl*k->P0[0];
     out->Lacc[2][0] = 0;
     out->Lacc[2][1] = 0;
     out->Lacc[2][2] = M_bl;
-    out->Lacc[2][3] = C0*k.P1[1] + M_bl*k.P0[1];
-    out->Lacc[2][4] = -C0*k.P1[0] - M_bl*k.P0[0];
+    out->Lacc[2][3] = C0*k->P1[1] + M_bl*k->P0[1];
+    out->Lacc[2][4] = -C0*k->P1[0] - M_bl*k->P0[0];
     out->Lacc[2][5] = 0;
     out->Lacc[3][0] = 0;
-    out->Lacc[3][1] = C0*k.g1[3][1] + M_bl*k.g0[3][1];
-    out->Lacc[3][2] = C0*k.g1[3][2] + M_bl*k.g0[3][2];
-    out->Lacc[3][3] = C0*k.P0[1]*k.g1[3][2] - C0*k.P0[2]*k.g1[3][1] + C0*k.P1[1]*k.g0[3][2] - C0*k.P1[2]*k.g0[3][1] + I_beta*k.P1[1]*k.g1[3][2] - I_beta*k.P1[2]*k.g1[3][1] + M_bl*k.P0[1]*k.g0[3][2] - M_bl*k.P0[2]*k.g0[3][1];
-    out->Lacc[3][4] = -C0*k.P0[0]*k.g1[3][2] - C0*k.P1[0]*k.g0[3][2] - I_beta*k.P1[0]*k.g1[3][2] - M_bl*k.P0[0]*k.g0[3][2];
-    out->Lacc[3][5] = C0*k.P0[0]*k.g1[3][1] + C0*k.P1[0]*k.g0[3][1] + I_beta*k.P1[0]*k.g1[3][1] + M_bl*k.P0[0]*k.g0[3][1];
-    out->Lacc[4][0] = C0*k.g1[4][0] + M_bl*k.g0[4][0];
+    out->Lacc[3][1] = C0*k->g1[3][1] + M_bl*k->g0[3][1];
+    out->Lacc[3][2] = C0*k->g1[3][2] + M_bl*k->g0[3][2];
+    out->Lacc[3][3] = C0*k->P0[1]*k->g1[3][2] - C0*k->P0[2]*k->g1[3][1] + C0*k->P1[1]*k->g0[3][2] - C0*k->P1[2]*k->g0[3][1] + I_beta*k->P1[1]*k->g1[3][2] - I_beta*k->P1[2]*k->g1[3][1] + M_bl*k->P0[1]*k->g0[3][2] - M_bl*k->P0[2]*k->g0[3][1];
+    out->Lacc[3][4] = -C0*k->P0[0]*k->g1[3][2] - C0*k->P1[0]*k->g0[3][2] - I_beta*k->P1[0]*k->g1[3][2] - M_bl*k->P0[0]*k->g0[3][2];
+    out->Lacc[3][5] = C0*k->P0[0]*k->g1[3][1] + C0*k->P1[0]*k->g0[3][1] + I_beta*k->P1[0]*k->g1[3][1] + M_bl*k->P0[0]*k->g0[3][1];
+    out->Lacc[4][0] = C0*k->g1[4][0] + M_bl*k->g0[4][0];
     out->Lacc[4][1] = 0;
-    out->Lacc[4][2] = C0*k.g1[4][2] + M_bl*k.g0[4][2];
-    out->Lacc[4][3] = C0*k.P0[1]*k.g1[4][2] + C0*k.P1[1]*k.g0[4][2] + I_beta*k.P1[1]*k.g1[4][2] + M_bl*k.P0[1]*k.g0[4][2];
-    out->Lacc[4][4] = -C0*k.P0[0]*k.g1[4][2] + C0*k.P0[2]*k.g1[4][0] - C0*k.P1[0]*k.g0[4][2] + C0*k.P1[2]*k.g0[4][0] - I_beta*k.P1[0]*k.g1[4][2] + I_beta*k.P1[2]*k.g1[4][0] - M_bl*k.P0[0]*k.g0[4][2] + M_bl*k.P0[2]*k.g0[4][0];
-    out->Lacc[4][5] = -C0*k.P0[1]*k.g1[4][0] - C0*k.P1[1]*k.g0[4][0] - I_beta*k.P1[1]*k.g1[4][0] - M_bl*k.P0[1]*k.g0[4][0];
-    out->Lacc[5][0] = C0*k.g1[5][0] + M_bl*k.g0[5][0];
-    out->Lacc[5][1] = C0*k.g1[5][1] + M_bl*k.g0[5][1];
+    out->Lacc[4][2] = C0*k->g1[4][2] + M_bl*k->g0[4][2];
+    out->Lacc[4][3] = C0*k->P0[1]*k->g1[4][2] + C0*k->P1[1]*k->g0[4][2] + I_beta*k->P1[1]*k->g1[4][2] + M_bl*k->P0[1]*k->g0[4][2];
+    out->Lacc[4][4] = -C0*k->P0[0]*k->g1[4][2] + C0*k->P0[2]*k->g1[4][0] - C0*k->P1[0]*k->g0[4][2] + C0*k->P1[2]*k->g0[4][0] - I_beta*k->P1[0]*k->g1[4][2] + I_beta*k->P1[2]*k->g1[4][0] - M_bl*k->P0[0]*k->g0[4][2] + M_bl*k->P0[2]*k->g0[4][0];
+    out->Lacc[4][5] = -C0*k->P0[1]*k->g1[4][0] - C0*k->P1[1]*k->g0[4][0] - I_beta*k->P1[1]*k->g1[4][0] - M_bl*k->P0[1]*k->g0[4][0];
+    out->Lacc[5][0] = C0*k->g1[5][0] + M_bl*k->g0[5][0];
+    out->Lacc[5][1] = C0*k->g1[5][1] + M_bl*k->g0[5][1];
     out->Lacc[5][2] = 0;
-    out->Lacc[5][3] = -C0*k.P0[2]*k.g1[5][1] - C0*k.P1[2]*k.g0[5][1] - I_beta*k.P1[2]*k.g1[5][1] - M_bl*k.P0[2]*k.g0[5][1];
-    out->Lacc[5][4] = C0*k.P0[2]*k.g1[5][0] + C0*k.P1[2]*k.g0[5][0] + I_beta*k.P1[2]*k.g1[5][0] + M_bl*k.P0[2]*k.g0[5][0];
-    out->Lacc[5][5] = C0*k.P0[0]*k.g1[5][1] - C0*k.P0[1]*k.g1[5][0] + C0*k.P1[0]*k.g0[5][1] - C0*k.P1[1]*k.g0[5][0] + I_beta*k.P1[0]*k.g1[5][1] - I_beta*k.P1[1]*k.g1[5][0] + M_bl*k.P0[0]*k.g0[5][1] - M_bl*k.P0[1]*k.g0[5][0];
-    out->Lacc[6][0] = C0*k.g1[6][0] + M_bl*k.g0[6][0];
-    out->Lacc[6][1] = C0*k.g1[6][1] + M_bl*k.g0[6][1];
+    out->Lacc[5][3] = -C0*k->P0[2]*k->g1[5][1] - C0*k->P1[2]*k->g0[5][1] - I_beta*k->P1[2]*k->g1[5][1] - M_bl*k->P0[2]*k->g0[5][1];
+    out->Lacc[5][4] = C0*k->P0[2]*k->g1[5][0] + C0*k->P1[2]*k->g0[5][0] + I_beta*k->P1[2]*k->g1[5][0] + M_bl*k->P0[2]*k->g0[5][0];
+    out->Lacc[5][5] = C0*k->P0[0]*k->g1[5][1] - C0*k->P0[1]*k->g1[5][0] + C0*k->P1[0]*k->g0[5][1] - C0*k->P1[1]*k->g0[5][0] + I_beta*k->P1[0]*k->g1[5][1] - I_beta*k->P1[1]*k->g1[5][0] + M_bl*k->P0[0]*k->g0[5][1] - M_bl*k->P0[1]*k->g0[5][0];
+    out->Lacc[6][0] = C0*k->g1[6][0] + M_bl*k->g0[6][0];
+    out->Lacc[6][1] = C0*k->g1[6][1] + M_bl*k->g0[6][1];
     out->Lacc[6][2] = 0;
-    out->Lacc[6][3] = -C0*k.P0[2]*k.g1[6][1] - C0*k.P1[2]*k.g0[6][1] - I_beta*k.P1[2]*k.g1[6][1] - M_bl*k.P0[2]*k.g0[6][1];
-    out->Lacc[6][4] = C0*k.P0[2]*k.g1[6][0] + C0*k.P1[2]*k.g0[6][0] + I_beta*k.P1[2]*k.g1[6][0] + M_bl*k.P0[2]*k.g0[6][0];
-    out->Lacc[6][5] = C0*k.P0[0]*k.g1[6][1] - C0*k.P0[1]*k.g1[6][0] + C0*k.P1[0]*k.g0[6][1] - C0*k.P1[1]*k.g0[6][0] + I_beta*k.P1[0]*k.g1[6][1] - I_beta*k.P1[1]*k.g1[6][0] + M_bl*k.P0[0]*k.g0[6][1] - M_bl*k.P0[1]*k.g0[6][0];
-    out->Lb[0] = C0*k.dB1[0];
-    out->Lb[1] = C0*k.dB1[1];
-    out->Lb[2] = C0*k.dB1[2];
-    out->Lb[3] = C0*k.P0[1]*k.dB1[2] - C0*k.P0[2]*k.dB1[1] + I_beta*k.P1[1]*k.dB1[2] - I_beta*k.P1[2]*k.dB1[1];
-    out->Lb[4] = -C0*k.P0[0]*k.dB1[2] + C0*k.P0[2]*k.dB1[0] - I_beta*k.P1[0]*k.dB1[2] + I_beta*k.P1[2]*k.dB1[0];
-    out->Lb[5] = C0*k.P0[0]*k.dB1[1] - C0*k.P0[1]*k.dB1[0] + I_beta*k.P1[0]*k.dB1[1] - I_beta*k.P1[1]*k.dB1[0];
-    out->Lz[0] = C0*k.dZ1[0] + M_bl*k.dZ0[0];
-    out->Lz[1] = C0*k.dZ1[1] + M_bl*k.dZ0[1];
-    out->Lz[2] = C0*k.dZ1[2] + M_bl*k.dZ0[2];
-    out->Lz[3] = C0*k.P0[1]*k.dZ1[2] - C0*k.P0[2]*k.dZ1[1] + C0*k.P1[1]*k.dZ0[2] - C0*k.P1[2]*k.dZ0[1] + I_beta*k.P1[1]*k.dZ1[2] - I_beta*k.P1[2]*k.dZ1[1] + M_bl*k.P0[1]*k.dZ0[2] - M_bl*k.P0[2]*k.dZ0[1];
-    out->Lz[4] = -C0*k.P0[0]*k.dZ1[2] + C0*k.P0[2]*k.dZ1[0] - C0*k.P1[0]*k.dZ0[2] + C0*k.P1[2]*k.dZ0[0] - I_beta*k.P1[0]*k.dZ1[2] + I_beta*k.P1[2]*k.dZ1[0] - M_bl*k.P0[0]*k.dZ0[2] + M_bl*k.P0[2]*k.dZ0[0];
-    out->Lz[5] = C0*k.P0[0]*k.dZ1[1] - C0*k.P0[1]*k.dZ1[0] + C0*k.P1[0]*k.dZ0[1] - C0*k.P1[1]*k.dZ0[0] + I_beta*k.P1[0]*k.dZ1[1] - I_beta*k.P1[1]*k.dZ1[0] + M_bl*k.P0[0]*k.dZ0[1] - M_bl*k.P0[1]*k.dZ0[0];
+    out->Lacc[6][3] = -C0*k->P0[2]*k->g1[6][1] - C0*k->P1[2]*k->g0[6][1] - I_beta*k->P1[2]*k->g1[6][1] - M_bl*k->P0[2]*k->g0[6][1];
+    out->Lacc[6][4] = C0*k->P0[2]*k->g1[6][0] + C0*k->P1[2]*k->g0[6][0] + I_beta*k->P1[2]*k->g1[6][0] + M_bl*k->P0[2]*k->g0[6][0];
+    out->Lacc[6][5] = C0*k->P0[0]*k->g1[6][1] - C0*k->P0[1]*k->g1[6][0] + C0*k->P1[0]*k->g0[6][1] - C0*k->P1[1]*k->g0[6][0] + I_beta*k->P1[0]*k->g1[6][1] - I_beta*k->P1[1]*k->g1[6][0] + M_bl*k->P0[0]*k->g0[6][1] - M_bl*k->P0[1]*k->g0[6][0];
+    out->Lb[0] = C0*k->dB1[0];
+    out->Lb[1] = C0*k->dB1[1];
+    out->Lb[2] = C0*k->dB1[2];
+    out->Lb[3] = C0*k->P0[1]*k->dB1[2] - C0*k->P0[2]*k->dB1[1] + I_beta*k->P1[1]*k->dB1[2] - I_beta*k->P1[2]*k->dB1[1];
+    out->Lb[4] = -C0*k->P0[0]*k->dB1[2] + C0*k->P0[2]*k->dB1[0] - I_beta*k->P1[0]*k->dB1[2] + I_beta*k->P1[2]*k->dB1[0];
+    out->Lb[5] = C0*k->P0[0]*k->dB1[1] - C0*k->P0[1]*k->dB1[0] + I_beta*k->P1[0]*k->dB1[1] - I_beta*k->P1[1]*k->dB1[0];
+    out->Lz[0] = C0*k->dZ1[0] + M_bl*k->dZ0[0];
+    out->Lz[1] = C0*k->dZ1[1] + M_bl*k->dZ0[1];
+    out->Lz[2] = C0*k->dZ1[2] + M_bl*k->dZ0[2];
+    out->Lz[3] = C0*k->P0[1]*k->dZ1[2] - C0*k->P0[2]*k->dZ1[1] + C0*k->P1[1]*k->dZ0[2] - C0*k->P1[2]*k->dZ0[1] + I_beta*k->P1[1]*k->dZ1[2] - I_beta*k->P1[2]*k->dZ1[1] + M_bl*k->P0[1]*k->dZ0[2] - M_bl*k->P0[2]*k->dZ0[1];
+    out->Lz[4] = -C0*k->P0[0]*k->dZ1[2] + C0*k->P0[2]*k->dZ1[0] - C0*k->P1[0]*k->dZ0[2] + C0*k->P1[2]*k->dZ0[0] - I_beta*k->P1[0]*k->dZ1[2] + I_beta*k->P1[2]*k->dZ1[0] - M_bl*k->P0[0]*k->dZ0[2] + M_bl*k->P0[2]*k->dZ0[0];
+    out->Lz[5] = C0*k->P0[0]*k->dZ1[1] - C0*k->P0[1]*k->dZ1[0] + C0*k->P1[0]*k->dZ0[1] - C0*k->P1[1]*k->dZ0[0] + I_beta*k->P1[0]*k->dZ1[1] - I_beta*k->P1[1]*k->dZ1[0] + M_bl*k->P0[0]*k->dZ0[1] - M_bl*k->P0[1]*k->dZ0[0];
+}
+
+void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out)
+{
+    hs_fl_trig_t sc;
+    hs_fl_pieces_t k;
+    hs_flaplag_trig(in, &sc);
+    hs_fl_compute_pieces(in, &sc, &k);
+    hs_fl_terms(in, &sc, &k, out);
+}
+
+void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out)
+{
+    hs_fl_trig_t sc;
+    hs_fl_pieces_t k;
+    hs_flaplag_trig(in, &sc);
+    hs_fl_compute_pieces(in, &sc, &k);
+    hs_fl_inertia(in, &sc, &k, out);
+}
+
+void hs_blade_dynamics_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,
+                             hs_flaplag_out_t *fl, hs_blade_inertia_t *inertia)
+{
+    hs_fl_pieces_t k;
+    hs_fl_compute_pieces(in, sc, &k);
+    if (fl != NULL) hs_fl_terms(in, sc, &k, fl);
+    hs_fl_inertia(in, sc, &k, inertia);
 }

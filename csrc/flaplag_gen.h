@@ -61,6 +61,20 @@ typedef struct hs_blade_inertia {
 
 void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out);
 
+/* sin and cos of the four angles of the input (psi, theta, beta, zeta). */
+typedef struct hs_fl_trig {
+    double s_psi, c_psi, s_theta, c_theta, s_beta, c_beta, s_zeta, c_zeta;
+} hs_fl_trig_t;
+
+void hs_flaplag_trig(const hs_flaplag_in_t *in, hs_fl_trig_t *sc);
+
+/* Both of the above from one evaluation of the blade kinematics, with the
+ * caller's sin and cos of the angles (sc: as hs_flaplag_trig computes them;
+ * the same numbers give the same bits as the two calls).  fl may be NULL
+ * (the inertial load only). */
+void hs_blade_dynamics_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,
+                             hs_flaplag_out_t *fl, hs_blade_inertia_t *inertia);
+
 #ifdef __cplusplus
 }
 #endif

@@ -27,8 +27,15 @@ static inline void hs_cross(const double a[3], const double b[3], double c[3])
     c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/* Euler-angle rate matrix of Eq. 4: (phi, theta, psi)_dot = E (p, q, r).
- * Returns 0, or nonzero when cos(theta) is too small (gimbal lock). */
-int hs_euler_rate_matrix(double phi, double theta, double E[9]);
+/* The attitude's matrices from one sin and cos of each Euler angle (computed
+ * once per derivative): T_ob (Eq. 5, the same bits as hs_T_ob) and the
+ * Euler-angle rate matrix of Eq. 4, (phi, theta, psi)_dot = E (p, q, r), valid
+ * when euler_ok (0 when cos(theta) is too small: gimbal lock; E is then zero). */
+typedef struct hs_attitude {
+    double T[9], E[9];
+    int euler_ok;
+} hs_attitude_t;
+
+void hs_attitude(double phi, double theta, double psi, hs_attitude_t *a);
 
 #endif

@@ -99,7 +99,7 @@ static double blade_pitch(const hs_params_t *p, const double *u, double psi, dou
 }
 
 void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
-                      int k, hs_blade_kin_t *kin)
+                      int k, hs_blade_kin_t *kin, hs_fl_trig_t *sc)
 {
     const hs_params_t *p = &m->p;
     const double G = (double)p->Gamma;
@@ -121,6 +121,15 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
 
     const double sp = sin(psi), cp = cos(psi), st = sin(theta), ct = cos(theta);
     const double sz = sin(zeta), cz = cos(zeta), sb = sin(beta), cb = cos(beta);
+    /* the same angles as the generated flap-lag code's input (fill_flaplag_in) */
+    sc->s_psi = sp;
+    sc->c_psi = cp;
+    sc->s_theta = st;
+    sc->c_theta = ct;
+    sc->s_beta = sb;
+    sc->c_beta = cb;
+    sc->s_zeta = sz;
+    sc->c_zeta = cz;
     /* frames (DESIGN.md Section 4; reproduces the paper's Eqs. 20-22) */
     const double T6[9] = {sp, -cp, 0.0, G * cp, G * sp, 0.0, 0.0, 0.0, 1.0};
     const double dT6[9] = {cp, sp, 0.0, -G * sp, G * cp, 0.0, 0.0, 0.0, 0.0};
@@ -242,11 +251,11 @@ static void accumulate(const hs_blade_kin_t *kin, double r, double w, const doub
 }
 
 void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
-                   hs_blade_aero_t *a)
+                   const hs_fl_trig_t *sc, hs_blade_aero_t *a)
 {
     memset(a, 0, sizeof *a);
     double f[3];
-    const double sp = sin(kin->psi), cp = cos(kin->psi);
+    const double sp = sc->s_psi, cp = sc->c_psi;
     /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59) */
     double Tx = 0.0;   /* sum (r/R) dT for the inflow forcing */
     for (int i = 0; i < 5; ++i) {
@@ -263,12 +272,12 @@ void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blad
 
 /* Total aerodynamic thrust (up, N) of all blades for the given inflow. */
 static double rotor_thrust(const hs_model_t *m, const hs_rotor_env_t *env,
-                           const hs_blade_kin_t *kin, int nb)
+                           const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, int nb)
 {
     double T = 0.0;
     hs_blade_aero_t a;
     for (int k = 0; k < nb; ++k) {
-        hs_blade_aero(m, env, &kin[k], &a);
+        hs_blade_aero(m, env, &kin[k], &sc[k], &a);
         T -= a.F[2];
     }
     return T;
@@ -280,8 +289,8 @@ static double rotor_thrust(const hs_model_t *m, const hs_rotor_env_t *env,
 #define HS_QS_MAXIT 30
 #define HS_QS_TOL 1e-9   /* on lambda_0 (~0.03 in hover): 3e-8 relative */
 static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_env_t *env,
-                                const hs_blade_kin_t *kin, int nb, double mu, double mu_z,
-                                double guess)
+                                const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, int nb,
+                                double mu, double mu_z, double guess)
 {
     const double R = m->p.R_rot, ORv = env->Omega * R;
     const double norm = m->p.rho * PI * R * R * ORv * ORv;
@@ -291,7 +300,7 @@ static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_env_t *env,
     }
     env->lambda[1] = env->lambda[2] = 0.0;
 #define H_OF(l) (env->lambda[0] = (l), \
-                 (l) - hs_inflow_lambda_emp(mu, mu_z, rotor_thrust(m, env, kin, nb) / norm))
+                 (l) - hs_inflow_lambda_emp(mu, mu_z, rotor_thrust(m, env, kin, sc, nb) / norm))
     double l0 = isfinite(guess) ? guess : 0.0;
     double h0 = H_OF(l0);
     double l1 = l0 - h0;   /* one fixed-point step */
@@ -374,8 +383,10 @@ static void hub_to_cg(const hs_params_t *p, const double F[3], const double M[3]
     }
 }
 
-/* The rotor's view of the vehicle state: body motion, wind and gravity in F_HB. */
-static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in, hs_rotor_env_t *env)
+/* The rotor's view of the vehicle state: body motion, wind and gravity in F_HB
+ * (T: T_ob of the state's attitude). */
+static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in, const double T[9],
+                      hs_rotor_env_t *env)
 {
     memset(env, 0, sizeof *env);
     env->Omega = x[HS_OMEGA];
@@ -383,8 +394,6 @@ static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in
         env->V_b[i] = x[HS_U + i];
         env->omega[i] = x[HS_P + i];
     }
-    double T[9];
-    hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
     hs_mat3T_vec(T, in->wind_E, env->wind_HB);
     for (int i = 0; i < 3; ++i) env->g_HB[i] = m->p.g * T[6 + i];
 }
@@ -393,9 +402,12 @@ void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_inp
                               const double controls[HS_NU], int k, hs_blade_kin_t *out)
 {
     hs_rotor_env_t env;
-    rotor_env(m, x, in, &env);
+    hs_attitude_t att;
+    hs_fl_trig_t sc;
+    hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &att);
+    rotor_env(m, x, in, att.T, &env);
     env.controls = controls;
-    hs_blade_kin_env(m, &env, x, k, out);
+    hs_blade_kin_env(m, &env, x, k, out, &sc);
 }
 
 int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
@@ -406,11 +418,12 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
     const int nb = p->N_b;
     const int aero_on = (comp & HS_COMP_ROTOR_AERO) != 0;
     hs_rotor_env_t *envp = &w->env;
-    rotor_env(m, x, in, envp);
+    hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
+    rotor_env(m, x, in, w->att.T, envp);
     envp->controls = controls;
 #define env (*envp)
     hs_blade_kin_t *kin = w->kin;
-    for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &kin[k]);
+    for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &kin[k], &w->trig[k]);
 
     /* hub velocity relative to the air, advance ratio and axial inflow ratio */
     const double rH[3] = {p->x_H, p->y_H, p->z_H};
@@ -428,13 +441,13 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
         if (m->opt.inflow == HS_INFLOW_DYNAMIC) {
             for (int i = 0; i < 3; ++i) env.lambda[i] = x[HS_LAMBDA_0 + i];
         } else {
-            w->iters = solve_uniform_inflow(m, &env, kin, nb, w->mu, w->mu_z, x[HS_LAMBDA_0]);
+            w->iters = solve_uniform_inflow(m, &env, kin, w->trig, nb, w->mu, w->mu_z, x[HS_LAMBDA_0]);
             if (!isfinite(env.lambda[0])) return HS_ENONFINITE;
         }
     }
     for (int i = 0; i < 3; ++i) w->Fa[i] = w->Ma_hub[i] = 0.0;
     for (int k = 0; k < nb; ++k) {
-        if (aero_on) hs_blade_aero(m, &env, &kin[k], &w->aero[k]);
+        if (aero_on) hs_blade_aero(m, &env, &kin[k], &w->trig[k], &w->aero[k]);
         else memset(&w->aero[k], 0, sizeof w->aero[k]);
         for (int i = 0; i < 3; ++i) {
             w->Fa[i] += w->aero[k].F[i];
@@ -566,9 +579,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             Tc += aero[k].T_c;
         }
         if (comp & HS_COMP_GROUND_EFFECT) {
-            double T[9], rHo[3];
-            hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
-            hs_mat3_vec(T, rH, rHo);
+            double rHo[3];
+            hs_mat3_vec(w->att.T, rH, rHo);
             const double height = -(x[HS_X_Z] + rHo[2]);   /* hub above the ground (z = 0) */
             const double li = fabs(env.lambda[0]) > 1e-6 ? fabs(env.lambda[0]) : 1e-6;
             k_ge = hs_inflow_ground_effect(height / p->R_rot, mu / li);
@@ -581,7 +593,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 
     /* kinematic rates (Eqs. 1, 4) and, for a body that does not feel the rotor
      * (rotor loads off), the accelerations of the Table-1 rigid body */
-    st = hs_rigid_body_derivative(p, d, x, F_other, M_other, xdot);
+    st = hs_rigid_body_derivative(p, d, x, &w->att, F_other, M_other, xdot);
     if (st != HS_OK) return st;
 
     /* The coupled linear system A z = b: Newton-Euler of the whole vehicle (body
@@ -635,15 +647,19 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     AA(5, Z_OMEGA) = -G * p->I_hub;
     z[3] -= om[1] * (-G * p->I_hub * env.Omega);
     z[4] += om[0] * (-G * p->I_hub * env.Omega);
+    hs_blade_inertia_t bis[HS_MAX_BLADES];   /* kept for the loads */
     for (int k = 0; k < nb; ++k) {
         hs_flaplag_in_t fi;
         fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: they are the unknowns */
-        hs_blade_inertia_t bi;
-        hs_blade_inertial_terms(&fi, &bi);
+        hs_flaplag_out_t fo;
+        /* the blade's kinematic pieces once for both its Lagrange terms and its
+         * inertial load, with the sines and cosines of hs_blade_kin_env */
+        hs_blade_dynamics_terms(&fi, &w->trig[k], dyn ? &fo : NULL, &bis[k]);
+        const hs_blade_inertia_t *bi = &bis[k];
         const int cb = Z_BLADE(k), cz = cb + 1;
         /* columns of this blade's load: the 7 accelerations, then its flap and lag */
-        const double *col[9] = {bi.Lacc[0], bi.Lacc[1], bi.Lacc[2], bi.Lacc[3], bi.Lacc[4],
-                                bi.Lacc[5], bi.Lacc[6], bi.Lb, bi.Lz};
+        const double *col[9] = {bi->Lacc[0], bi->Lacc[1], bi->Lacc[2], bi->Lacc[3], bi->Lacc[4],
+                                bi->Lacc[5], bi->Lacc[6], bi->Lb, bi->Lz};
         const int idx[9] = {0, 1, 2, 3, 4, 5, Z_OMEGA, cb, cz};
         for (int c = 0; c < 9; ++c) {
             double mo[3];
@@ -655,12 +671,12 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             AA(Z_OMEGA, idx[c]) += -G * col[c][5];
         }
         double mo[3];
-        moment_about_O(rH, bi.L0, mo);
+        moment_about_O(rH, bi->L0, mo);
         for (int i = 0; i < 3; ++i) {
-            z[i] -= bi.L0[i];
+            z[i] -= bi->L0[i];
             z[3 + i] -= mo[i];
         }
-        z[Z_OMEGA] += G * bi.L0[5];
+        z[Z_OMEGA] += G * bi->L0[5];
         /* weight: first moment of the blade about O and about the hub */
         double Sh[3], Sg[3];
         for (int i = 0; i < 3; ++i) {
@@ -670,8 +686,6 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         hs_cross(Sh, g, Sg);
         z[Z_OMEGA] += -G * Sg[2];
         if (dyn) {
-            hs_flaplag_out_t fo;
-            hs_flaplag_terms(&fi, &fo);
             const double Qb = aero[k].Q_beta + Qg[k][0] - p->K_D_beta * kin[k].beta_dot
                             - p->K_S_beta * (kin[k].beta - p->beta_P);
             const double Qz = aero[k].Q_zeta + Qg[k][1] - p->K_D_zeta * kin[k].zeta_dot
@@ -735,16 +749,13 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         const double aO[3] = {z[0] + wV[0], z[1] + wV[1], z[2] + wV[2]};
         const double omd[3] = {z[3], z[4], z[5]};
         for (int k = 0; k < nb; ++k) {
-            hs_flaplag_in_t fi;
-            fill_flaplag_in(m, &env, &kin[k], &fi);
-            hs_blade_inertia_t bi;
-            hs_blade_inertial_terms(&fi, &bi);
+            const hs_blade_inertia_t *bi = &bis[k];
             double L[6], Lr[6];
             rigid_load(m, &kin[k], aO, om, omd, Lr);
             for (int i = 0; i < 6; ++i) {
-                L[i] = bi.L0[i] + bi.Lacc[6][i] * z[Z_OMEGA] + bi.Lb[i] * z[Z_BLADE(k)]
-                     + bi.Lz[i] * z[Z_BLADE(k) + 1];
-                for (int j = 0; j < 6; ++j) L[i] += bi.Lacc[j][i] * z[j];
+                L[i] = bi->L0[i] + bi->Lacc[6][i] * z[Z_OMEGA] + bi->Lb[i] * z[Z_BLADE(k)]
+                     + bi->Lz[i] * z[Z_BLADE(k) + 1];
+                for (int j = 0; j < 6; ++j) L[i] += bi->Lacc[j][i] * z[j];
             }
             for (int i = 0; i < 3; ++i) {
                 Fin[i] -= L[i] - Lr[i];
@@ -790,7 +801,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         /* tip-path plane by least squares on beta_k and beta_dot_k / Omega */
         double N[9] = {0}, rhs[3] = {0};
         for (int k = 0; k < nb; ++k) {
-            const double s = sin(kin[k].psi), c = cos(kin[k].psi);
+            const double s = w->trig[k].s_psi, c = w->trig[k].c_psi;
             const double rows[2][3] = {{1.0, c, s}, {0.0, -s, c}};
             const double obs[2] = {kin[k].beta, env.Omega > 0.0 ? kin[k].beta_dot / env.Omega : 0.0};
             for (int a = 0; a < 2; ++a)

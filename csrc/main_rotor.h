@@ -6,6 +6,8 @@
 
 #include "helisim.h"
 #include "model.h"
+#include "flaplag_gen.h"
+#include "frames.h"
 
 /* Rotor-level quantities shared by the blades in one evaluation. */
 typedef struct hs_rotor_env {
@@ -32,11 +34,13 @@ void hs_main_rotor_init(hs_model_t *m);
 void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_input_t *in,
                               const double controls[HS_NU], int k, hs_blade_kin_t *out);
 
+/* Kinematics of blade k; sc receives the sines and cosines of its azimuth,
+ * pitch, flap and lag angles, computed here once for the whole derivative. */
 void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
-                      int k, hs_blade_kin_t *kin);
+                      int k, hs_blade_kin_t *kin, hs_fl_trig_t *sc);
 
 void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
-                   hs_blade_aero_t *aero);
+                   const hs_fl_trig_t *sc, hs_blade_aero_t *aero);
 
 /* Phase 1 of the main rotor, everything that does not depend on
  * accelerations: kinematics, inflow (quasi-steady uniform inflow solved here,
@@ -45,7 +49,9 @@ void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blad
  * (theta_0, theta_1c, theta_1s) as the actuators deliver them. */
 typedef struct hs_rotor_work {
     hs_rotor_env_t env;
+    hs_attitude_t att;             /* T_ob and the Euler-rate matrix, once per derivative */
     hs_blade_kin_t kin[HS_MAX_BLADES];
+    hs_fl_trig_t trig[HS_MAX_BLADES];   /* sin, cos of each blade's angles */
     hs_blade_aero_t aero[HS_MAX_BLADES];
     double Qg[HS_MAX_BLADES][2];   /* generalized gravity forces (beta, zeta) */
     double Fa[3], Ma_hub[3];       /* aerodynamic force, moment about the hub */

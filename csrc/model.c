@@ -191,7 +191,9 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
     if ((comp & loaded) == 0 && loads == NULL) {
         /* no component with loads: the rigid body alone under the external loads */
         xdot[HS_PSI_ROTOR] = x[HS_OMEGA];
-        int st = hs_rigid_body_derivative(&m->p, &m->d, x, in->force_b, in->moment_b, xdot);
+        hs_attitude_t att;
+        hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &att);
+        int st = hs_rigid_body_derivative(&m->p, &m->d, x, &att, in->force_b, in->moment_b, xdot);
         if (st == HS_OK && !(comp & HS_COMP_RIGID_BODY))
             for (int j = HS_U; j <= HS_R; ++j) xdot[j] = 0.0;
         return st;
@@ -211,9 +213,8 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
         F[i] = in->force_b[i];
         M[i] = in->moment_b[i];
     }
-    double T[9], wind_b[3], V_air[3];
-    hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
-    hs_mat3T_vec(T, in->wind_E, wind_b);
+    double wind_b[3], V_air[3];
+    hs_mat3T_vec(w.att.T, in->wind_E, wind_b);   /* T_ob from the rotor's phase 1 */
     const double omega[3] = {x[HS_P], x[HS_Q], x[HS_R]};
     for (int i = 0; i < 3; ++i) V_air[i] = x[HS_U + i] - wind_b[i];
     hs_tail_rotor_out_t tr;

@@ -13,19 +13,16 @@
 #include <math.h>
 
 int hs_rigid_body_derivative(const hs_params_t *p, const hs_derived_t *d,
-                             const double *x, const double F_b[3], const double M_b[3],
-                             double *xdot)
+                             const double *x, const hs_attitude_t *att, const double F_b[3],
+                             const double M_b[3], double *xdot)
 {
     const double u = x[HS_U], v = x[HS_V], w = x[HS_W];
-    const double phi = x[HS_PHI], theta = x[HS_THETA], psi = x[HS_PSI];
     const double om[3] = {x[HS_P], x[HS_Q], x[HS_R]};
 
-    double E[9];
-    if (hs_euler_rate_matrix(phi, theta, E) != 0) return HS_ESINGULAR;
+    if (!att->euler_ok) return HS_ESINGULAR;
+    const double *E = att->E, *T = att->T;
 
     /* Eq. 1: position rates are the body velocity rotated into F_o */
-    double T[9];
-    hs_T_ob(phi, theta, psi, T);
     const double vb[3] = {u, v, w};
     double vo[3];
     hs_mat3_vec(T, vb, vo);

@@ -392,7 +392,7 @@ def _placeholders(layout):
     """Map lvalue -> symbol (or the constant itself where the piece is constant)."""
     ph = {}
     for lv, e in layout:
-        ph[lv] = e if e.is_number else sp.Symbol(lv.replace("k->", "k."), real=True)
+        ph[lv] = e if e.is_number else sp.Symbol(lv, real=True)
     return ph
 
 
@@ -498,7 +498,7 @@ def generate():
     w = L.append
     w(_banner("c"))
     w('#include "flaplag_gen.h"\n')
-    w("#include <math.h>\n\n")
+    w("#include <math.h>\n#include <stddef.h>\n\n")
     w("/* Structured kinematic pieces of one blade (see tools/derive_flaplag.py):\n"
       " *   HP     = P0 + r P1                      (position wrt hub centre, F_HB)\n"
       " *   dP/dbeta = r dB1,  dP/dzeta = dZ0 + r dZ1\n"
@@ -511,7 +511,12 @@ def generate():
     w("    double " + ", ".join(f"a_{nm}0[3], a_{nm}1[3]" for nm, _ in RATE_MONOMIALS) + ";\n")
     w("    double g0[7][3], g1[7][3];\n")
     w("} hs_fl_pieces_t;\n\n")
-    w("static void hs_fl_compute_pieces(const hs_flaplag_in_t *in, hs_fl_pieces_t *k)\n{\n")
+    w("void hs_flaplag_trig(const hs_flaplag_in_t *in, hs_fl_trig_t *sc)\n{\n")
+    for a in ANGLES:
+        w(f"    sc->s_{a} = sin(in->{a});\n    sc->c_{a} = cos(in->{a});\n")
+    w("}\n\n")
+    w("static void hs_fl_compute_pieces(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
+      "                                 hs_fl_pieces_t *k)\n{\n")
     w(_unpack([e for _, e in repl] + list(red)))
     for sym, e in repl:
         w(f"    const double {sym.name} = {ccode(e)};\n")
@@ -528,12 +533,11 @@ def generate():
             out.append(f"{indent}{lv} = {ccode(e)};\n")
         return "".join(out)
 
-    # hs_flaplag_terms
-    w("void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out)\n{\n")
-    w("    hs_fl_pieces_t k;\n")
+    # flap-lag terms from the pieces
+    w("static void hs_fl_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
+      "                        const hs_fl_pieces_t *k, hs_flaplag_out_t *out)\n{\n")
     w(_unpack([e for _, e in wdefs + ar_defs + a_terms + terms]))
     w("    double Wb0[3], Wb1[3], Wz0[3], Wz1[3], ar0[3], ar1[3];\n")
-    w("    hs_fl_compute_pieces(in, &k);\n")
     w("    /* weights: int (d0 + r d1)(1, r) dm for d = dP/dbeta (Wb) and dP/dzeta (Wz) */\n")
     for nm, vec in wdefs:
         for i in range(3):
@@ -553,12 +557,14 @@ def generate():
     w(fmt_stage2(terms[16:]))
     w("}\n\n")
 
-    # hs_blade_inertial_terms
-    w("void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out)\n{\n")
-    w("    hs_fl_pieces_t k;\n")
-    w(_unpack([e for _, e in load_a + load_out]))
+    # inertial load from the pieces
+    w("static void hs_fl_inertia(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
+      "                          const hs_fl_pieces_t *k, hs_blade_inertia_t *out)\n{\n")
+    unpack_load = _unpack([e for _, e in load_a + load_out])
+    w(unpack_load)
+    if "sc->" not in unpack_load:
+        w("    (void)sc;   /* the load's assembly uses no angle directly */\n")
     w("    double ar0[3], ar1[3];\n")
-    w("    hs_fl_compute_pieces(in, &k);\n")
     w("    /* rate part of the inertial acceleration a = ar0 + r ar1 (accelerations zero) */\n")
     for nm, vec in load_a:
         for i in range(3):
@@ -566,7 +572,22 @@ def generate():
     w("    /* (int a dm, int HP x a dm about the hub centre) of the rate part, then per unit\n"
       "       acceleration (udot, vdot, wdot, pdot, qdot, rdot, Omegadot, beta_ddot, zeta_ddot) */\n")
     w(fmt_stage2(load_out))
-    w("}\n")
+    w("}\n\n")
+    # entry points: the pieces (the blade kinematics) computed once per call
+    w("void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out)\n{\n"
+      "    hs_fl_trig_t sc;\n    hs_fl_pieces_t k;\n"
+      "    hs_flaplag_trig(in, &sc);\n    hs_fl_compute_pieces(in, &sc, &k);\n"
+      "    hs_fl_terms(in, &sc, &k, out);\n}\n\n")
+    w("void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out)\n{\n"
+      "    hs_fl_trig_t sc;\n    hs_fl_pieces_t k;\n"
+      "    hs_flaplag_trig(in, &sc);\n    hs_fl_compute_pieces(in, &sc, &k);\n"
+      "    hs_fl_inertia(in, &sc, &k, out);\n}\n\n")
+    w("void hs_blade_dynamics_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
+      "                             hs_flaplag_out_t *fl, hs_blade_inertia_t *inertia)\n{\n"
+      "    hs_fl_pieces_t k;\n"
+      "    hs_fl_compute_pieces(in, sc, &k);\n"
+      "    if (fl != NULL) hs_fl_terms(in, sc, &k, fl);\n"
+      "    hs_fl_inertia(in, sc, &k, inertia);\n}\n")
     c_text = "".join(L)
     h_text = _header(stats)
     c_text = c_text.replace("@STATS@", _stats_text(stats))
@@ -574,15 +595,16 @@ def generate():
 
 
 def _unpack(exprs):
-    """C declarations for the inputs (and trig values) that exprs use, in field order."""
+    """C declarations for the inputs (and the trig values, from the caller's sc) that
+    exprs use, in field order."""
     used = set()
     for e in exprs:
         used |= sp.sympify(e).free_symbols
     lines = [f"    const double {n} = in->{n};\n" for n in IN_FIELDS if S[n] in used]
     for a in ANGLES:
-        for fn, sym in (("sin", TRIG[sp.sin(S[a])]), ("cos", TRIG[sp.cos(S[a])])):
+        for sym in (TRIG[sp.sin(S[a])], TRIG[sp.cos(S[a])]):
             if sym in used:
-                lines.append(f"    const double {sym.name} = {fn}(in->{a});\n")
+                lines.append(f"    const double {sym.name} = sc->{sym.name};\n")
     return "".join(lines)
 
 
@@ -657,6 +679,16 @@ def _header(stats):
              "    double L0[6], Lacc[7][6], Lb[6], Lz[6];\n"
              "} hs_blade_inertia_t;\n\n")
     t.append("void hs_blade_inertial_terms(const hs_flaplag_in_t *in, hs_blade_inertia_t *out);\n\n")
+    t.append("/* sin and cos of the four angles of the input (psi, theta, beta, zeta). */\n")
+    t.append("typedef struct hs_fl_trig {\n    double "
+             + ", ".join(f"s_{a}, c_{a}" for a in ANGLES) + ";\n} hs_fl_trig_t;\n\n")
+    t.append("void hs_flaplag_trig(const hs_flaplag_in_t *in, hs_fl_trig_t *sc);\n\n")
+    t.append("/* Both of the above from one evaluation of the blade kinematics, with the\n"
+             " * caller's sin and cos of the angles (sc: as hs_flaplag_trig computes them;\n"
+             " * the same numbers give the same bits as the two calls).  fl may be NULL\n"
+             " * (the inertial load only). */\n")
+    t.append("void hs_blade_dynamics_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
+             "                             hs_flaplag_out_t *fl, hs_blade_inertia_t *inertia);\n\n")
     t.append("#ifdef __cplusplus\n}\n#endif\n\n#endif /* HS_FLAPLAG_GEN_H */\n")
     return "".join(t)
 
