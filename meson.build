@@ -56,6 +56,7 @@ core_sources = files(
   'csrc/turbulence.c',
   'csrc/trim.c',
   'csrc/batch.c',
+  'csrc/dense_solve.c',
 )
 
 # The C core: strict warnings as errors (DESIGN.md Section 3).

@@ -24,7 +24,7 @@
  * Rotor-body coupling (issue 9).  The body, the rotor azimuth and the blades are
  * one mechanical system.  Its equations of motion, linear in the accelerations
  * z = (udot, vdot, wdot, pdot, qdot, rdot, Omega_dot, beta_ddot_k, zeta_ddot_k), are
- * solved together in every call (one LAPACKE solve of size 7 + 2 N_b):
+ * solved together in every call (one dense solve of size 7 + 2 N_b, dense_solve.c):
  *  - Newton-Euler of the whole vehicle about the reference point O (the vehicle
  *    CG of Table 1, blades at zero flap and lag): the body without the blades
  *    (mass, CG and inertia of hs_derived_t: Table 1 minus the blades' share, see
@@ -59,6 +59,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "dense_solve.h"
 #include "flaplag_gen.h"
 #include "frames.h"
 #include "inflow.h"
@@ -469,6 +470,7 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
 #define Z_OMEGA 6
 #define Z_BLADE(k) (7 + 2 * (k))
 #define HS_NZ_MAX (7 + 2 * HS_MAX_BLADES)
+_Static_assert(HS_NZ_MAX <= HS_DENSE_MAXN, "the coupled solve must fit hs_dense_solve");
 
 /* rH x L[0..2] + L[3..5]: a blade load (force, moment about the hub) as a moment
  * about the reference point O */
@@ -727,7 +729,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             z[i] = body_free ? xdot[BODY_ACC[i]] : 0.0;
         }
 #undef AA
-    st = hs_linalg_solve(n, 1, A, z);
+    st = hs_dense_solve(n, A, z);
     if (st != HS_OK) return st;
     for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = z[j];
     xdot[HS_OMEGA] = z[Z_OMEGA];
@@ -810,7 +812,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
                     for (int j = 0; j < 3; ++j) N[3 * i + j] += rows[a][i] * rows[a][j];
                 }
         }
-        if (hs_linalg_solve(3, 1, N, rhs) == HS_OK) {
+        if (hs_dense_solve(3, N, rhs) == HS_OK) {
             loads->beta_0 = rhs[0];
             loads->beta_1c = rhs[1];
             loads->beta_1s = rhs[2];
