@@ -63,6 +63,8 @@ int hs_airfoil_check(const hs_airfoil_t *af)
  * step is exact too (Sterbenz), so no rounding can leave the interval. */
 static double wrap_pi(double alpha)
 {
+    if (alpha >= -HS_AF_PI && alpha < HS_AF_PI)
+        return alpha; /* already there (atan2's range): what fmod would return */
     double a = fmod(alpha, HS_AF_TWO_PI); /* in (-2 pi, 2 pi) */
     if (a >= HS_AF_PI)
         a -= HS_AF_TWO_PI;
