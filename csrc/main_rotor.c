@@ -235,22 +235,6 @@ static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const 
     hs_mat3_vec(kin->T_bl, fbl, f);
 }
 
-static void accumulate(const hs_blade_kin_t *kin, double r, double w, const double f[3],
-                       hs_blade_aero_t *a)
-{
-    double P[3], mom[3];
-    for (int i = 0; i < 3; ++i) {
-        a->F[i] += w * f[i];
-        P[i] = kin->P0[i] + r * kin->P1[i];
-    }
-    hs_cross(P, f, mom);
-    for (int i = 0; i < 3; ++i) a->M_hub[i] += w * mom[i];
-    double dz[3] = {kin->dzeta0[0] + r * kin->dzeta1[0], kin->dzeta0[1] + r * kin->dzeta1[1],
-                    kin->dzeta0[2] + r * kin->dzeta1[2]};
-    a->Q_beta += w * r * dot3(f, kin->dbeta1);
-    a->Q_zeta += w * dot3(f, dz);
-}
-
 void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
                    const hs_fl_trig_t *sc, hs_blade_aero_t *a)
 {
@@ -259,14 +243,30 @@ void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blad
     const double sp = sc->s_psi, cp = sc->c_psi;
     /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59) */
     double Tx = 0.0;   /* sum (r/R) dT for the inflow forcing */
-    for (int i = 0; i < 5; ++i) {
-        section_force(m, env, kin, &m->q_lift, i, 1, sp, cp, f);
-        accumulate(kin, m->q_lift.r[i], m->q_lift.w[i], f, a);
-        Tx -= m->q_lift.w[i] * m->q_lift.xr[i] * f[2];
-        section_force(m, env, kin, &m->q_drag, i, 0, sp, cp, f);
-        accumulate(kin, m->q_drag.r[i], m->q_drag.w[i], f, a);
-        Tx -= m->q_drag.w[i] * m->q_drag.xr[i] * f[2];
+    /* the loads are linear in the section force f and in r (P = P0 + r P1,
+     * dP/dzeta = dzeta0 + r dzeta1, dP/dbeta = r dbeta1): two sums serve them all */
+    double S0[3] = {0.0, 0.0, 0.0}, S1[3] = {0.0, 0.0, 0.0};   /* sum w f, sum w r f */
+    const hs_quadrature_t *qs[2] = {&m->q_lift, &m->q_drag};
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 2; ++j) {
+            const hs_quadrature_t *q = qs[j];
+            section_force(m, env, kin, q, i, j == 0, sp, cp, f);
+            const double w = q->w[i], wr = w * q->r[i];
+            for (int c = 0; c < 3; ++c) {
+                S0[c] += w * f[c];
+                S1[c] += wr * f[c];
+            }
+            Tx -= w * q->xr[i] * f[2];
+        }
+    double m0[3], m1[3];
+    hs_cross(kin->P0, S0, m0);
+    hs_cross(kin->P1, S1, m1);
+    for (int c = 0; c < 3; ++c) {
+        a->F[c] = S0[c];
+        a->M_hub[c] = m0[c] + m1[c];
     }
+    a->Q_beta = dot3(S1, kin->dbeta1);
+    a->Q_zeta = dot3(S0, kin->dzeta0) + dot3(S1, kin->dzeta1);
     a->T_s = Tx * sp;
     a->T_c = Tx * cp;
 }
