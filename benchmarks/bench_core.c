@@ -56,11 +56,45 @@ static double time_derivative(const hs_params_t *p, unsigned comp, int inflow, l
     return 1e9 * best / (double)n;
 }
 
+/* n derivatives (or RK4 steps) of the full model and nothing else: run under
+ * valgrind --tool=callgrind by bench_core.py, which takes the difference of two
+ * n to count the instructions of one call (robust on a loaded machine). */
+static int count_only(const hs_params_t *p, long n, int steps)
+{
+    hs_model_t *m = NULL;
+    if (hs_model_create(p, NULL, &m, NULL, 0) != HS_OK) return 1;
+    double x[HS_NX_MAX] = {0}, xd[HS_NX_MAX];
+    x[HS_OMEGA] = p->Omega_nom;
+    x[HS_U] = 5.0;
+    x[HS_P] = 0.1; x[HS_Q] = -0.05; x[HS_R] = 0.02;
+    x[HS_LAMBDA_0] = 0.03;
+    x[HS_X_BLADE0 + HS_BL_BETA] = 0.02;
+    x[HS_X_Z] = -30.0;
+    hs_input_t in;
+    memset(&in, 0, sizeof in);
+    in.controls[HS_THETA_0] = 0.08;
+    double t = 0.0;
+    for (long i = 0; i < n; ++i) {
+        if (steps) {
+            hs_step(m, &t, x, &in, 0.0, 1);
+        } else {
+            x[HS_PSI_ROTOR] = 1e-3 * (double)(i & 1023);
+            hs_derivative(m, 0.0, x, &in, xd);
+            sink += xd[HS_P];
+        }
+    }
+    printf("{\"n\": %ld, \"checksum\": %.3e}\n", n, sink + x[HS_P]);
+    hs_model_free(m);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     long n = argc > 1 ? atol(argv[1]) : 40000;
     hs_params_t p;
     hs_params_trex(&p);
+    if (argc > 2 && strcmp(argv[2], "count-derivative") == 0) return count_only(&p, n, 0);
+    if (argc > 2 && strcmp(argv[2], "count-step") == 0) return count_only(&p, n, 1);
 
     const unsigned D = HS_COMP_DEFAULT;
     const int DYN = HS_INFLOW_DYNAMIC;
@@ -74,7 +108,8 @@ int main(int argc, char **argv)
     const double rigid = time_derivative(&p, HS_COMP_RIGID_BODY, DYN, n * 10);
 
     /* the generated flap-lag code alone, as the derivative calls it per blade:
-     * hs_flaplag_terms and hs_blade_inertial_terms once each */
+     * hs_blade_dynamics_terms (the Lagrange terms and the inertial load from one
+     * evaluation of the kinematic pieces; sin/cos come from the kinematics) */
     hs_flaplag_in_t fi;
     memset(&fi, 0, sizeof fi);
     fi.e_P = 0.03; fi.e_L = 0.06; fi.e_F = 0.01; fi.M_bl = 0.2875; fi.C0 = 0.115;
@@ -85,8 +120,9 @@ int main(int argc, char **argv)
     double t0 = now();
     for (long i = 0; i < n; ++i) {
         fi.psi = 1e-3 * (double)(i & 1023);
-        hs_flaplag_terms(&fi, &fo);
-        hs_blade_inertial_terms(&fi, &bi);
+        hs_fl_trig_t sc;
+        hs_flaplag_trig(&fi, &sc);   /* in the derivative these come with the kinematics */
+        hs_blade_dynamics_terms(&fi, &sc, &fo, &bi);
         sink += fo.F1 + bi.L0[0] + bi.Lacc[6][5];
     }
     const double gen_per_blade = 1e9 * (now() - t0) / (double)n;

@@ -7,7 +7,12 @@ Usage:  python benchmarks/bench_core.py [--quick] [--out benchmarks/results/benc
 Prints a table (ns per call) and writes JSON with the machine description.  The
 C figures come from benchmarks/bench_core.c, built here with the project's flags
 (-O2) against the same sources as the package; the Python figures time the
-public facade (argument checking and array allocation included).
+public facade (argument checking and array allocation included).  Times are the
+best of 5 repetitions (C) and the min and median of repeats (the C program runs
+``--runs`` times).  Where valgrind is installed, the instructions of one
+derivative and of one RK4 step of the full model are counted too (callgrind,
+the difference of two run lengths): a figure that a loaded machine does not
+disturb.
 """
 from __future__ import annotations
 
@@ -15,6 +20,9 @@ import argparse
 import json
 import os
 import platform
+import re
+import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -28,14 +36,34 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests"))  # the shared C build helper
 
 
-def bench_c(quick: bool) -> dict:
+def _instructions(exe: Path, mode: str, n1: int, n2: int) -> float:
+    """Instructions of one call counted by callgrind: (I(n2) - I(n1)) / (n2 - n1)."""
+    counts = []
+    for n in (n1, n2):
+        proc = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
+                               str(exe), str(n), mode], capture_output=True, text=True, check=True)
+        m = re.search(r"refs:\s+([\d,]+)", proc.stderr)
+        counts.append(int(m.group(1).replace(",", "")))
+    return (counts[1] - counts[0]) / (n2 - n1)
+
+
+def bench_c(quick: bool, runs: int) -> dict:
     from cbuild import build, core_sources
 
     with tempfile.TemporaryDirectory() as tmp:
         exe = build(Path(tmp) / "bench_core", core_sources() + [HERE / "bench_core.c"])
         args = ["500"] if quick else ["40000"]
-        out = subprocess.run([str(exe), *args], capture_output=True, text=True, check=True).stdout
-    return json.loads(out)
+        outs = [json.loads(subprocess.run([str(exe), *args], capture_output=True, text=True,
+                                          check=True).stdout) for _ in range(runs)]
+        res = {k: min(o[k] for o in outs) for k in outs[0]}   # best of the runs
+        res["derivative_ns_median_of_runs"] = statistics.median(o["derivative_ns"] for o in outs)
+        res["step_ns_median_of_runs"] = statistics.median(o["step_ns"] for o in outs)
+        res["runs"] = runs
+        if shutil.which("valgrind"):
+            n1, n2 = (20, 120) if quick else (200, 1200)
+            res["instructions_per_derivative"] = _instructions(exe, "count-derivative", n1, n2)
+            res["instructions_per_step"] = _instructions(exe, "count-step", n1 // 4, n2 // 4)
+    return res
 
 
 def bench_python(quick: bool) -> dict:
@@ -63,8 +91,9 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="few iterations (smoke run)")
     ap.add_argument("--out", type=Path, default=HERE / "results" / "bench_core.json")
+    ap.add_argument("--runs", type=int, default=3, help="runs of the C program (min and median)")
     args = ap.parse_args()
-    c = bench_c(args.quick)
+    c = bench_c(args.quick, args.runs)
     py = bench_python(args.quick)
     full = c["derivative_ns"]
     rows = [
@@ -78,7 +107,9 @@ def main() -> int:
         ("  rigid body only (C)", c["derivative_rigid_body_only_ns"]),
         ("  generated flap-lag code, per blade (C)", c["flaplag_generated_per_blade_ns"]),
         ("  dynamic-inflow update alone (C)", c["inflow_update_ns"]),
+        ("  same, median of the runs (C)", c["derivative_ns_median_of_runs"]),
         ("hs_step, 1 RK4 step, full model (C)", c["step_ns"]),
+        ("  same, median of the runs (C)", c["step_ns_median_of_runs"]),
         ("Helicopter.derivative (Python)", py["derivative_ns"]),
         ("Helicopter.step n=1 (Python)", py["step_ns"]),
         ("Helicopter.step n=4800, per step (Python)", py["step_in_batch_of_n_ns"]),
@@ -87,6 +118,9 @@ def main() -> int:
     for name, v in rows:
         print(f"{name:<50} {v:>10.1f}")
     print(f"generated flap-lag code share of the full derivative: {100 * c['flaplag_generated_share']:.1f} %")
+    if "instructions_per_derivative" in c:
+        print(f"instructions (callgrind): {c['instructions_per_derivative']:.0f} per derivative, "
+              f"{c['instructions_per_step']:.0f} per RK4 step")
     result = {
         "benchmark": "bench_core",
         "quick": args.quick,
