@@ -196,27 +196,32 @@ void hs_main_rotor_init(hs_model_t *m)
         }
 }
 
-/* Aerodynamic force per unit span at station i of quadrature qd, F_HB:
- * lift (lift != 0) or drag. */
-static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
+/* The blade's air velocity in its own frame, affine in r along the span:
+ * T_bl^T (V0 + r V1 - wind - v_i z_HB) = U0 + r U1 - v_i Uz (x and z components;
+ * the spanwise flow is ignored, Section 3.1). */
+typedef struct blade_air {
+    double U0[3], U1[3], Uz[3];
+} blade_air_t;
+
+/* Aerodynamic force per unit span at station i of quadrature qd, blade frame
+ * (x and z components; the spanwise one is zero): lift (lift != 0) or drag. */
+static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const blade_air_t *ba,
                           const hs_quadrature_t *qd, int i, int lift, double sin_psi,
-                          double cos_psi, double f[3])
+                          double cos_psi, double fbl[2])
 {
     const hs_params_t *p = &m->p;
     const double r = qd->r[i];
     /* Eq. 65: induced velocity along +z_HB (down) */
     const double vi = env->Omega * p->R_rot
                     * (env->lambda[0] + qd->xr[i] * (env->lambda[1] * sin_psi + env->lambda[2] * cos_psi));
-    double Va[3];
-    for (int j = 0; j < 3; ++j) Va[j] = kin->V0[j] + r * kin->V1[j] - env->wind_HB[j];
-    Va[2] -= vi;   /* Eq. 51 */
-    double Vbl[3];
-    hs_mat3T_vec(kin->T_bl, Va, Vbl);
+    /* Eq. 51 in the blade frame */
+    const double Vx = ba->U0[0] + r * ba->U1[0] - vi * ba->Uz[0];
+    const double Vz = ba->U0[2] + r * ba->U1[2] - vi * ba->Uz[2];
     /* section frame: the blade frame turned by the twist about the span axis */
     const double c_t = qd->cos_tw[i], s_t = qd->sin_tw[i];
-    const double vx = c_t * Vbl[0] - s_t * Vbl[2], vz = s_t * Vbl[0] + c_t * Vbl[2];
+    const double vx = c_t * Vx - s_t * Vz, vz = s_t * Vx + c_t * Vz;
     const double V2 = vx * vx + vz * vz;   /* spanwise flow ignored (Section 3.1) */
-    f[0] = f[1] = f[2] = 0.0;
+    fbl[0] = fbl[1] = 0.0;
     if (!(V2 > 0.0)) return;
     const double V = sqrt(V2);
     const double ca = vx / V, sa = vz / V;   /* cos, sin of the angle of attack */
@@ -230,35 +235,47 @@ static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const 
      * (cos a, 0, sin a), drag along it */
     const double fs_x = lift ? qc * sa : -qc * ca;
     const double fs_z = lift ? -qc * ca : -qc * sa;
-    /* back to the blade frame, then to F_HB */
-    const double fbl[3] = {c_t * fs_x + s_t * fs_z, 0.0, -s_t * fs_x + c_t * fs_z};
-    hs_mat3_vec(kin->T_bl, fbl, f);
+    /* back to the blade frame */
+    fbl[0] = c_t * fs_x + s_t * fs_z;
+    fbl[1] = -s_t * fs_x + c_t * fs_z;
 }
 
 void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
                    const hs_fl_trig_t *sc, hs_blade_aero_t *a)
 {
     memset(a, 0, sizeof *a);
-    double f[3];
     const double sp = sc->s_psi, cp = sc->c_psi;
-    /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59) */
-    double Tx = 0.0;   /* sum (r/R) dT for the inflow forcing */
-    /* the loads are linear in the section force f and in r (P = P0 + r P1,
-     * dP/dzeta = dzeta0 + r dzeta1, dP/dbeta = r dbeta1): two sums serve them all */
-    double S0[3] = {0.0, 0.0, 0.0}, S1[3] = {0.0, 0.0, 0.0};   /* sum w f, sum w r f */
+    const double *T = kin->T_bl;
+    blade_air_t ba;
+    double V0w[3];
+    for (int c = 0; c < 3; ++c) {
+        V0w[c] = kin->V0[c] - env->wind_HB[c];
+        ba.Uz[c] = T[6 + c];   /* T_bl^T z_HB */
+    }
+    hs_mat3T_vec(T, V0w, ba.U0);
+    hs_mat3T_vec(T, kin->V1, ba.U1);
+    /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59).  The
+     * loads are linear in the section force and in r (P = P0 + r P1, dP/dzeta =
+     * dzeta0 + r dzeta1, dP/dbeta = r dbeta1): three sums in the blade frame,
+     * sum w f, sum w r f and sum w (r/R) f (the inflow forcing), serve them all. */
+    double B0[3] = {0.0, 0.0, 0.0}, B1[3] = {0.0, 0.0, 0.0}, Bx[3] = {0.0, 0.0, 0.0};
     const hs_quadrature_t *qs[2] = {&m->q_lift, &m->q_drag};
     for (int i = 0; i < 5; ++i)
         for (int j = 0; j < 2; ++j) {
             const hs_quadrature_t *q = qs[j];
-            section_force(m, env, kin, q, i, j == 0, sp, cp, f);
-            const double w = q->w[i], wr = w * q->r[i];
-            for (int c = 0; c < 3; ++c) {
-                S0[c] += w * f[c];
-                S1[c] += wr * f[c];
-            }
-            Tx -= w * q->xr[i] * f[2];
+            double fbl[2];
+            section_force(m, env, &ba, q, i, j == 0, sp, cp, fbl);
+            const double w = q->w[i], wr = w * q->r[i], wx = w * q->xr[i];
+            B0[0] += w * fbl[0];
+            B0[2] += w * fbl[1];
+            B1[0] += wr * fbl[0];
+            B1[2] += wr * fbl[1];
+            Bx[0] += wx * fbl[0];
+            Bx[2] += wx * fbl[1];
         }
-    double m0[3], m1[3];
+    double S0[3], S1[3], m0[3], m1[3];
+    hs_mat3_vec(T, B0, S0);   /* sum w f, F_HB */
+    hs_mat3_vec(T, B1, S1);   /* sum w r f */
     hs_cross(kin->P0, S0, m0);
     hs_cross(kin->P1, S1, m1);
     for (int c = 0; c < 3; ++c) {
@@ -267,6 +284,8 @@ void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blad
     }
     a->Q_beta = dot3(S1, kin->dbeta1);
     a->Q_zeta = dot3(S0, kin->dzeta0) + dot3(S1, kin->dzeta1);
+    /* sum (r/R) dT for the inflow forcing, dT = -f_z (F_HB) */
+    const double Tx = -(T[6] * Bx[0] + T[8] * Bx[2]);
     a->T_s = Tx * sp;
     a->T_c = Tx * cp;
 }
