@@ -206,8 +206,8 @@ MUTATIONS: tuple[Mutation, ...] = (
              "PI * (double)k",
              "blade azimuths hard-coded for two blades", T_ROTOR),
     Mutation("mr-uniform-mu-swap", "csrc/main_rotor.c",
-             "solve_uniform_inflow(m, &env, kin, nb, w->mu, w->mu_z,",
-             "solve_uniform_inflow(m, &env, kin, nb, w->mu_z, w->mu,",
+             "solve_uniform_inflow(m, &env, kin, w->trig, nb, w->mu, w->mu_z,",
+             "solve_uniform_inflow(m, &env, kin, w->trig, nb, w->mu_z, w->mu,",
              "mu and mu_z swapped in the uniform-inflow solve", T_ROTOR),
     # ----------------------------------------------------------------- Python layer
     Mutation("py-trim-vz-sign", "helisim/trim.py",
