@@ -79,11 +79,48 @@ static const double GL_W[5] = {0.2369268850561890875143, 0.478628670499366468041
                                0.5688888888888888888889, 0.4786286704993664680413,
                                0.2369268850561890875143};
 
-static void mat3_mul(const double A[9], const double B[9], double C[9])
+/* C = A R for the elementary rotations of the hinge sequence (c, s: cosine and sine
+ * of the angle): only two columns mix, the products with R's zeros are left out. */
+static void mul_Ry(const double A[9], double c, double s, double C[9])
 {
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+    for (int i = 0; i < 3; ++i) {
+        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
+        C[3 * i] = a0 * c - a2 * s;
+        C[3 * i + 1] = a1;
+        C[3 * i + 2] = a0 * s + a2 * c;
+    }
+}
+
+static void mul_Rz(const double A[9], double c, double s, double C[9])
+{
+    for (int i = 0; i < 3; ++i) {
+        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
+        C[3 * i] = a0 * c + a1 * s;
+        C[3 * i + 1] = a1 * c - a0 * s;
+        C[3 * i + 2] = a2;
+    }
+}
+
+/* A dRz/dzeta */
+static void mul_dRz(const double A[9], double c, double s, double C[9])
+{
+    for (int i = 0; i < 3; ++i) {
+        const double a0 = A[3 * i], a1 = A[3 * i + 1];
+        C[3 * i] = a1 * c - a0 * s;
+        C[3 * i + 1] = -(a0 * c) - a1 * s;
+        C[3 * i + 2] = 0.0;
+    }
+}
+
+/* A Rx(-beta) */
+static void mul_Rxm(const double A[9], double c, double s, double C[9])
+{
+    for (int i = 0; i < 3; ++i) {
+        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
+        C[3 * i] = a0;
+        C[3 * i + 1] = a1 * c - a2 * s;
+        C[3 * i + 2] = a1 * s + a2 * c;
+    }
 }
 
 static double dot3(const double a[3], const double b[3])
@@ -136,16 +173,15 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
     const double dT6[9] = {cp, sp, 0.0, -G * sp, G * cp, 0.0, 0.0, 0.0, 0.0};
     const double Ry[9] = {ct, 0.0, st, 0.0, 1.0, 0.0, -st, 0.0, ct};
     const double Rz[9] = {cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0};
-    const double dRz[9] = {-sz, -cz, 0.0, cz, -sz, 0.0, 0.0, 0.0, 0.0};
-    const double Rx[9] = {1.0, 0.0, 0.0, 0.0, cb, sb, 0.0, -sb, cb}; /* Rx(-beta) */
 
+    /* T6 Ry, T6 Ry Rz, their psi derivatives, the zeta derivative, T_bl = T6 Ry Rz Rx(-beta) */
     double T6y[9], T6yz[9], dT6y[9], dT6yz[9], T6ydz[9];
-    mat3_mul(T6, Ry, T6y);
-    mat3_mul(T6y, Rz, T6yz);
-    mat3_mul(dT6, Ry, dT6y);
-    mat3_mul(dT6y, Rz, dT6yz);
-    mat3_mul(T6y, dRz, T6ydz);
-    mat3_mul(T6yz, Rx, kin->T_bl);
+    mul_Ry(T6, ct, st, T6y);
+    mul_Rz(T6y, cz, sz, T6yz);
+    mul_Ry(dT6, ct, st, dT6y);
+    mul_Rz(dT6y, cz, sz, dT6yz);
+    mul_dRz(T6y, cz, sz, T6ydz);
+    mul_Rxm(T6yz, cb, sb, kin->T_bl);
 
     const double eb[3] = {0.0, cb, -sb};        /* Rx(-beta) (0, 1, 0) */
     const double deb[3] = {0.0, -sb, -cb};      /* d/dbeta */
