@@ -39,9 +39,13 @@ sys.path.insert(0, str(ROOT / "tests"))  # the shared C build helper
 def _instructions(exe: Path, mode: str, n1: int, n2: int) -> float:
     """Instructions of one call counted by callgrind: (I(n2) - I(n1)) / (n2 - n1)."""
     counts = []
+    # OpenBLAS's idle worker threads spin at start-up and their instructions would be
+    # counted too (millions, varying run to run): one thread, as the derivative uses none
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
     for n in (n1, n2):
         proc = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
-                               str(exe), str(n), mode], capture_output=True, text=True, check=True)
+                               str(exe), str(n), mode], capture_output=True, text=True, check=True,
+                              env=env)
         m = re.search(r"refs:\s+([\d,]+)", proc.stderr)
         counts.append(int(m.group(1).replace(",", "")))
     return (counts[1] - counts[0]) / (n2 - n1)
