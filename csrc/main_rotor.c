@@ -24,7 +24,7 @@
  * Rotor-body coupling (issue 9).  The body, the rotor azimuth and the blades are
  * one mechanical system.  Its equations of motion, linear in the accelerations
  * z = (udot, vdot, wdot, pdot, qdot, rdot, Omega_dot, beta_ddot_k, zeta_ddot_k), are
- * solved together in every call (one LAPACKE solve of size 7 + 2 N_b):
+ * solved together in every call (one dense solve of size 7 + 2 N_b, dense_solve.c):
  *  - Newton-Euler of the whole vehicle about the reference point O (the vehicle
  *    CG of Table 1, blades at zero flap and lag): the body without the blades
  *    (mass, CG and inertia of hs_derived_t: Table 1 minus the blades' share, see
@@ -68,6 +68,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "dense_solve.h"
 #include "flaplag_gen.h"
 #include "frames.h"
 #include "inflow.h"
@@ -103,6 +104,50 @@ static void mat3_mul(const double A[9], const double B[9], double C[9])
             C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
 }
 
+/* C = A R for the elementary rotations of the hinge sequence (c, s: cosine and sine
+ * of the angle): only two columns mix, the products with R's zeros are left out. */
+static void mul_Ry(const double A[9], double c, double s, double C[9])
+{
+    for (int i = 0; i < 3; ++i) {
+        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
+        C[3 * i] = a0 * c - a2 * s;
+        C[3 * i + 1] = a1;
+        C[3 * i + 2] = a0 * s + a2 * c;
+    }
+}
+
+static void mul_Rz(const double A[9], double c, double s, double C[9])
+{
+    for (int i = 0; i < 3; ++i) {
+        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
+        C[3 * i] = a0 * c + a1 * s;
+        C[3 * i + 1] = a1 * c - a0 * s;
+        C[3 * i + 2] = a2;
+    }
+}
+
+/* A dRz/dzeta */
+static void mul_dRz(const double A[9], double c, double s, double C[9])
+{
+    for (int i = 0; i < 3; ++i) {
+        const double a0 = A[3 * i], a1 = A[3 * i + 1];
+        C[3 * i] = a1 * c - a0 * s;
+        C[3 * i + 1] = -(a0 * c) - a1 * s;
+        C[3 * i + 2] = 0.0;
+    }
+}
+
+/* A Rx(-beta) */
+static void mul_Rxm(const double A[9], double c, double s, double C[9])
+{
+    for (int i = 0; i < 3; ++i) {
+        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
+        C[3 * i] = a0;
+        C[3 * i + 1] = a1 * c - a2 * s;
+        C[3 * i + 2] = a1 * s + a2 * c;
+    }
+}
+
 static double dot3(const double a[3], const double b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -117,7 +162,7 @@ static double blade_pitch(const hs_params_t *p, const double *u, double psi, dou
 }
 
 void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
-                      int k, hs_blade_kin_t *kin)
+                      int k, hs_blade_kin_t *kin, hs_fl_trig_t *sc)
 {
     const hs_params_t *p = &m->p;
     const double G = (double)p->Gamma;
@@ -139,21 +184,29 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
 
     const double sp = sin(psi), cp = cos(psi), st = sin(theta), ct = cos(theta);
     const double sz = sin(zeta), cz = cos(zeta), sb = sin(beta), cb = cos(beta);
+    /* the same angles as the generated flap-lag code's input (fill_flaplag_in) */
+    sc->s_psi = sp;
+    sc->c_psi = cp;
+    sc->s_theta = st;
+    sc->c_theta = ct;
+    sc->s_beta = sb;
+    sc->c_beta = cb;
+    sc->s_zeta = sz;
+    sc->c_zeta = cz;
     /* frames (DESIGN.md Section 4; reproduces the paper's Eqs. 20-22) */
     const double T6[9] = {sp, -cp, 0.0, G * cp, G * sp, 0.0, 0.0, 0.0, 1.0};
     const double dT6[9] = {cp, sp, 0.0, -G * sp, G * cp, 0.0, 0.0, 0.0, 0.0};
     const double Ry[9] = {ct, 0.0, st, 0.0, 1.0, 0.0, -st, 0.0, ct};
     const double Rz[9] = {cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0};
-    const double dRz[9] = {-sz, -cz, 0.0, cz, -sz, 0.0, 0.0, 0.0, 0.0};
-    const double Rx[9] = {1.0, 0.0, 0.0, 0.0, cb, sb, 0.0, -sb, cb}; /* Rx(-beta) */
 
+    /* T6 Ry, T6 Ry Rz, their psi derivatives, the zeta derivative, T_bl = T6 Ry Rz Rx(-beta) */
     double T6y[9], T6yz[9], dT6y[9], dT6yz[9], T6ydz[9];
-    mat3_mul(T6, Ry, T6y);
-    mat3_mul(T6y, Rz, T6yz);
-    mat3_mul(dT6, Ry, dT6y);
-    mat3_mul(dT6y, Rz, dT6yz);
-    mat3_mul(T6y, dRz, T6ydz);
-    mat3_mul(T6yz, Rx, kin->T_bl);
+    mul_Ry(T6, ct, st, T6y);
+    mul_Rz(T6y, cz, sz, T6yz);
+    mul_Ry(dT6, ct, st, dT6y);
+    mul_Rz(dT6y, cz, sz, dT6yz);
+    mul_dRz(T6y, cz, sz, T6ydz);
+    mul_Rxm(T6yz, cb, sb, kin->T_bl);
 
     const double eb[3] = {0.0, cb, -sb};        /* Rx(-beta) (0, 1, 0) */
     const double deb[3] = {0.0, -sb, -cb};      /* d/dbeta */
@@ -205,27 +258,32 @@ void hs_main_rotor_init(hs_model_t *m)
         }
 }
 
-/* Aerodynamic force per unit span at station i of quadrature qd, F_HB:
- * lift (lift != 0) or drag. */
-static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
+/* The blade's air velocity in its own frame, affine in r along the span:
+ * T_bl^T (V0 + r V1 - wind - v_i z_HB) = U0 + r U1 - v_i Uz (x and z components;
+ * the spanwise flow is ignored, Section 3.1). */
+typedef struct blade_air {
+    double U0[3], U1[3], Uz[3];
+} blade_air_t;
+
+/* Aerodynamic force per unit span at station i of quadrature qd, blade frame
+ * (x and z components; the spanwise one is zero): lift (lift != 0) or drag. */
+static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const blade_air_t *ba,
                           const hs_quadrature_t *qd, int i, int lift, double sin_psi,
-                          double cos_psi, double f[3])
+                          double cos_psi, double fbl[2])
 {
     const hs_params_t *p = &m->p;
     const double r = qd->r[i];
     /* Eq. 65: induced velocity along +z_HB (down) */
     const double vi = env->Omega * p->R_rot
                     * (env->lambda[0] + qd->xr[i] * (env->lambda[1] * sin_psi + env->lambda[2] * cos_psi));
-    double Va[3];
-    for (int j = 0; j < 3; ++j) Va[j] = kin->V0[j] + r * kin->V1[j] - env->wind_HB[j];
-    Va[2] -= vi;   /* Eq. 51 */
-    double Vbl[3];
-    hs_mat3T_vec(kin->T_bl, Va, Vbl);
+    /* Eq. 51 in the blade frame */
+    const double Vx = ba->U0[0] + r * ba->U1[0] - vi * ba->Uz[0];
+    const double Vz = ba->U0[2] + r * ba->U1[2] - vi * ba->Uz[2];
     /* section frame: the blade frame turned by the twist about the span axis */
     const double c_t = qd->cos_tw[i], s_t = qd->sin_tw[i];
-    const double vx = c_t * Vbl[0] - s_t * Vbl[2], vz = s_t * Vbl[0] + c_t * Vbl[2];
+    const double vx = c_t * Vx - s_t * Vz, vz = s_t * Vx + c_t * Vz;
     const double V2 = vx * vx + vz * vz;   /* spanwise flow ignored (Section 3.1) */
-    f[0] = f[1] = f[2] = 0.0;
+    fbl[0] = fbl[1] = 0.0;
     if (!(V2 > 0.0)) return;
     const double V = sqrt(V2);
     const double ca = vx / V, sa = vz / V;   /* cos, sin of the angle of attack */
@@ -239,55 +297,69 @@ static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const 
      * (cos a, 0, sin a), drag along it */
     const double fs_x = lift ? qc * sa : -qc * ca;
     const double fs_z = lift ? -qc * ca : -qc * sa;
-    /* back to the blade frame, then to F_HB */
-    const double fbl[3] = {c_t * fs_x + s_t * fs_z, 0.0, -s_t * fs_x + c_t * fs_z};
-    hs_mat3_vec(kin->T_bl, fbl, f);
-}
-
-static void accumulate(const hs_blade_kin_t *kin, double r, double w, const double f[3],
-                       hs_blade_aero_t *a)
-{
-    double P[3], mom[3];
-    for (int i = 0; i < 3; ++i) {
-        a->F[i] += w * f[i];
-        P[i] = kin->P0[i] + r * kin->P1[i];
-    }
-    hs_cross(P, f, mom);
-    for (int i = 0; i < 3; ++i) a->M_hub[i] += w * mom[i];
-    double dz[3] = {kin->dzeta0[0] + r * kin->dzeta1[0], kin->dzeta0[1] + r * kin->dzeta1[1],
-                    kin->dzeta0[2] + r * kin->dzeta1[2]};
-    a->Q_beta += w * r * dot3(f, kin->dbeta1);
-    a->Q_zeta += w * dot3(f, dz);
+    /* back to the blade frame */
+    fbl[0] = c_t * fs_x + s_t * fs_z;
+    fbl[1] = -s_t * fs_x + c_t * fs_z;
 }
 
 void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
-                   hs_blade_aero_t *a)
+                   const hs_fl_trig_t *sc, hs_blade_aero_t *a)
 {
     memset(a, 0, sizeof *a);
-    double f[3];
-    const double sp = sin(kin->psi), cp = cos(kin->psi);
-    /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59) */
-    double Tx = 0.0;   /* sum (r/R) dT for the inflow forcing */
-    for (int i = 0; i < 5; ++i) {
-        section_force(m, env, kin, &m->q_lift, i, 1, sp, cp, f);
-        accumulate(kin, m->q_lift.r[i], m->q_lift.w[i], f, a);
-        Tx -= m->q_lift.w[i] * m->q_lift.xr[i] * f[2];
-        section_force(m, env, kin, &m->q_drag, i, 0, sp, cp, f);
-        accumulate(kin, m->q_drag.r[i], m->q_drag.w[i], f, a);
-        Tx -= m->q_drag.w[i] * m->q_drag.xr[i] * f[2];
+    const double sp = sc->s_psi, cp = sc->c_psi;
+    const double *T = kin->T_bl;
+    blade_air_t ba;
+    double V0w[3];
+    for (int c = 0; c < 3; ++c) {
+        V0w[c] = kin->V0[c] - env->wind_HB[c];
+        ba.Uz[c] = T[6 + c];   /* T_bl^T z_HB */
     }
+    hs_mat3T_vec(T, V0w, ba.U0);
+    hs_mat3T_vec(T, kin->V1, ba.U1);
+    /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59).  The
+     * loads are linear in the section force and in r (P = P0 + r P1, dP/dzeta =
+     * dzeta0 + r dzeta1, dP/dbeta = r dbeta1): three sums in the blade frame,
+     * sum w f, sum w r f and sum w (r/R) f (the inflow forcing), serve them all. */
+    double B0[3] = {0.0, 0.0, 0.0}, B1[3] = {0.0, 0.0, 0.0}, Bx[3] = {0.0, 0.0, 0.0};
+    const hs_quadrature_t *qs[2] = {&m->q_lift, &m->q_drag};
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 2; ++j) {
+            const hs_quadrature_t *q = qs[j];
+            double fbl[2];
+            section_force(m, env, &ba, q, i, j == 0, sp, cp, fbl);
+            const double w = q->w[i], wr = w * q->r[i], wx = w * q->xr[i];
+            B0[0] += w * fbl[0];
+            B0[2] += w * fbl[1];
+            B1[0] += wr * fbl[0];
+            B1[2] += wr * fbl[1];
+            Bx[0] += wx * fbl[0];
+            Bx[2] += wx * fbl[1];
+        }
+    double S0[3], S1[3], m0[3], m1[3];
+    hs_mat3_vec(T, B0, S0);   /* sum w f, F_HB */
+    hs_mat3_vec(T, B1, S1);   /* sum w r f */
+    hs_cross(kin->P0, S0, m0);
+    hs_cross(kin->P1, S1, m1);
+    for (int c = 0; c < 3; ++c) {
+        a->F[c] = S0[c];
+        a->M_hub[c] = m0[c] + m1[c];
+    }
+    a->Q_beta = dot3(S1, kin->dbeta1);
+    a->Q_zeta = dot3(S0, kin->dzeta0) + dot3(S1, kin->dzeta1);
+    /* sum (r/R) dT for the inflow forcing, dT = -f_z (F_HB) */
+    const double Tx = -(T[6] * Bx[0] + T[8] * Bx[2]);
     a->T_s = Tx * sp;
     a->T_c = Tx * cp;
 }
 
 /* Total aerodynamic thrust (up, N) of all blades for the given inflow. */
 static double rotor_thrust(const hs_model_t *m, const hs_rotor_env_t *env,
-                           const hs_blade_kin_t *kin, int nb)
+                           const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, int nb)
 {
     double T = 0.0;
     hs_blade_aero_t a;
     for (int k = 0; k < nb; ++k) {
-        hs_blade_aero(m, env, &kin[k], &a);
+        hs_blade_aero(m, env, &kin[k], &sc[k], &a);
         T -= a.F[2];
     }
     return T;
@@ -299,8 +371,8 @@ static double rotor_thrust(const hs_model_t *m, const hs_rotor_env_t *env,
 #define HS_QS_MAXIT 30
 #define HS_QS_TOL 1e-9   /* on lambda_0 (~0.03 in hover): 3e-8 relative */
 static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_env_t *env,
-                                const hs_blade_kin_t *kin, int nb, double mu, double mu_z,
-                                double guess)
+                                const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, int nb,
+                                double mu, double mu_z, double guess)
 {
     const double R = m->p.R_rot, ORv = env->Omega * R;
     const double norm = m->p.rho * PI * R * R * ORv * ORv;
@@ -310,7 +382,7 @@ static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_env_t *env,
     }
     env->lambda[1] = env->lambda[2] = 0.0;
 #define H_OF(l) (env->lambda[0] = (l), \
-                 (l) - hs_inflow_lambda_emp(mu, mu_z, rotor_thrust(m, env, kin, nb) / norm))
+                 (l) - hs_inflow_lambda_emp(mu, mu_z, rotor_thrust(m, env, kin, sc, nb) / norm))
     double l0 = isfinite(guess) ? guess : 0.0;
     double h0 = H_OF(l0);
     double l1 = l0 - h0;   /* one fixed-point step */
@@ -397,18 +469,19 @@ static void hub_to_cg(const hs_params_t *p, const double F_HB[3], const double M
     }
 }
 
-/* The rotor's view of the vehicle state: body motion, wind and gravity in F_HB. */
-static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in, hs_rotor_env_t *env)
+/* The rotor's view of the vehicle state: body motion, wind and gravity in F_HB
+ * (T: T_ob of the state's attitude). */
+static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in, const double T[9],
+                      hs_rotor_env_t *env)
 {
     memset(env, 0, sizeof *env);
     env->Omega = x[HS_OMEGA];
-    double C[9], T[9], wind_b[3], g_b[3];
+    double C[9], wind_b[3], g_b[3];
     const double rH_b[3] = {m->p.x_H, m->p.y_H, m->p.z_H};
     shaft_rotation(&m->p, C);
     hs_mat3_vec(C, x + HS_U, env->V_b);
     hs_mat3_vec(C, x + HS_P, env->omega);
     hs_mat3_vec(C, rH_b, env->r_H);
-    hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
     hs_mat3T_vec(T, in->wind_E, wind_b);
     hs_mat3_vec(C, wind_b, env->wind_HB);
     for (int i = 0; i < 3; ++i) g_b[i] = m->p.g * T[6 + i];
@@ -419,9 +492,12 @@ void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_inp
                               const double controls[HS_NU], int k, hs_blade_kin_t *out)
 {
     hs_rotor_env_t env;
-    rotor_env(m, x, in, &env);
+    hs_attitude_t att;
+    hs_fl_trig_t sc;
+    hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &att);
+    rotor_env(m, x, in, att.T, &env);
     env.controls = controls;
-    hs_blade_kin_env(m, &env, x, k, out);
+    hs_blade_kin_env(m, &env, x, k, out, &sc);
 }
 
 int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
@@ -432,11 +508,12 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
     const int nb = p->N_b;
     const int aero_on = (comp & HS_COMP_ROTOR_AERO) != 0;
     hs_rotor_env_t *envp = &w->env;
-    rotor_env(m, x, in, envp);
+    hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
+    rotor_env(m, x, in, w->att.T, envp);
     envp->controls = controls;
 #define env (*envp)
     hs_blade_kin_t *kin = w->kin;
-    for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &kin[k]);
+    for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &kin[k], &w->trig[k]);
 
     /* hub velocity relative to the air, advance ratio and axial inflow ratio */
     double wxr[3];
@@ -453,13 +530,13 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
         if (m->opt.inflow == HS_INFLOW_DYNAMIC) {
             for (int i = 0; i < 3; ++i) env.lambda[i] = x[HS_LAMBDA_0 + i];
         } else {
-            w->iters = solve_uniform_inflow(m, &env, kin, nb, w->mu, w->mu_z, x[HS_LAMBDA_0]);
+            w->iters = solve_uniform_inflow(m, &env, kin, w->trig, nb, w->mu, w->mu_z, x[HS_LAMBDA_0]);
             if (!isfinite(env.lambda[0])) return HS_ENONFINITE;
         }
     }
     for (int i = 0; i < 3; ++i) w->Fa[i] = w->Ma_hub[i] = 0.0;
     for (int k = 0; k < nb; ++k) {
-        if (aero_on) hs_blade_aero(m, &env, &kin[k], &w->aero[k]);
+        if (aero_on) hs_blade_aero(m, &env, &kin[k], &w->trig[k], &w->aero[k]);
         else memset(&w->aero[k], 0, sizeof w->aero[k]);
         for (int i = 0; i < 3; ++i) {
             w->Fa[i] += w->aero[k].F[i];
@@ -481,6 +558,7 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
 #define Z_OMEGA 6
 #define Z_BLADE(k) (7 + 2 * (k))
 #define HS_NZ_MAX (7 + 2 * HS_MAX_BLADES)
+_Static_assert(HS_NZ_MAX <= HS_DENSE_MAXN, "the coupled solve must fit hs_dense_solve");
 
 /* rH x L[0..2] + L[3..5]: a blade load (force, moment about the hub) as a moment
  * about the reference point O */
@@ -614,9 +692,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             Tc += aero[k].T_c;
         }
         if (comp & HS_COMP_GROUND_EFFECT) {
-            double T[9], rHo[3];
-            hs_T_ob(x[HS_PHI], x[HS_THETA], x[HS_PSI], T);
-            hs_mat3_vec(T, rH_b, rHo);
+            double rHo[3];
+            hs_mat3_vec(w->att.T, rH_b, rHo);
             const double height = -(x[HS_X_Z] + rHo[2]);   /* hub above the ground (z = 0) */
             const double li = fabs(env.lambda[0]) > 1e-6 ? fabs(env.lambda[0]) : 1e-6;
             k_ge = hs_inflow_ground_effect(height / p->R_rot, mu / li);
@@ -629,7 +706,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 
     /* kinematic rates (Eqs. 1, 4) and, for a body that does not feel the rotor
      * (rotor loads off), the accelerations of the Table-1 rigid body */
-    st = hs_rigid_body_derivative(p, d, x, F_other, M_other, xdot);
+    st = hs_rigid_body_derivative(p, d, x, &w->att, F_other, M_other, xdot);
     if (st != HS_OK) return st;
 
     /* The coupled linear system A z = b: Newton-Euler of the whole vehicle (body
@@ -683,15 +760,19 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     AA(5, Z_OMEGA) = -G * p->I_hub;
     z[3] -= om[1] * (-G * p->I_hub * env.Omega);
     z[4] += om[0] * (-G * p->I_hub * env.Omega);
+    hs_blade_inertia_t bis[HS_MAX_BLADES];   /* kept for the loads */
     for (int k = 0; k < nb; ++k) {
         hs_flaplag_in_t fi;
         fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: they are the unknowns */
-        hs_blade_inertia_t bi;
-        hs_blade_inertial_terms(&fi, &bi);
+        hs_flaplag_out_t fo;
+        /* the blade's kinematic pieces once for both its Lagrange terms and its
+         * inertial load, with the sines and cosines of hs_blade_kin_env */
+        hs_blade_dynamics_terms(&fi, &w->trig[k], dyn ? &fo : NULL, &bis[k]);
+        const hs_blade_inertia_t *bi = &bis[k];
         const int cb = Z_BLADE(k), cz = cb + 1;
         /* columns of this blade's load: the 7 accelerations, then its flap and lag */
-        const double *col[9] = {bi.Lacc[0], bi.Lacc[1], bi.Lacc[2], bi.Lacc[3], bi.Lacc[4],
-                                bi.Lacc[5], bi.Lacc[6], bi.Lb, bi.Lz};
+        const double *col[9] = {bi->Lacc[0], bi->Lacc[1], bi->Lacc[2], bi->Lacc[3], bi->Lacc[4],
+                                bi->Lacc[5], bi->Lacc[6], bi->Lb, bi->Lz};
         const int idx[9] = {0, 1, 2, 3, 4, 5, Z_OMEGA, cb, cz};
         for (int c = 0; c < 9; ++c) {
             double mo[3];
@@ -703,12 +784,12 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             AA(Z_OMEGA, idx[c]) += -G * col[c][5];
         }
         double mo[3];
-        moment_about_O(rH, bi.L0, mo);
+        moment_about_O(rH, bi->L0, mo);
         for (int i = 0; i < 3; ++i) {
-            z[i] -= bi.L0[i];
+            z[i] -= bi->L0[i];
             z[3 + i] -= mo[i];
         }
-        z[Z_OMEGA] += G * bi.L0[5];
+        z[Z_OMEGA] += G * bi->L0[5];
         /* weight: first moment of the blade about O and about the hub */
         double Sh[3], Sg[3];
         for (int i = 0; i < 3; ++i) {
@@ -718,8 +799,6 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         hs_cross(Sh, g, Sg);
         z[Z_OMEGA] += -G * Sg[2];
         if (dyn) {
-            hs_flaplag_out_t fo;
-            hs_flaplag_terms(&fi, &fo);
             const double Qb = aero[k].Q_beta + Qg[k][0] - p->K_D_beta * kin[k].beta_dot
                             - p->K_S_beta * (kin[k].beta - p->beta_P);
             const double Qz = aero[k].Q_zeta + Qg[k][1] - p->K_D_zeta * kin[k].zeta_dot
@@ -769,7 +848,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         }
     }
 #undef AA
-    st = hs_linalg_solve(n, 1, A, z);
+    st = hs_dense_solve(n, A, z);
     if (st != HS_OK) return st;
     {   /* body accelerations back to body axes */
         double ab[6];
@@ -796,16 +875,13 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         const double aO[3] = {z[0] + wV[0], z[1] + wV[1], z[2] + wV[2]};
         const double omd[3] = {z[3], z[4], z[5]};
         for (int k = 0; k < nb; ++k) {
-            hs_flaplag_in_t fi;
-            fill_flaplag_in(m, &env, &kin[k], &fi);
-            hs_blade_inertia_t bi;
-            hs_blade_inertial_terms(&fi, &bi);
+            const hs_blade_inertia_t *bi = &bis[k];
             double L[6], Lr[6];
             rigid_load(m, rH, &kin[k], aO, om, omd, Lr);
             for (int i = 0; i < 6; ++i) {
-                L[i] = bi.L0[i] + bi.Lacc[6][i] * z[Z_OMEGA] + bi.Lb[i] * z[Z_BLADE(k)]
-                     + bi.Lz[i] * z[Z_BLADE(k) + 1];
-                for (int j = 0; j < 6; ++j) L[i] += bi.Lacc[j][i] * z[j];
+                L[i] = bi->L0[i] + bi->Lacc[6][i] * z[Z_OMEGA] + bi->Lb[i] * z[Z_BLADE(k)]
+                     + bi->Lz[i] * z[Z_BLADE(k) + 1];
+                for (int j = 0; j < 6; ++j) L[i] += bi->Lacc[j][i] * z[j];
             }
             for (int i = 0; i < 3; ++i) {
                 Fin[i] -= L[i] - Lr[i];
@@ -851,7 +927,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         /* tip-path plane by least squares on beta_k and beta_dot_k / Omega */
         double N[9] = {0}, rhs[3] = {0};
         for (int k = 0; k < nb; ++k) {
-            const double s = sin(kin[k].psi), c = cos(kin[k].psi);
+            const double s = w->trig[k].s_psi, c = w->trig[k].c_psi;
             const double rows[2][3] = {{1.0, c, s}, {0.0, -s, c}};
             const double obs[2] = {kin[k].beta, env.Omega > 0.0 ? kin[k].beta_dot / env.Omega : 0.0};
             for (int a = 0; a < 2; ++a)
@@ -860,7 +936,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
                     for (int j = 0; j < 3; ++j) N[3 * i + j] += rows[a][i] * rows[a][j];
                 }
         }
-        if (hs_linalg_solve(3, 1, N, rhs) == HS_OK) {
+        if (hs_dense_solve(3, N, rhs) == HS_OK) {
             loads->beta_0 = rhs[0];
             loads->beta_1c = rhs[1];
             loads->beta_1s = rhs[2];
