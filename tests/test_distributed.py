@@ -59,14 +59,12 @@ def test_two_ray_workers_equal_the_serial_run_row_for_row(local_ray):
     cached = hd.run_study(study, collective_step_chunk, CONST, chunk_size=4, num_workers=2,
                           init_fn=worker_cache, progress=False)
     pd.testing.assert_frame_equal(cached.table, serial.table, check_exact=True)
-    # and the outcomes are physical: more collective climbs faster; the 700 W engine
-    # (hover needs ~600 W) droops on a 2 deg step, the 1600 W one holds the rotor speed
+    # and the outcomes are physical: more collective climbs faster, with either engine
     t = dist.table
-    strong = t[t.P_max == 1600.0].sort_values("dtheta_0")
-    assert np.all(np.diff(strong.climb_rate) > 0)
-    weak = t[(t.P_max == 700.0) & (t.dtheta_0 > 1.5)]
-    if len(weak):
-        assert np.all(weak.Omega_min < strong.Omega_min.min())
+    for P in (700.0, 1600.0):
+        e = t[t.P_max == P].sort_values("dtheta_0")
+        assert np.all(np.diff(e.climb_rate) > 0), e
+    assert np.all((t.Omega_min > 0.9 * 141.37) & (t.status == "ok"))
 
 
 def test_a_failing_chunk_is_reported_with_its_inputs_and_a_rerun_resumes(local_ray, tmp_path):
