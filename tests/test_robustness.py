@@ -111,7 +111,12 @@ def test_rotor_spinning_down_through_zero_is_a_simulation_error():
     2-3 s (3.03 s before the rotor-body inertia of issue 9, 2.38 s with it; the time is
     physics, not checked here beyond 1-5 s).  Was 'invalid argument' (the tail rotor's
     check of its Omega argument); now a SimulationError naming Omega."""
-    heli = hs.Helicopter(engine="off")
+    # with the default envelope 10 rad/s is already below Omega_min = 0.2 Omega_nom
+    with pytest.raises(hs.EnvelopeError, match="Omega = 10 rad/s is below the limit Omega_min"):
+        hs.Helicopter(engine="off").step(hs.Helicopter().initial_state(altitude=100.0, Omega=10.0),
+                                         [0.1, 0, 0, 0])
+    # the domain check behind the envelope (whose advance-ratio limit the stopping rotor also crosses)
+    heli = hs.Helicopter(engine="off", envelope={"Omega_min": -np.inf, "mu_max": np.inf})
     x = heli.initial_state(altitude=100.0, Omega=10.0)
     with pytest.raises(hs.SimulationError, match=r"step failed at t = [1-4]\.\d* s: .*'Omega' = [\d.e-]+ rad/s "
                                                  r"falls through 0"):

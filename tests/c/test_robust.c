@@ -70,6 +70,8 @@ int main(void)
         hs_model_t *off = NULL;
         hs_options_default(&opt);
         opt.engine = HS_ENGINE_OFF;
+        opt.envelope.Omega_min = -INFINITY;   /* the domain check behind the envelope: */
+        opt.envelope.mu_max = INFINITY;       /* (mu grows as the rotor stops) */
         CHECK(hs_model_create(&p, &opt, &off, msg, sizeof msg) == HS_OK, "create engine-off model");
         double xs[HS_NX_MAX] = {0}, t = 0.0;
         xs[HS_X_Z] = -100.0;
