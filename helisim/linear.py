@@ -506,7 +506,7 @@ def linearize(heli, trim_result, *, floquet_model: bool = True, reduced: bool = 
         # averages are independent, so one helisim.Batch evaluates them concurrently
         from .batch import periodic_averages
 
-        nz, h = idx.size, 1e-3
+        nz, h = len(idx), 1e-3
         X, U = np.tile(x0, (2 * (nz + 4), 1)), np.tile(u0, (2 * (nz + 4), 1))
         for j in range(nz):
             X[2 * j, idx[j]] += h

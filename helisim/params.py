@@ -93,7 +93,7 @@ class _ParamsMethods:
         missing = [n for n in _NAMES if n not in vals]
         if missing:   # a parameter appended to the C table needs its Bo-105 value in helisim/bo105.py
             raise ParameterError(f"helisim.bo105 gives no value for {', '.join(missing)}")
-        return cls(**{**vals, **overrides})
+        return cls(**{**vals, **overrides})  # type: ignore[return-value]
 
     def replace(self, **changes: Any) -> "Params":
         """A copy with some parameters changed (validated)."""

@@ -11,6 +11,8 @@
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .helicopter import Helicopter
@@ -55,7 +57,7 @@ def step(t: float, t0: float) -> float:
 
 
 def _trim(heli: Helicopter, case, altitude):
-    c = FIG12_CASES[case] if isinstance(case, str) else dict(case)
+    c: dict[str, Any] = FIG12_CASES[case] if isinstance(case, str) else dict(case)
     return heli.trim(V_N=c["V_N"], V_Z=c["V_Z"], engine=c["engine"], altitude=altitude), c
 
 
@@ -106,7 +108,7 @@ def variant_vaf(reference: Helicopter, variants: dict, case="hover", *, names=CO
     from .validation import vaf
 
     ref = sweep_response(reference, case, **kwargs)
-    out = {}
+    out: dict[str, dict[str, float]] = {}
     for label, heli in variants.items():
         h = sweep_response(heli, case, **kwargs)
         n = min(len(ref.t), len(h.t))

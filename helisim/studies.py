@@ -8,6 +8,8 @@ are deterministic: a chunk gives the same outcomes wherever it runs.
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .batch import Batch
@@ -68,7 +70,7 @@ def collective_step_chunk(constants: dict, rows, cache: dict | None = None):
         raise ValueError(f"rows {bad}: dtheta_0 must be finite and P_max finite and > 0 W")
     duration = float(constants.get("duration", 1.0))
     n = len(rows)
-    out = {"climb_rate": np.zeros(n), "Omega_min": np.zeros(n), "status": [""] * n}
+    out: dict[str, Any] = {"climb_rate": np.zeros(n), "Omega_min": np.zeros(n), "status": [""] * n}
     # one batch per distinct engine limit (the limit is a model parameter)
     for P in np.unique(P_max):
         idx = np.flatnonzero(P_max == P)

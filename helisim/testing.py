@@ -97,7 +97,7 @@ def assert_vaf(sim, ref, min_vaf, *, names=None, dt: float | None = None) -> dic
 try:
     import pytest
 except ImportError:   # pragma: no cover - the assertions above work without pytest
-    pytest = None
+    pytest = None  # type: ignore[assignment]
 
 if pytest is not None:
     @pytest.fixture(scope="session")

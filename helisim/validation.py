@@ -81,7 +81,8 @@ def align(a, b, names, *, dt: float | None = None):
     if not (np.isfinite(dt) and dt > 0):
         raise ValueError(f"argument 'dt' must be > 0 s, got {dt!r}")
     t = t0 + dt * np.arange(int(np.floor((t1 - t0) / dt + 1e-9)) + 1)
-    return (t, {n: resample(*ca[n], t) for n in names}, {n: resample(*cb[n], t) for n in names})
+    return (t, {n: resample(ca[n][0], ca[n][1], t) for n in names},
+            {n: resample(cb[n][0], cb[n][1], t) for n in names})
 
 
 def vaf_table(reference, model, names, *, dt: float | None = None) -> dict[str, float]:
@@ -220,6 +221,8 @@ def trim_deviations(model: dict, reference: dict, *, ranges: dict | None = None,
         max_abs, rms = float(np.max(np.abs(d))), float(np.sqrt(np.mean(d * d)))
         rel = name in relative
         rng = ranges.get(name)
+        max_pct: float | None
+        rms_pct: float | None
         if rel:
             if np.any(yr == 0):
                 raise ValueError(f"channel {name!r}: a relative deviation needs non-zero reference values")

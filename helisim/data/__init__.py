@@ -126,7 +126,10 @@ def read_csv(path, *, columns: Iterable[str] | None = None, numeric: Iterable[st
         text = p.read_text(encoding="utf-8")
     except UnicodeDecodeError as e:
         raise ReferenceDataError(f"{src}: not UTF-8 text ({e})") from None
-    header, rows, lines, comments = None, [], [], []
+    header = None
+    rows: list[list[str]] = []
+    lines: list[int] = []
+    comments: list[str] = []
     for ln, fields in _records(text):
         if fields and fields[0].lstrip().startswith("#"):
             comments.append(",".join(fields).strip())
@@ -155,7 +158,7 @@ def read_csv(path, *, columns: Iterable[str] | None = None, numeric: Iterable[st
         raise ReferenceDataError(f"{src}: missing column{'s' if len(missing) > 1 else ''} "
                                  f"{', '.join(map(repr, missing))}; header: {','.join(header)}")
     numeric = set(numeric)
-    cols = {}
+    cols: dict[str, np.ndarray | tuple[str, ...]] = {}
     for j, name in enumerate(header):
         vals = [r[j] for r in rows]
         if name in numeric:

@@ -281,7 +281,7 @@ class AutorotationSim(Sim):
     components = {"actuators": True, "ground_contact": True}
     engine = "governed"
 
-    speed_grid = (4.0, 6.0, 8.0, 10.0, 12.0)
+    speed_grid: tuple[float, ...] = (4.0, 6.0, 8.0, 10.0, 12.0)
     height_range = (25.0, 50.0)
     speed_range = (4.0, 12.0)
     wind_max = 3.0

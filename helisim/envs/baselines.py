@@ -17,6 +17,8 @@ else), actions (N, 4) in [-1, 1].
 """
 from __future__ import annotations
 
+from typing import Any
+
 import math
 
 import numpy as np
@@ -68,8 +70,8 @@ def evaluate(env_id: str, policy, episodes: int = 1000, *, num_envs: int = 100, 
             for i in np.flatnonzero(done):
                 ends[i] = {k: info[k][i] for k in info if not k.startswith("_") and info["_" + k][i]}
             live &= ~done
-        for i in range(n):
-            rows.append(dict(ends[i], **{"return": ret[i], "length": length[i]}))
+        for j in range(n):
+            rows.append(dict(ends[j], **{"return": ret[j], "length": length[j]}))
     venv.close()
     keys = rows[0].keys()
     for k in keys:
@@ -88,7 +90,7 @@ def _c2d(A: np.ndarray, B: np.ndarray, T: float):
     n, m = B.shape
     M = np.zeros((n + m, n + m))
     M[:n, :n], M[:n, n:] = A * T, B * T
-    s = max(0, int(np.ceil(np.log2(max(np.linalg.norm(M, 1), 1e-12)))) + 4)
+    s = max(0, int(np.ceil(np.log2(max(float(np.linalg.norm(M, 1)), 1e-12)))) + 4)
     Ms = M / 2.0**s
     E, term = np.eye(n + m), np.eye(n + m)
     for k in range(1, 16):      # ||Ms|| < 1/16: 16 terms, truncation < 1e-30
@@ -154,7 +156,7 @@ class ScriptedAutorotation:
         self.flare_fade = flare_fade   # flare pitch fades below this forward speed [m/s] (0: never)
         self.du_max = 2.0                                    # forward-speed error used [m/s]
         self.theta_0_glide_range = (-5.0 * DEG, 10.0 * DEG)  # rotor-speed hold authority
-        self._design = None
+        self._design: dict[str, Any] | None = None
 
     def design(self, sim) -> None:
         """Trim the steady autorotation at V_glide, linearize, and compute the LQR gain."""
@@ -214,7 +216,7 @@ class LQRHover:
     """
 
     def __init__(self) -> None:
-        self._design = None
+        self._design: dict[str, Any] | None = None
 
     def design(self, sim) -> None:
         from ._sim import t_ob

@@ -37,7 +37,7 @@ class SB3VecEnv(VecEnv):
                                        **kwargs)
         self.render_mode = self.venv.render_mode
         super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
-        self._actions = None
+        self._actions: np.ndarray | None = None
 
     def reset(self):
         seeds = self._seeds if any(s is not None for s in self._seeds) else None
