@@ -147,7 +147,17 @@ class Batch:
         force: ArrayLike | None = None,
         moment: ArrayLike | None = None,
         engine_failed: ArrayLike | None = None,
+        active: ArrayLike | None = None,
     ) -> int: ...
+    def periodic_average(
+        self,
+        controls: ArrayLike,
+        settle_revs: int,
+        hold_omega: bool = True,
+        *,
+        wind: ArrayLike | None = None,
+        engine_failed: ArrayLike | None = None,
+    ) -> tuple[_F64, _F64, NDArray[np.int32]]: ...
     def reset(self, index: Any, states: ArrayLike | None = None, t: ArrayLike | float | None = None) -> None: ...
 
 def param_table() -> tuple[tuple[str, str, str, str, str], ...]: ...
@@ -184,3 +194,14 @@ BLADE_NSTATE: Final[int]
 MAX_BLADES: Final[int]
 NU: Final[int]
 C_VERSION: Final[str]
+HS_OK: Final[int]
+HS_EINVAL: Final[int]
+HS_EPARAM: Final[int]
+HS_ENONFINITE: Final[int]
+HS_ESINGULAR: Final[int]
+HS_ENOCONV: Final[int]
+HS_ENOMEM: Final[int]
+HS_ELAPACK: Final[int]
+HS_EINTERRUPTED: Final[int]
+HS_EDIVERGED: Final[int]
+HS_EDOMAIN: Final[int]
