@@ -116,6 +116,9 @@ def _classify(code: str, doc: list[str]) -> Item:
     m = re.match(r"enum (\w+) \{", flat)
     if m:
         return Item("enum", m.group(1), code.strip(), doc)
+    m = re.match(r"typedef [\w\s*]+\(\s*\*\s*(\w+)\s*\)\s*\(.*\)$", flat)
+    if m:   # a function-pointer type (a callback)
+        return Item("type", m.group(1), code.strip(), doc)
     if "(" in flat:
         return Item("function", flat, code.strip(), doc)
     raise ValueError(f"helisim.h: cannot classify the declaration {flat!r}")
