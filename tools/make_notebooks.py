@@ -341,8 +341,10 @@ The autorotation trim solves the rotor speed with dOmega/dt = 0 (engine off).
 From it, at 12 m, we pull 4 deg of collective below 5 m: the rotor's kinetic
 energy buys thrust, the touchdown sink rate drops, and the rotor speed with it.
 Open loop, the collective pull also rolls the vehicle (tail-rotor and torque
-coupling; no pilot corrects it)."""),
-    ("code", """hg = hs.Helicopter(components={"ground_contact": True})
+coupling; no pilot corrects it).  The envelope's crash check is off
+(`envelope={"crash": False}`) so that a hard touchdown is recorded (`h.crashed`)
+rather than raised as a `CrashError`."""),
+    ("code", """hg = hs.Helicopter(components={"ground_contact": True}, envelope={"crash": False})
 auto = hg.trim(V_N=6.0, V_Z=-6.0, engine="off", altitude=12.0)
 print(auto.summary())
 assert auto.converged and 0.8 < auto.Omega / hg.params.Omega_nom < 1.2
