@@ -86,12 +86,15 @@ class Sim:
     t_max = 20.0
     components: dict = {"actuators": True}
     engine = "governed"
+    #: overrides of the model's envelope (helisim.Helicopter's ``envelope``)
+    envelope: dict = {}
 
     def __init__(self, n: int, *, threads: int | None = None, params: hs.Params | None = None) -> None:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise ValueError(f"argument 'num_envs' must be an int >= 1, got {n!r}")
         self.n = int(n)
-        self.heli = hs.Helicopter(params, components=dict(self.components), engine=self.engine)
+        self.heli = hs.Helicopter(params, components=dict(self.components), engine=self.engine,
+                                  envelope=dict(self.envelope))
         P = self.heli.params
         self.P = P
         self.lo = np.array([P.theta_0_min, P.theta_1c_min, P.theta_1s_min, P.theta_TR_min])
@@ -280,6 +283,9 @@ class AutorotationSim(Sim):
     t_max = 30.0
     components = {"actuators": True, "ground_contact": True}
     engine = "governed"
+    # the task grades the touchdown itself (crash_sink, crash_speed, ... below): the C
+    # core's crash check would stop the vehicle at contact before it is recorded
+    envelope = {"crash": False}
 
     speed_grid: tuple[float, ...] = (4.0, 6.0, 8.0, 10.0, 12.0)
     height_range = (25.0, 50.0)
