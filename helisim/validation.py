@@ -143,7 +143,7 @@ class TrimComparison:
             raise KeyError(f"no channel {name!r}; channels: {', '.join(self.channels)}") from None
 
     def table(self, tol: dict | None = None) -> str:
-        """The deviation table; with ``tol`` ({channel: max |deviation|}) a limit and ok column."""
+        """The deviation table; with ``tol`` (``{channel: max |deviation|}``) a limit and ok column."""
         head = (f"{'channel':<26} {'unit':<5} {'n':>3} {'max |dev|':>10} {'RMS':>8} "
                 f"{'max %':>7} {'RMS %':>7}  {'% of':<10}")
         if tol:
