@@ -536,7 +536,7 @@ rotor-speed hold with collective, glide-speed hold with LQR cyclic, flare,
 cushion) in the `Autorotation-v0` environment, no wind or turbulence. The
 study was run by `python examples/hv_diagram.py` with `helisim.distributed`
 on a local Ray (two workers, one `helisim.Batch` of 128 vehicles per chunk;
-147 s on the project's loaded 2-core machine). Here we load its table, plot
+56 s on the project's 2-core machine). Here we load its table, plot
 it, recompute a few of its cases live to check they reproduce exactly, and
 compare the shape with published height-velocity diagrams."""),
     ("code", """from pathlib import Path
