@@ -546,7 +546,11 @@ import matplotlib.pyplot as plt
 from helisim import distributed as hd
 from helisim.studies import engine_failure_chunk
 
-table = pd.read_csv(Path("..") / "examples" / "results" / "hv_diagram.csv", index_col="case")
+# the study's table sits in the repository's examples/results (found from wherever this runs:
+# notebooks/, or the documentation build's copy of the notebooks)
+CSV = Path("examples") / "results" / "hv_diagram.csv"
+here = Path.cwd().resolve()
+table = pd.read_csv(next(d / CSV for d in (here, *here.parents) if (d / CSV).is_file()), index_col="case")
 print(len(table), "cases; success rate", round(table.success.mean(), 3))
 print(table.groupby("reason").size())
 h, v = np.unique(table.height), np.unique(table.speed)
