@@ -330,18 +330,21 @@ static int params_from_dict(PyObject *dict, hs_params_t *p)
     return 0;
 }
 
-static PyObject *params_to_dict(const hs_params_t *p)
+/* A struct described by a field table (hs_param_info_t) as a dict; int fields
+ * as ints, or as bools when int_as_bool. */
+static PyObject *fields_to_dict(const void *base, int n, const hs_param_info_t *(*info_of)(int),
+                                int int_as_bool)
 {
     PyObject *d = PyDict_New();
     if (d == NULL) return NULL;
-    for (int i = 0; i < hs_param_count(); ++i) {
-        const hs_param_info_t *info = hs_param_info(i);
-        const char *src = (const char *)p + info->offset;
+    for (int i = 0; i < n; ++i) {
+        const hs_param_info_t *info = info_of(i);
+        const char *src = (const char *)base + info->offset;
         PyObject *v;
         if (info->kind == HS_PARAM_INT) {
             int iv;
             memcpy(&iv, src, sizeof iv);
-            v = PyLong_FromLong(iv);
+            v = int_as_bool ? PyBool_FromLong(iv) : PyLong_FromLong(iv);
         } else {
             double dv;
             memcpy(&dv, src, sizeof dv);
@@ -355,6 +358,11 @@ static PyObject *params_to_dict(const hs_params_t *p)
         Py_DECREF(v);
     }
     return d;
+}
+
+static PyObject *params_to_dict(const hs_params_t *p)
+{
+    return fields_to_dict(p, hs_param_count(), hs_param_info, 0);
 }
 
 /* ------------------------------------------------------------- envelope */
@@ -422,29 +430,7 @@ static int envelope_from_dict(PyObject *dict, hs_envelope_t *e)
 
 static PyObject *envelope_to_dict(const hs_envelope_t *e)
 {
-    PyObject *d = PyDict_New();
-    if (d == NULL) return NULL;
-    for (int i = 0; i < hs_envelope_field_count(); ++i) {
-        const hs_param_info_t *info = hs_envelope_field_info(i);
-        const char *src = (const char *)e + info->offset;
-        PyObject *v;
-        if (info->kind == HS_PARAM_INT) {
-            int iv;
-            memcpy(&iv, src, sizeof iv);
-            v = PyBool_FromLong(iv);
-        } else {
-            double dv;
-            memcpy(&dv, src, sizeof dv);
-            v = PyFloat_FromDouble(dv);
-        }
-        if (v == NULL || PyDict_SetItemString(d, info->name, v) < 0) {
-            Py_XDECREF(v);
-            Py_DECREF(d);
-            return NULL;
-        }
-        Py_DECREF(v);
-    }
-    return d;
+    return fields_to_dict(e, hs_envelope_field_count(), hs_envelope_field_info, 1);
 }
 
 static const char *const STAGE_TEXT[5] = {

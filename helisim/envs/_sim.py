@@ -19,6 +19,8 @@ Conventions (see the README's RL section for the full tables):
 """
 from __future__ import annotations
 
+import abc
+
 import math
 
 import numpy as np
@@ -75,7 +77,7 @@ def cached_trim(heli: hs.Helicopter, V_N: float):
     return _TRIM_CACHE[key]
 
 
-class Sim:
+class Sim(abc.ABC):
     """N environments of one task on one batch.  Subclasses define the task.
 
     Arrays are per environment; ``reset_envs(mask)`` starts new episodes,
@@ -177,8 +179,9 @@ class Sim:
         f = getattr(self, "forced", {})
         return f[key][i] if key in f else draw()
 
+    @abc.abstractmethod
     def initial_state(self, i: int, rng: np.random.Generator) -> np.ndarray:
-        raise NotImplementedError
+        """The task's own part (each task subclass defines it)."""
 
     def reset_envs(self, mask: np.ndarray) -> None:
         """Start new episodes in the environments of ``mask`` (bool (n,)), drawing from their RNGs."""
@@ -235,8 +238,9 @@ class Sim:
         self.t[active] += self.dt_ctrl
         return self.evaluate(active)
 
+    @abc.abstractmethod
     def evaluate(self, active):
-        raise NotImplementedError
+        """The task's own part (each task subclass defines it)."""
 
     # ------------------------------------------------------------ observation
     def observe(self) -> np.ndarray:
@@ -255,8 +259,9 @@ class Sim:
         o[:, 18:21] = self.task_obs(x)
         return o
 
+    @abc.abstractmethod
     def task_obs(self, x) -> np.ndarray:
-        raise NotImplementedError
+        """The task's own part (each task subclass defines it)."""
 
     #: observation bounds (scaled units): sin/cos and actuators in [-1, 1], the rest +-10
     @staticmethod
