@@ -104,7 +104,7 @@ def ppo_policy(run_dir: Path, env_id: str):
     return policy, meta
 
 
-POLICIES = ("autorotation_scripted", "autorotation_ppo_residual", "autorotation_ppo",
+POLICIES = ("autorotation_scripted", "autorotation_ppo_residual",
             "autorotation_do_nothing", "hover_lqr")
 
 
@@ -119,9 +119,6 @@ def run_policy(name: str, episodes: int) -> dict:
         env_id, pol = "helisim/Autorotation-v0", baselines.ScriptedAutorotation()
     elif name == "hover_lqr":
         env_id, pol = "helisim/Hover-v0", baselines.LQRHover()
-    elif name == "autorotation_ppo":
-        env_id = "helisim/Autorotation-v0"
-        pol, meta = ppo_policy(runs / "ppo_autorotation", env_id)
     elif name == "autorotation_ppo_residual":
         env_id = "helisim/Autorotation-v0"
         pol, meta = ppo_policy(runs / "ppo_residual_autorotation", env_id)

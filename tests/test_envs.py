@@ -296,3 +296,34 @@ def test_sb3_adapter_vecenv_checks_and_short_training():
     assert model.num_timesteps >= 3 * 32 * 4
     after = list(model.policy.parameters())
     assert any(not np.allclose(b.numpy(), a.detach().numpy()) for b, a in zip(before, after))
+
+
+def test_train_autorotation_example_runs_end_to_end(tmp_path):
+    """examples/train_autorotation.py at toy size: trains (residual PPO), validates on
+    held-out seeds, keeps the best policy, evaluates it on seeds 0..n-1 and writes
+    its files; the kept policy reloads and flies the same evaluation."""
+    pytest.importorskip("stable_baselines3", reason="the rl/test extra (stable-baselines3) is not installed")
+    import json
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "examples" / "train_autorotation.py"
+    if not script.exists():
+        pytest.fail(f"{script} is missing (the test runs from the source tree)")
+    out = tmp_path / "run"
+    proc = subprocess.run([sys.executable, str(script), "--residual", "--minutes", "0.05",
+                           "--n-envs", "4", "--n-steps", "16", "--val-episodes", "4",
+                           "--val-every", "1", "--eval-episodes", "4", "--threads", "1",
+                           "--out", str(out)], capture_output=True, text=True, cwd=tmp_path,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for f in ("model.zip", "vecnormalize.pkl", "learning_curve.csv", "learning_curve.png",
+              "train.json", "result.json"):
+        assert (out / f).stat().st_size > 0, f
+    meta = json.loads((out / "train.json").read_text())
+    res = json.loads((out / "result.json").read_text())
+    assert meta["residual"] is True and meta["updates"] >= 1
+    # validations: the untrained policy's, one per update, the final one
+    assert len(meta["validation"]) >= meta["updates"] + 1
+    assert meta["kept_validation_success"] == max(v[2] for v in meta["validation"])
+    assert res["eval_episodes"] == 4 and len(res["success"]) == 4
+    assert res["success_rate"] == np.mean(res["success"])
