@@ -128,7 +128,16 @@ static double mt_root(double Vx, double Vz, int largest)
             hi = w;
     }
 
+    /* Quadratic convergence is seen when a Newton step is below 1e-6 relative
+     * and below 1e-2 of the step before: the error left is then of order the
+     * step squared (1e-12), and one more Newton step takes it to rounding; that
+     * step ends the loop.  (Iterating on only bisects the rounding noise of h,
+     * 10-20 wasted steps a root.)  Near the fold of h (a double root) Newton
+     * converges linearly, the ratio test fails and the loop runs to the
+     * 1e-15 criteria as before. */
     double x = largest ? hi : 0.5 * (lo + hi);
+    int polish = 0;
+    double step_prev = HUGE_VAL;
     for (int it = 0; it < 200; ++it) {
         double u = Vz + x;
         double f = x * x * (Vx * Vx + u * u) - 1.0;
@@ -139,11 +148,17 @@ static double mt_root(double Vx, double Vz, int largest)
         else
             hi = x;
         double df = 2.0 * x * (Vx * Vx + 2.0 * x * x + 3.0 * Vz * x + Vz * Vz);
-        double xn = (df > 0.0) ? x - f / df : 0.5 * (lo + hi);
-        if (!(xn > lo && xn < hi))
+        double xn = (df > 0.0) ? x - f / df : NAN;
+        int newton = xn > lo && xn < hi;
+        if (polish)
+            return newton ? xn : x;
+        if (!newton)
             xn = 0.5 * (lo + hi);
         if (fabs(xn - x) <= 1.0e-15 * xn || hi - lo <= 1.0e-15 * hi)
             return xn;
+        double step = fabs(xn - x);
+        polish = newton && step <= 1.0e-6 * xn && step <= 1.0e-2 * step_prev;
+        step_prev = newton ? step : HUGE_VAL;
         x = xn;
     }
     return x;

@@ -45,9 +45,11 @@ static double tr_induced(const tr_ctx_t *k, double C)
 }
 
 /* Residual of the thrust coefficient: C - C_BE(lambda_i(C)), increasing in C. */
-static double tr_res(const tr_ctx_t *k, double C)
+/* r(C) = C - C_BE(lambda_i(C)); lambda_i(C) in *lam */
+static double tr_res(const tr_ctx_t *k, double C, double *lam)
 {
-    return C - k->c * (k->N - tr_induced(k, C) * k->t1);
+    *lam = tr_induced(k, C);
+    return C - k->c * (k->N - *lam * k->t1);
 }
 
 int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
@@ -145,15 +147,17 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     const double tolC = tol * k.c * t1 * (mu_tot > 1.0 ? mu_tot : 1.0);
 
     /* ---- inflow solve: root of r(C) = C - C_BE(lambda_i(C)) (see tail_rotor.h) */
-    double C = 0.0;
+    double C = 0.0, lam = 0.0;
     int it = 0, conv = 0;
     if (k.N == 0.0) {
         conv = 1;                  /* r(0) = 0: no thrust, no induced flow */
     } else {
         const double cN = k.c * k.N;
-        double lo = 0.0, hi = cN;                  /* r(lo) <= 0 <= r(hi) (increasing r) */
-        if (hi < lo) { lo = cN; hi = 0.0; }
-        double r_lo = tr_res(&k, lo), r_hi = tr_res(&k, hi);
+        /* bracket r(lo) <= 0 <= r(hi) (r increasing): the end at 0 has r = -c N
+         * exactly (lambda_i(0) = 0); the end at c N is evaluated only when a
+         * regula-falsi step needs it (NAN until then) */
+        double lo = 0.0, hi = cN, r_lo = -cN, r_hi = NAN;
+        if (hi < lo) { lo = cN; hi = 0.0; r_lo = NAN; r_hi = -cN; }
         /* start: the exact hover root of 2 lam|lam| = c (N - lam t1), as C */
         {
             double cn = k.c * t1;
@@ -161,9 +165,10 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
             C = (k.N > 0.0) ? 2.0 * l0 * l0 : -2.0 * l0 * l0;
             if (!(C > lo && C < hi)) C = 0.5 * (lo + hi);
         }
+        double C_prev = NAN, r_prev = NAN, lam_e;
         int side = 0;                              /* Illinois: end kept twice in a row */
         for (it = 1; it <= max_iter; ++it) {
-            double r = tr_res(&k, C);
+            double r = tr_res(&k, C, &lam);
             if (fabs(r) <= tolC) { conv = 1; break; }
             if (r < 0.0) {
                 lo = C; r_lo = r;
@@ -174,14 +179,32 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
                 if (side == 1) r_lo *= 0.5;
                 side = 1;
             }
-            if (hi - lo <= 1e-3 * tolC) { C = 0.5 * (lo + hi); conv = 1; break; }
+            if (hi - lo <= 1e-3 * tolC) {
+                C = 0.5 * (lo + hi);
+                lam = tr_induced(&k, C);
+                conv = 1;
+                break;
+            }
             if (it == max_iter) break;             /* keep the last evaluated iterate */
-            double cand = lo - r_lo * (hi - lo) / (r_hi - r_lo);   /* regula falsi */
-            if (!(cand > lo && cand < hi) || (it % 4 == 0)) cand = 0.5 * (lo + hi);
+            /* secant on the last two iterates where it stays in the bracket, else
+             * Illinois regula falsi on the bracket, and a bisection every 8th */
+            double cand;
+            if (isnan(r_prev))      /* first step: Newton with dlambda/dC ~ 0.75 lambda/C
+                                     * (0.5 in hover, 1 in fast flow) */
+                cand = C - r / (1.0 + k.c * t1 * 0.75 * lam / C);
+            else
+                cand = (r != r_prev) ? C - r * (C - C_prev) / (r - r_prev) : NAN;
+            if (!(cand > lo && cand < hi) || it % 8 == 0) {
+                if (isnan(r_lo)) r_lo = tr_res(&k, lo, &lam_e);
+                if (isnan(r_hi)) r_hi = tr_res(&k, hi, &lam_e);
+                cand = lo - r_lo * (hi - lo) / (r_hi - r_lo);
+                if (!(cand > lo && cand < hi) || it % 8 == 0) cand = 0.5 * (lo + hi);
+            }
+            C_prev = C;
+            r_prev = r;
             C = cand;
         }
     }
-    const double lam = tr_induced(&k, C);
 
     /* ---- loads at lam */
     const double lamTR = lam - mu_z;                               /* Eq. 77 */
