@@ -22,7 +22,9 @@
  * Newton iteration on the averaged residual: forward-difference Jacobian
  * (each column re-settles the rotor from the base point's periodic state;
  * the columns run concurrently on a batch's thread pool, hs_batch_map),
- * LAPACKE solve, a step limited to a few degrees, backtracking when the
+ * kept from point to point by Broyden's rank-one update while each step at
+ * least halves the residual (forward differences again at the point where a
+ * step does less, or where the updated Jacobian's step fails), LAPACKE solve, a step limited to a few degrees, backtracking when the
  * residual grows, Levenberg-Marquardt steps when the backtracked Newton
  * direction still fails, controls clipped to the actuator limits.
  */
@@ -335,26 +337,30 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     const int64_t fd_revs = revs > 3 ? revs / 2 : 2;
     hs_batch_t *pool = NULL;   /* threads for the Jacobian columns */
     if ((st = hs_batch_create(m, c.n, 0, &pool)) != HS_OK) return st;
+    double J[49], Jt[49];
+    int fresh = 0;     /* J: 0 none, 1 forward differences at z, 2 Broyden-updated */
     for (; it < spec->max_iter; ++it) {
         if (rn < spec->tol) {
             ok = 1;
             break;
         }
-        /* Jacobian by forward differences, the columns on the pool's threads */
-        double J[49], Jt[49];
-        const double h[7] = {1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-2};
-        jac_job_t jj = {&c, z, xw, r, h, fd_revs, J, {0}};
-        hs_batch_map(pool, c.n, jac_column, &jj);
-        /* the columns ran on worker threads, unpolled: poll once they are done */
-        if (spec->interrupt != NULL && spec->interrupt(spec->interrupt_ctx)) {
-            hs_batch_free(pool);
-            return HS_EINTERRUPTED;
-        }
-        for (int j = 0; j < c.n; ++j)
-            if (jj.st[j] != HS_OK) {
+        if (fresh == 0) {
+            /* Jacobian by forward differences, the columns on the pool's threads */
+            const double h[7] = {1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-2};
+            jac_job_t jj = {&c, z, xw, r, h, fd_revs, J, {0}};
+            hs_batch_map(pool, c.n, jac_column, &jj);
+            /* the columns ran on worker threads, unpolled: poll once they are done */
+            if (spec->interrupt != NULL && spec->interrupt(spec->interrupt_ctx)) {
                 hs_batch_free(pool);
-                return jj.st[j];
+                return HS_EINTERRUPTED;
             }
+            for (int j = 0; j < c.n; ++j)
+                if (jj.st[j] != HS_OK) {
+                    hs_batch_free(pool);
+                    return jj.st[j];
+                }
+            fresh = 1;
+        }
         memcpy(Jt, J, sizeof J);
         double dz[7];
         for (int i = 0; i < c.n; ++i) dz[i] = -r[i];
@@ -382,6 +388,10 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
                 if (rnn < rn) break;
             }
             scale *= 0.5;
+        }
+        if (!(rnn < rn) && fresh == 2) {
+            fresh = 0;     /* the updated Jacobian failed: differences at this point */
+            continue;
         }
         if (!(rnn < rn)) {
             /* Newton direction failed: Levenberg-Marquardt steps, (J'J + mu I) dz = -J'r,
@@ -421,6 +431,26 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
             }
         }
         if (!(rnn < rn)) break;   /* no decrease: stuck (bounds or noise) */
+        /* Broyden's update of J with the step taken, s = zn - z, y = r(zn) - r(z):
+         * J += (y - J s) s' / (s's).  A step that cut the residual by less than
+         * half asks for forward differences at the next point. */
+        {
+            double sv[7], ss = 0.0;
+            for (int i = 0; i < c.n; ++i) {
+                sv[i] = zn[i] - z[i];
+                ss += sv[i] * sv[i];
+            }
+            if (ss > 0.0 && rnn <= 0.5 * rn) {
+                for (int i = 0; i < c.n; ++i) {
+                    double e = rnew[i] - r[i];
+                    for (int j = 0; j < c.n; ++j) e -= J[c.n * i + j] * sv[j];
+                    for (int j = 0; j < c.n; ++j) J[c.n * i + j] += e * sv[j] / ss;
+                }
+                fresh = 2;
+            } else {
+                fresh = 0;
+            }
+        }
         memcpy(z, zn, sizeof z);
         memcpy(xw, xn, sizeof xw);
         memcpy(r, rnew, sizeof r);
