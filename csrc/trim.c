@@ -284,6 +284,18 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
     const hs_params_t *p = &m->p;
     trim_ctx_t c;
     c.m = m;
+    /* Engine on, the trimmed state is steady at Omega_nom, where a power-limited
+     * engine delivers exactly the load (its governor term vanishes), as the
+     * governed one does: the trim evaluates such a model governed, so that the
+     * engine's reaction torque on the body balances the rotor's (a limited
+     * engine's power state would otherwise sit at its starting value and
+     * unbalance the yaw moment) */
+    hs_model_t m_gov;
+    if (!spec->autorotation && m->opt.engine == HS_ENGINE_LIMITED) {
+        m_gov = *m;
+        m_gov.opt.engine = HS_ENGINE_GOVERNED;
+        c.m = &m_gov;
+    }
     c.spec = spec;
     c.n = spec->autorotation ? 7 : 6;
     const double lo[7] = {p->theta_0_min, p->theta_1c_min, p->theta_1s_min, p->theta_TR_min,

@@ -99,3 +99,27 @@ def test_autorotation_trim_linearizes_and_its_rotor_speed_is_stable(heli):
     assert "Omega" in names
     i = names.index("Omega")
     assert red.A[i, i] < 0
+
+
+def test_trim_with_a_power_limited_engine_is_a_steady_state_of_that_model():
+    """A trim must be a steady state of the model it was trimmed for.  With the
+    power-limited engine (engine="limited") the engine's reaction torque on the
+    body is the shaft power state over Omega: the trim must balance the yaw
+    moment with the power the rotors draw, the same point as the governed
+    engine's (the governor term vanishes at Omega_nom).  Flown for 20
+    revolutions from the trim, the body rates stay as small as the governed
+    trim's own drift (about 0.013 rad/s here: the trim tolerance and the free
+    response of the slow modes); 0.05 rad/s is four times that.  (A trim that
+    held the power state at its start value left the tail rotor 7 deg off and
+    the vehicle yawing at 2.9 rad/s after these 20 revolutions.)"""
+    from helisim.state import StateIndex as S
+
+    gov = hs.Helicopter(engine="governed").trim(V_N=5.0)
+    h = hs.Helicopter(engine="limited")
+    lim = h.trim(V_N=5.0)
+    # same steady point: controls within the trim tolerance's reach (1e-3 deg, as above)
+    np.testing.assert_allclose(np.degrees(lim.controls), np.degrees(gov.controls), atol=1e-3)
+    x = h.step(lim.state, lim.controls, n=24 * 20)
+    assert np.all(np.abs(x[[S.p, S.q, S.r]]) < 0.05), x[[S.p, S.q, S.r]]
+    # the rotor speed holds to the governor's droop from the trim residual: < 0.1 % of Omega_nom
+    assert abs(x[S.Omega] - lim.state[S.Omega]) < 1e-3 * h.params.Omega_nom
