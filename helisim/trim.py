@@ -173,7 +173,10 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
     engine : {"on", "off"}, optional
         "off": steady autorotation, the rotor speed is solved with dOmega/dt = 0.
         Default: "off" for a model built with ``engine="off"``, else "on" (the
-        rotor at its nominal speed, the engine supplying the power).
+        rotor at its nominal speed, the engine supplying the power the main and
+        tail rotors draw; a ``"limited"`` engine trims at the same point as a
+        governed one, its governor term being zero at the nominal speed, and the
+        result's shaft-power state is that power).
     wind : array_like (3,), optional
         Constant wind in F_E [m/s].
     guess : TrimResult, optional
