@@ -265,6 +265,8 @@ calls = {
     "step": lambda: heli.step(x, [0.06, 0, 0, 0.1], n=10**8),
     "trim": lambda: heli._model.trim([0.0, 0.0, 0.0], settle_revs=10**6),
     "periodic_average": lambda: heli._model.periodic_average(x, [0.06, 0, 0, 0.1], 10**7),
+    "batch_step": lambda: hs.Batch(heli, 64, threads=2).step(np.tile([0.06, 0, 0, 0.1], (64, 1)),
+                                                            n=10**8),
 }
 print("ready", flush=True)
 try:
@@ -297,10 +299,10 @@ def interrupt_latency(kind: str, wait: float = 1.0) -> float:
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process is POSIX")
-@pytest.mark.parametrize("kind", ["step", "trim", "periodic_average"])
+@pytest.mark.parametrize("kind", ["step", "trim", "periodic_average", "batch_step"])
 def test_ctrl_c_stops_long_calls(kind):
-    """Ctrl-C stops step(n=1e8), trim(settle_revs=1e6) and periodic_average(settle_revs=1e7),
-    which ran for hours ignoring it.  The design target is 0.2 s (one chunk of steps, sized
+    """Ctrl-C stops step(n=1e8), trim(settle_revs=1e6), periodic_average(settle_revs=1e7)
+    and Batch.step(n=1e8) on 64 vehicles, which ran for hours ignoring it.  The design target is 0.2 s (one chunk of steps, sized
     to 10-40 ms, or one rotor revolution, ~1 ms here); the assertion is a generous 2 s because the test
     machine is shared and loaded (measured: benchmarks/bench_interrupt.py)."""
     assert interrupt_latency(kind) < 2.0

@@ -1568,16 +1568,35 @@ static PyObject *Batch_step(BatchObject *self, PyObject *args, PyObject *kwds)
         goto done;
     if (ao != NULL && ao != Py_None && (a = get_rows(ao, "active", NPY_INT, n, 0, NULL)) == NULL)
         goto done;
-    int st, nfail = 0;
+    int st = HS_OK, nfail = 0;
     self->busy = 1;
-    Py_BEGIN_ALLOW_THREADS
-    st = hs_batch_step(self->batch, (const double *)PyArray_DATA(u),
-                       w ? (const double *)PyArray_DATA(w) : NULL,
-                       f ? (const double *)PyArray_DATA(f) : NULL,
-                       m ? (const double *)PyArray_DATA(m) : NULL,
-                       e ? (const int *)PyArray_DATA(e) : NULL,
-                       a ? (const int *)PyArray_DATA(a) : NULL, dt, (int)nsteps, &nfail);
-    Py_END_ALLOW_THREADS
+    /* chunks of steps with the GIL released, the Python signal handlers run
+     * between them (as in Model.step): Ctrl-C stops a long call within one
+     * chunk, the states keeping the steps done.  The chunk adapts to last
+     * 10-40 ms (from one step, doubling or halving); every vehicle's steps
+     * are the same whatever the chunking. */
+    long long chunk = 1;
+    long long done_steps = 0;
+    do {
+        const int k = (int)(nsteps - done_steps < chunk ? nsteps - done_steps : chunk);
+        const double t0 = wall_seconds();
+        Py_BEGIN_ALLOW_THREADS
+        st = hs_batch_step(self->batch, (const double *)PyArray_DATA(u),
+                           w ? (const double *)PyArray_DATA(w) : NULL,
+                           f ? (const double *)PyArray_DATA(f) : NULL,
+                           m ? (const double *)PyArray_DATA(m) : NULL,
+                           e ? (const int *)PyArray_DATA(e) : NULL,
+                           a ? (const int *)PyArray_DATA(a) : NULL, dt, k, &nfail);
+        Py_END_ALLOW_THREADS
+        const double el = wall_seconds() - t0;
+        done_steps += k;
+        if (st == HS_OK && done_steps < nsteps && PyErr_CheckSignals() < 0) {
+            self->busy = 0;
+            goto done;
+        }
+        if (el < 0.010 && chunk < (1 << 20)) chunk *= 2;
+        else if (el > 0.040 && chunk > 1) chunk /= 2;
+    } while (st == HS_OK && done_steps < nsteps);
     self->busy = 0;
     if (st != HS_OK) {
         raise_status(self->module, st, "batch step failed");
