@@ -1,5 +1,5 @@
 """Ctrl-C latency of the longest C calls: step(n=1e8), trim(settle_revs=1e6),
-periodic_average(settle_revs=1e7) (T-REX).
+periodic_average(settle_revs=1e7), Batch.step(n=1e8) of 64 vehicles (T-REX).
 
 Usage:  python benchmarks/bench_interrupt.py [--repeat 5] [--out benchmarks/results/bench_interrupt.json]
 
@@ -26,6 +26,7 @@ HERE = Path(__file__).resolve().parent
 
 CHILD = """
 import sys, time
+import numpy as np
 import helisim as hs
 heli = hs.Helicopter()
 x = heli.initial_state(altitude=30.0)
@@ -34,7 +35,10 @@ calls = {
     "step(n=10**8)": lambda: heli.step(x, u, n=10**8),
     "trim(settle_revs=10**6)": lambda: heli._model.trim([0.0, 0.0, 0.0], settle_revs=10**6),
     "periodic_average(settle_revs=10**7)": lambda: heli._model.periodic_average(x, u, 10**7),
+    "Batch(64).step(n=10**8)": lambda: batch.step(np.tile(u, (64, 1)), n=10**8),
 }
+batch = hs.Batch(heli, 64)
+batch.state[:] = x
 print("ready", flush=True)
 try:
     calls[sys.argv[1]]()
@@ -44,7 +48,8 @@ except KeyboardInterrupt:
 sys.exit(3)
 """
 
-KINDS = ("step(n=10**8)", "trim(settle_revs=10**6)", "periodic_average(settle_revs=10**7)")
+KINDS = ("step(n=10**8)", "trim(settle_revs=10**6)", "periodic_average(settle_revs=10**7)",
+         "Batch(64).step(n=10**8)")
 
 
 def latency(kind: str, wait: float) -> float:

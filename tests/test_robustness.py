@@ -265,9 +265,10 @@ calls = {
     "step": lambda: heli.step(x, [0.06, 0, 0, 0.1], n=10**8),
     "trim": lambda: heli._model.trim([0.0, 0.0, 0.0], settle_revs=10**6),
     "periodic_average": lambda: heli._model.periodic_average(x, [0.06, 0, 0, 0.1], 10**7),
-    "batch_step": lambda: hs.Batch(heli, 64, threads=2).step(np.tile([0.06, 0, 0, 0.1], (64, 1)),
-                                                            n=10**8),
+    "batch_step": lambda: batch.step(np.tile([0.06, 0, 0, 0.1], (64, 1)), n=10**8),
 }
+batch = hs.Batch(heli, 64, threads=2)
+batch.state[:] = x   # the state the single step above flies for hours
 print("ready", flush=True)
 try:
     calls[kind]()
