@@ -28,9 +28,11 @@ static int all_finite(const double *v, long n)
 
 /* Row-major in and out, as the header says, but through LAPACKE's
  * column-major work routine on stack copies: the row-major LAPACKE driver
- * transposes into heap buffers on every call, and this solve sits in the
- * derivative's hot path (the 6x6 body-rotor coupling).  The transposes are
- * the ones that driver makes, so the results are the same bit for bit. */
+ * transposes into heap buffers on every call, and this solve runs inside
+ * loops (the trim's Newton and Levenberg-Marquardt steps, the parameters'
+ * inertia inverse; the derivative's coupled solve is csrc/dense_solve.c,
+ * checked against this one).  The transposes are the ones that driver makes,
+ * so the results are the same bit for bit. */
 int hs_linalg_solve(int n, int nrhs, double *A, double *B)
 {
     if (A == NULL || B == NULL || n < 1 || nrhs < 1 || n > HS_LINALG_MAXN || nrhs > HS_LINALG_MAXN)
