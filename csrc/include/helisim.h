@@ -487,7 +487,10 @@ int hs_blade_kinematics(const hs_model_t *m, const double *x, const hs_input_t *
                         hs_blade_kin_t *out);
 
 /* Loads and rotor diagnostics at (t, x, input), the same computation as
- * hs_derivative. */
+ * hs_derivative, and the same status, except HS_EDIVERGED where only an
+ * energy diagnostic (spring_energy, kinetic_energy: quadratic in the state)
+ * overflowed, e.g. at a flap angle of 1e224 rad, where hs_derivative's
+ * linear terms are still finite (the loads are filled then). */
 int hs_loads(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
              hs_loads_t *out);
 

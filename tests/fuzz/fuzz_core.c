@@ -172,7 +172,12 @@ static void fuzz_derivative_loads(reader_t *r, const hs_model_t *m)
     hs_loads_t L;
     int sl = hs_loads(m, 0.0, x, &in, &L);
     known_status(sl, "hs_loads");
-    require(sl == st, "hs_loads and hs_derivative disagree on the status");
+    /* the same status, except where only an energy diagnostic overflowed: the
+     * spring and kinetic energies are quadratic in the state (K beta^2 / 2 is
+     * Inf at beta = 1e224 rad, where the derivative's K beta is finite) */
+    if (!(st == HS_OK && sl == HS_EDIVERGED
+          && !(isfinite(L.spring_energy) && isfinite(L.kinetic_energy))))
+        require(sl == st, "hs_loads and hs_derivative disagree on the status");
     hs_blade_kin_t K;
     int sk = hs_blade_kinematics(m, x, &in, rd_u8(r) % 10 - 1, &K);
     known_status(sk, "hs_blade_kinematics");
