@@ -12,7 +12,9 @@ silent pass), builds and installs the mutated package into a private folder
 environment: run it from the project's venv after ``pip install meson
 meson-python ninja patchelf``), and runs the tests that the mutation's file
 needs against it.  A mutation is *killed* when a test fails, *survived* when
-all pass, *stillborn* when it does not build.
+all pass, *stillborn* when it does not build, *untested* when no test of its
+selection ran (all skipped: an optional dependency such as gymnasium is
+missing); the last three make the run fail.
 
 Usage::
 
@@ -245,8 +247,9 @@ MUTATIONS: tuple[Mutation, ...] = (
              T_INFLOW),
     Mutation("inf-vm-mass-flow", "csrc/inflow.c",
              "double vm = (mu * mu + lambda * (lambda + lambda_0)) / vt;",
-             "double vm = (mu * mu + lambda * lambda) / vt;",
-             "mass-flow parameter V_M without the induced part (V_M = V_T)", T_INFLOW),
+             "double vm = (mu * mu + lambda * (lambda - lambda_0)) / vt;",
+             "mass-flow parameter V_M with the induced part's sign flipped (V_M = V_T in hover)",
+             T_INFLOW),
     # ---------------------------------------------------------------- tail rotor
     Mutation("tr-thrust-sign", "csrc/tail_rotor.c",
              "out->F_b[1] = tax[1] * T;",
@@ -415,6 +418,9 @@ def run_tests(tree: Path, target: Path, tests, timeout: float) -> tuple[str, lis
     dt = time.perf_counter() - t0
     if r.returncode == 0:
         return "survived", [], dt
+    if r.returncode == 5:
+        # no test ran (all skipped, e.g. an optional dependency missing): not a kill
+        return "untested", [r.stdout.strip().splitlines()[-1] if r.stdout.strip() else ""], dt
     killers = FAILED_RE.findall(r.stdout)
     if not killers:
         killers = [f"(pytest exit {r.returncode}) " + r.stdout.strip().splitlines()[-1]
@@ -503,12 +509,13 @@ def main(argv=None) -> int:
     n_surv = sum(r["status"] == "survived" for r in results.values())
     n_kill = sum(r["status"].startswith("killed") for r in results.values())
     n_still = sum(r["status"] == "stillborn" for r in results.values())
-    print(f"\n{n_kill} killed, {n_surv} survived, {n_still} stillborn, {len(EQUIVALENT)} equivalent; "
-          f"{time.perf_counter() - t_all:.0f} s")
+    n_untested = sum(r["status"] == "untested" for r in results.values())
+    print(f"\n{n_kill} killed, {n_surv} survived, {n_still} stillborn, {n_untested} untested, "
+          f"{len(EQUIVALENT)} equivalent; {time.perf_counter() - t_all:.0f} s")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps({"results": results, "equivalent": EQUIVALENT}, indent=2))
-    return 1 if n_surv or n_still else 0
+    return 1 if n_surv or n_still or n_untested else 0
 
 
 if __name__ == "__main__":
