@@ -523,3 +523,33 @@ def test_c_batch_program_under_thread_sanitizer(tmp_path):
                           env={**os.environ, "TSAN_OPTIONS": "halt_on_error=1"})
     _check_c_output(proc)
     assert "ThreadSanitizer" not in proc.stderr, proc.stderr
+
+
+def test_a_vehicle_stopped_by_its_inputs_stays_frozen_until_reset(heli):
+    """A failed vehicle is frozen until reset even when a later call's inputs would let
+    it fly on: a 100 m/s wind gives vehicle 1 an advance ratio of about 100 / (Omega R)
+    = 100 / 127 = 0.79, beyond the envelope's 0.5, so its first step fails (status
+    HS_EENVELOPE = 8, nothing stepped); the following still-air calls, which a healthy
+    vehicle in its state would fly through, must leave its state, time and status
+    alone, while its neighbours step on as single vehicles do."""
+    n = 3
+    x, u, *_ = _scatter(heli, n, seed=13)
+    b = hs.Batch(heli, n, threads=2)
+    b.state[:] = x
+    wind = np.zeros((n, 3))
+    wind[1, 0] = 100.0
+    b.step(u, 3, wind=wind)
+    assert b.status[1] == 8 and b.time[1] == 0.0
+    assert np.all(b.status[[0, 2]] == 0)
+    frozen = b.state[1].copy()
+    np.testing.assert_array_equal(frozen, x[1])
+    assert np.all(np.isfinite(heli.step(x[1], u[1], n=3)))   # in still air it would fly
+    for _ in range(2):
+        b.step(u, 3)
+    assert b.status[1] == 8 and b.time[1] == 0.0
+    np.testing.assert_array_equal(b.state[1], frozen)
+    for i in (0, 2):
+        ref = x[i]
+        for _ in range(3):          # their wind is zero in all three calls
+            ref = heli.step(ref, u[i], n=3)
+        assert np.array_equal(b.state[i], ref)

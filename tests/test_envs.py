@@ -296,3 +296,65 @@ def test_sb3_adapter_vecenv_checks_and_short_training():
     assert model.num_timesteps >= 3 * 32 * 4
     after = list(model.policy.parameters())
     assert any(not np.allclose(b.numpy(), a.detach().numpy()) for b, a in zip(before, after))
+
+
+def test_reset_of_some_environments_leaves_the_others_clocks():
+    """Each sub-environment keeps its own episode clock: resetting one starts its clock
+    at 0 and leaves the running episodes' elapsed time (control steps x T) alone, so
+    their time limits and the autorotation's touchdown timing stay theirs."""
+    from helisim.envs._sim import HoverSim
+
+    sim = HoverSim(3)
+    for i in range(3):
+        sim.seed(i, i)
+    sim.reset_envs(np.ones(3, bool))
+    a = np.zeros((3, 4))
+    for _ in range(4):
+        sim.step(a, np.ones(3, bool))
+    sim.reset_envs(np.array([False, True, False]))
+    # 4 control steps of T: the clock is a sum of 4 equal doubles, exact to rounding
+    np.testing.assert_allclose(sim.t, [4 * sim.dt_ctrl, 0.0, 4 * sim.dt_ctrl], rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_heading_and_height_observations_at_reset(env_id):
+    """At an episode's start the vehicle points at the target heading, so the heading
+    observation (relative to it, README) is sin 0 = 0, cos 0 = 1 whatever the drawn
+    heading; the height observation is the skids' height above the ground / 20 m,
+    here checked against the mean height of the four skid end points (rotated by
+    skid_kinematics): the ends are symmetric about the CG in x and y, so their mean
+    lies skid_z = 0.25 m below the CG along the body z axis, whose height differs
+    from the observation by skid_z (1 - cos phi cos theta) < 0.25 (1 - cos^2 5 deg)
+    = 2 mm at the trims' attitudes (< 5 deg, checked); a wrong sign of the skid
+    offset is off by 0.5 m."""
+    venv = make_vec(env_id, 4)
+    venv.reset(seed=21)
+    sim = venv.unwrapped.sim
+    o = sim.observe()
+    assert len(set(np.round(sim.psi_ref, 6))) == 4            # four different headings
+    np.testing.assert_allclose(o[:, 4], 0.0, atol=1e-12)      # sin(psi - psi_ref)
+    np.testing.assert_allclose(o[:, 5], 1.0, atol=1e-12)      # cos(psi - psi_ref)
+    h_skids, _ = sim.skid_kinematics(sim.x)
+    assert np.all(np.abs(sim.x[:, S.phi]) < 5 * DEG) and np.all(np.abs(sim.x[:, S.theta]) < 5 * DEG)
+    np.testing.assert_allclose(20.0 * o[:, 12], h_skids.mean(axis=1), atol=0.002)
+
+
+def test_hover_failure_ends_with_the_penalty():
+    """A hover episode that ends by failure (full cyclic: the attitude limit within a
+    few seconds) pays the README's -50 end penalty: a step's reward is otherwise in
+    [-0.5, 1] (1 minus four capped terms of weights 1, 0.3, 0.1, 0.1), so the last
+    reward is at most 1 - 50 = -49 and every earlier one at least -0.5."""
+    from helisim.envs._sim import HoverSim
+
+    sim = HoverSim(1)
+    sim.seed(0, 3)
+    sim.reset_envs(np.ones(1, bool))
+    a = sim.controls_to_action(sim.trim.controls)[None].copy()
+    a[0, 1] = a[0, 2] = 1.0
+    for _ in range(500):
+        r, te, tr, (info, ended) = sim.step(a, np.ones(1, bool))
+        if te[0] or tr[0]:
+            break
+        assert r[0] >= -0.5
+    assert te[0] and info["reason"][0] in ("attitude", "drift", "ground", "envelope")
+    assert r[0] <= -49.0
