@@ -188,7 +188,7 @@ def _drop(w_down: float):
     for _ in range(200):
         r, te, tr, (info, ended) = sim.step(a, np.ones(1, bool))
         if sim.touched[0]:
-            return info, sim
+            return info, sim, r[0]
     raise AssertionError("no touchdown")
 
 
@@ -199,7 +199,7 @@ def test_touchdown_sink_rate_and_crash_gate(w_down):
     3 g (gravity plus the negative thrust at the minimum collective; the fall takes
     < 0.05 s, so the speed cannot fall by more than 0.2 m/s either), and the crash gate
     at 2.0 m/s splits the two drops."""
-    info, sim = _drop(w_down)
+    info, sim, _ = _drop(w_down)
     v = info["touchdown_sink_rate"][0]
     assert w_down - 0.2 <= v <= np.sqrt(w_down**2 + 2 * 3 * 9.81 * 0.05)
     assert (info["reason"][0] == "crash_sink") == (v > 2.0)
@@ -358,3 +358,16 @@ def test_hover_failure_ends_with_the_penalty():
         assert r[0] >= -0.5
     assert te[0] and info["reason"][0] in ("attitude", "drift", "ground", "envelope")
     assert r[0] <= -49.0
+
+
+@pytest.mark.parametrize("w_down", [1.0, 3.0])
+def test_touchdown_step_charges_the_impact(w_down):
+    """The touchdown step's reward carries the README's impact terms
+    -2 sink_rate - 1 horizontal_speed [per m/s] (plus the end's +10 / -10 where the
+    episode ends at this step: a crash, here the 3 m/s drop); the per-second terms
+    are never positive, so the reward is at most these."""
+    info, sim, r = _drop(w_down)
+    v, vh = info["touchdown_sink_rate"][0], info["touchdown_horizontal_speed"][0]
+    assert v > 0.5                       # a real impact (w_down - 0.2 at least, above)
+    end = {"": 0.0, "landed": 10.0}.get(info["reason"][0], -10.0)
+    assert r <= -2.0 * v - 1.0 * vh + end
