@@ -24,8 +24,10 @@ Usage::
     python tools/mutate.py --list
     python tools/mutate.py --json out.json
 
-The full run takes about 20-30 minutes on a 2-core machine (about 40 s a
-mutation: 5-10 s to build, the rest for its test selection).
+The full run (63 mutations) takes about 30-35 minutes on a 2-core machine
+(10-40 s a mutation: 5-10 s to build, the rest for its test selection; the
+environments' mutations need gymnasium, the ``rl`` extra, or they come out
+*untested*).
 Equivalent mutations (no observable change) are listed in EQUIVALENT with
 the reason; they are not run.
 """
