@@ -77,7 +77,11 @@ T_PY = ("tests/test_trim.py", "tests/test_simulate_cli.py", "tests/test_inputs.p
 T_FLAPLAG = ("tests/test_main_rotor.py", "tests/test_physics_cross_checks.py",
              "tests/test_rotor_body.py")
 T_BATCH = ("tests/test_batch.py",)
-T_ENVS = ("tests/test_envs.py",)
+# (the two SB3 training runs check the adapter and the example, not the envs'
+# physics or contract, and take most of the file's time with SB3 installed)
+T_ENVS = ("tests/test_envs.py",
+          "--deselect=tests/test_envs.py::test_sb3_adapter_vecenv_checks_and_short_training",
+          "--deselect=tests/test_envs.py::test_train_autorotation_example_runs_end_to_end")
 
 MUTATIONS: tuple[Mutation, ...] = (
     # ---------------------------------------------------------------- rigid body
@@ -262,8 +266,8 @@ MUTATIONS: tuple[Mutation, ...] = (
              "const double t2 = B * B * B / 3.0;",
              "Bailey coefficient t2 without its advance-ratio term (Eq. 75b)", T_TR),
     Mutation("tr-bracket-negative", "csrc/tail_rotor.c",
-             "if (hi < lo) { lo = cN; hi = 0.0; }",
-             "if (hi < lo) { lo = 0.0; }",
+             "if (hi < lo) { lo = cN; hi = 0.0; r_lo = NAN; r_hi = -cN; }",
+             "if (hi < lo) { r_lo = NAN; r_hi = -cN; }",
              "inflow root bracket not reordered for negative thrust", T_TR),
     Mutation("tr-lambda-sign", "csrc/tail_rotor.c",
              "const double lamTR = lam - mu_z;",
@@ -381,7 +385,11 @@ def check(mutations, root: Path = ROOT) -> list[str]:
         if m.find == m.replace:
             problems.append(f"{m.id}: replace equals find")
         for t in m.tests:
-            if not (root / t).is_file():
+            if t.startswith("--deselect="):      # a test left out: "--deselect=FILE::NAME"
+                f, _, name = t[len("--deselect="):].partition("::")
+                if not (root / f).is_file() or f"def {name}(" not in (root / f).read_text():
+                    problems.append(f"{m.id}: deselected test {t} does not exist")
+            elif not (root / t).is_file():
                 problems.append(f"{m.id}: test file {t} does not exist")
         if not m.tests:
             problems.append(f"{m.id}: no tests selected")
