@@ -490,7 +490,7 @@ def main(argv=None) -> int:
         return 1 if problems else 0
     if args.list:
         for m in MUTATIONS:
-            print(f"{m.id:24s} {m.file:24s} {m.what}")
+            print(f"{m.id:30s} {m.file:24s} {m.what}")
         return 0
     todo = list(MUTATIONS)
     if args.only:
@@ -518,13 +518,13 @@ def main(argv=None) -> int:
         print(f"{r['status']} ({r['t_build'] + r['t_test']:.0f} s)", flush=True)
 
     print()
-    print(f"{'mutation':24s} {'status':10s} {'file':22s} killed by / what")
-    print("-" * 100)
+    print(f"{'mutation':30s} {'status':10s} {'file':22s} killed by / what")
+    print("-" * 106)
     for mid, r in results.items():
         killers = ", ".join(k.split("::")[-1] for k in r["killers"][:3]) or r["what"]
-        print(f"{mid:24s} {r['status']:10s} {r['file']:22s} {killers}")
+        print(f"{mid:30s} {r['status']:10s} {r['file']:22s} {killers}")
     for mid, why in EQUIVALENT.items():
-        print(f"{mid:24s} {'equivalent':10s} {'':22s} {why}")
+        print(f"{mid:30s} {'equivalent':10s} {'':22s} {why}")
     n_surv = sum(r["status"] == "survived" for r in results.values())
     n_kill = sum(r["status"].startswith("killed") for r in results.values())
     n_still = sum(r["status"] == "stillborn" for r in results.values())
