@@ -12,7 +12,9 @@ silent pass), builds and installs the mutated package into a private folder
 environment: run it from the project's venv after ``pip install meson
 meson-python ninja patchelf``), and runs the tests that the mutation's file
 needs against it.  A mutation is *killed* when a test fails, *survived* when
-all pass, *stillborn* when it does not build.
+all pass, *stillborn* when it does not build, *untested* when no test of its
+selection ran (all skipped: an optional dependency such as gymnasium is
+missing); the last three make the run fail.
 
 Usage::
 
@@ -22,8 +24,10 @@ Usage::
     python tools/mutate.py --list
     python tools/mutate.py --json out.json
 
-The full run takes about 20-30 minutes on a 2-core machine (about 40 s a
-mutation: 5-10 s to build, the rest for its test selection).
+The full run (63 mutations) takes about 30-35 minutes on a 2-core machine
+(10-40 s a mutation: 5-10 s to build, the rest for its test selection; the
+environments' mutations need gymnasium, the ``rl`` extra, or they come out
+*untested*).
 Equivalent mutations (no observable change) are listed in EQUIVALENT with
 the reason; they are not run.
 """
@@ -67,6 +71,17 @@ T_ACT = ("tests/test_vehicle.py", "tests/test_inputs.py")
 T_AF = ("tests/test_airfoil.py", "tests/test_main_rotor.py")
 T_RBODY = ("tests/test_rotor_body.py", "tests/test_vehicle.py")
 T_PY = ("tests/test_trim.py", "tests/test_simulate_cli.py", "tests/test_inputs.py")
+# the generated flap-lag terms: physical tests only (tests/test_generated.py and
+# tests/test_flaplag_derivation.py compare the C text / its output with the
+# generator and would kill any edit for a non-physical reason)
+T_FLAPLAG = ("tests/test_main_rotor.py", "tests/test_physics_cross_checks.py",
+             "tests/test_rotor_body.py")
+T_BATCH = ("tests/test_batch.py",)
+# (the two SB3 training runs check the adapter and the example, not the envs'
+# physics or contract, and take most of the file's time with SB3 installed)
+T_ENVS = ("tests/test_envs.py",
+          "--deselect=tests/test_envs.py::test_sb3_adapter_vecenv_checks_and_short_training",
+          "--deselect=tests/test_envs.py::test_train_autorotation_example_runs_end_to_end")
 
 MUTATIONS: tuple[Mutation, ...] = (
     # ---------------------------------------------------------------- rigid body
@@ -209,6 +224,133 @@ MUTATIONS: tuple[Mutation, ...] = (
              "solve_uniform_inflow(m, &env, kin, w->trig, nb, w->mu, w->mu_z,",
              "solve_uniform_inflow(m, &env, kin, w->trig, nb, w->mu_z, w->mu,",
              "mu and mu_z swapped in the uniform-inflow solve", T_ROTOR),
+    # -------------------------------------------------------------------- inflow
+    Mutation("inf-ge-sign", "csrc/inflow.c",
+             "return 1.0 - q / (1.0 + r * r);",
+             "return 1.0 + q / (1.0 + r * r);",
+             "ground effect raises the induced velocity instead of lowering it (Cheeseman-Bennett)",
+             T_INFLOW),
+    Mutation("inf-vrs-sign", "csrc/inflow.c",
+             "    return vb + delta;",
+             "    return vb - delta;",
+             "Johnson's vortex-ring-state correction applied with the wrong sign", T_INFLOW),
+    Mutation("inf-L-coupling-sign", "csrc/inflow.c",
+             "double yc = (-a * l0 + 0.5 * lc) / D;",
+             "double yc = (a * l0 + 0.5 * lc) / D;",
+             "Pitt-Peters L matrix: sign of the lambda_0-lambda_c skew coupling (Eq. 63)", T_INFLOW),
+    Mutation("inf-skew-angle", "csrc/inflow.c",
+             "double den = l + fmax(V, HS_INFLOW_V_MIN);",
+             "double den = fmax(V, HS_INFLOW_V_MIN);",
+             "wake skew X = sin(chi) instead of tan(chi/2)", T_INFLOW),
+    Mutation("inf-ls-lc-swap", "csrc/inflow.c",
+             "double l0 = lambda[0], ls = lambda[1], lc = lambda[2];",
+             "double l0 = lambda[0], ls = lambda[2], lc = lambda[1];",
+             "lambda_s and lambda_c swapped in the Pitt-Peters harmonic rows", T_INFLOW),
+    Mutation("inf-M11-time-constant", "csrc/inflow.c",
+             "double r0 = f0 / HS_INFLOW_M11;",
+             "double r0 = f0 / HS_INFLOW_M22;",
+             "Pitt-Peters apparent mass of the uniform mode given the harmonic one (time constant)",
+             T_INFLOW),
+    Mutation("inf-vm-mass-flow", "csrc/inflow.c",
+             "double vm = (mu * mu + lambda * (lambda + lambda_0)) / vt;",
+             "double vm = (mu * mu + lambda * (lambda - lambda_0)) / vt;",
+             "mass-flow parameter V_M with the induced part's sign flipped (V_M = V_T in hover)",
+             T_INFLOW),
+    # ---------------------------------------------------------------- tail rotor
+    Mutation("tr-thrust-sign", "csrc/tail_rotor.c",
+             "out->F_b[1] = tax[1] * T;",
+             "out->F_b[1] = -tax[1] * T;",
+             "tail rotor side force against the thrust axis (Eq. 78)", T_TR),
+    Mutation("tr-bailey-t2", "csrc/tail_rotor.c",
+             "const double t2 = B * B * B / 3.0 + 0.5 * B * mu2;",
+             "const double t2 = B * B * B / 3.0;",
+             "Bailey coefficient t2 without its advance-ratio term (Eq. 75b)", T_TR),
+    Mutation("tr-bracket-negative", "csrc/tail_rotor.c",
+             "if (hi < lo) { lo = cN; hi = 0.0; r_lo = NAN; r_hi = -cN; }",
+             "if (hi < lo) { r_lo = NAN; r_hi = -cN; }",
+             "inflow root bracket not reordered for negative thrust", T_TR),
+    Mutation("tr-lambda-sign", "csrc/tail_rotor.c",
+             "const double lamTR = lam - mu_z;",
+             "const double lamTR = lam + mu_z;",
+             "total tail rotor inflow with the axial speed's sign flipped (Eq. 77)", T_TR),
+    Mutation("tr-torque-reaction-sign", "csrc/tail_rotor.c",
+             "out->M_b[1] = r[2] * out->F_b[0] - r[0] * out->F_b[2] + Q * cc;",
+             "out->M_b[1] = r[2] * out->F_b[0] - r[0] * out->F_b[2] - Q * cc;",
+             "tail rotor torque reaction on the body with the wrong sign (Eq. 80)", T_TR),
+    Mutation("tr-profile-torque", "csrc/tail_rotor.c",
+             "const double CQ0 = sigma * p->CD_TR / 8.0 * (1.0 + 4.6 * mu2);",
+             "const double CQ0 = sigma * p->CD_TR / 8.0;",
+             "tail rotor profile torque without its advance-ratio growth (Eq. 80)", T_TR),
+    # ------------------------------------------------ generated flap-lag terms
+    Mutation("fl-coriolis-flap-half", "csrc/flaplag_gen.c",
+             "k->a_b1[0] = 2*Gamma*r*t26 - 2*Omega*t26 - 2*q*t28;",
+             "k->a_b1[0] = 2*Gamma*r*t26 - Omega*t26 - 2*q*t28;",
+             "Coriolis term 2 Omega beta_dot of the blade acceleration halved (generated)", T_FLAPLAG),
+    Mutation("fl-coriolis-lag-dropped", "csrc/flaplag_gen.c",
+             "const double t51 = -Omega*t30 + q*t32 + r*t31;",
+             "const double t51 = q*t32 + r*t31;",
+             "rotor-speed part of the Coriolis term 2 Omega zeta_dot dropped (generated)", T_FLAPLAG),
+    Mutation("fl-centrifugal-dropped", "csrc/flaplag_gen.c",
+             "k->a_c1[0] = -Gamma*(t16*t38 + t18*t43) + t16*t34 + t16*t39 + t16*t41 + t23*t48;",
+             "k->a_c1[0] = -Gamma*(t16*t38 + t18*t43) + t16*t39 + t16*t41 + t23*t48;",
+             "centrifugal Omega^2 r term of the blade acceleration dropped in x (generated)", T_FLAPLAG),
+    # --------------------------------------------------------------------- batch
+    Mutation("batch-frozen-stepped", "csrc/batch.c",
+             "if (b->status[i] != HS_OK) continue;   /* frozen until reset */",
+             "if (b->status[i] == HS_ENOMEM) continue;   /* frozen until reset */",
+             "a failed vehicle is stepped on instead of frozen until reset", T_BATCH),
+    Mutation("batch-status-unset", "csrc/batch.c",
+             "b->status[i] = st;",
+             "b->status[i] = HS_OK;",
+             "a failed step does not set the vehicle's status", T_BATCH),
+    Mutation("batch-partition-skip", "csrc/batch.c",
+             "const int lo = (int)((long long)k * b->job.count / b->threads);",
+             "const int lo = (int)((long long)k * b->job.count / b->threads) + (k > 0);",
+             "thread partition off by one: the first vehicle of each worker's block skipped", T_BATCH),
+    Mutation("batch-wind-index", "csrc/batch.c",
+             "if (j->wind_E) in.wind_E[c] = j->wind_E[(size_t)i * 3 + c];",
+             "if (j->wind_E) in.wind_E[c] = j->wind_E[c];",
+             "every vehicle gets vehicle 0's wind", T_BATCH),
+    Mutation("batch-engine-index", "csrc/batch.c",
+             "in.engine_failed = j->engine_failed ? (j->engine_failed[i] != 0) : 0;\n"
+             "        double *x",
+             "in.engine_failed = j->engine_failed ? (j->engine_failed[0] != 0) : 0;\n"
+             "        double *x",
+             "every vehicle gets vehicle 0's engine-failure flag", T_BATCH),
+    # ---------------------------------------------------------------------- envs
+    Mutation("env-sink-cmp", "helisim/envs/_sim.py",
+             'put(first & (self.td["sink_rate"] > self.sink_crash), "crash_sink")',
+             'put(first & (self.td["sink_rate"] < self.sink_crash), "crash_sink")',
+             "crash sink-rate threshold comparison flipped", T_ENVS),
+    Mutation("env-action-offset", "helisim/envs/_sim.py",
+             "return self.lo + (a + 1.0) * 0.5 * (self.hi - self.lo)",
+             "return self.lo + a * 0.5 * (self.hi - self.lo)",
+             "action mapping onto the actuator range loses its (a + 1) offset", T_ENVS),
+    Mutation("env-obs-height", "helisim/envs/_sim.py",
+             "o[:, 12] = (-x[:, S.x_Z] - self.P.skid_z) / 20.0",
+             "o[:, 12] = (-x[:, S.x_Z] + self.P.skid_z) / 20.0",
+             "skid-height observation with the skid offset's sign flipped", T_ENVS),
+    Mutation("env-obs-heading", "helisim/envs/_sim.py",
+             "dpsi = x[:, S.psi] - self.psi_ref",
+             "dpsi = x[:, S.psi]",
+             "heading observation absolute instead of relative to the target heading", T_ENVS),
+    Mutation("env-hover-penalty-sign", "helisim/envs/_sim.py",
+             "r[terminated] -= 50.0",
+             "r[terminated] += 50.0",
+             "hover task rewards a failed episode's end instead of penalising it", T_ENVS),
+    Mutation("env-reset-time-all", "helisim/envs/_sim.py",
+             "self.t[idx] = 0.0",
+             "self.t[:] = 0.0",
+             "resetting some environments zeroes every environment's episode clock", T_ENVS),
+    Mutation("env-touchdown-reward-sign", "helisim/envs/_sim.py",
+             'r[first & active] += -2.0 * self.td["sink_rate"][first & active]',
+             'r[first & active] += 2.0 * self.td["sink_rate"][first & active]',
+             "autorotation touchdown reward pays for sink rate instead of charging it", T_ENVS),
+    Mutation("env-autoreset-steps-reset-env", "helisim/envs/vector.py",
+             "            active = ~rs\n",
+             "            active = self._all\n",
+             "NEXT_STEP autoreset step also steps (and rewards) the sub-environment it resets",
+             T_ENVS),
     # ----------------------------------------------------------------- Python layer
     Mutation("py-trim-vz-sign", "helisim/trim.py",
              "res = heli._model.trim([V_N, V_E, -V_Z],",
@@ -243,7 +385,11 @@ def check(mutations, root: Path = ROOT) -> list[str]:
         if m.find == m.replace:
             problems.append(f"{m.id}: replace equals find")
         for t in m.tests:
-            if not (root / t).is_file():
+            if t.startswith("--deselect="):      # a test left out: "--deselect=FILE::NAME"
+                f, _, name = t[len("--deselect="):].partition("::")
+                if not (root / f).is_file() or f"def {name}(" not in (root / f).read_text():
+                    problems.append(f"{m.id}: deselected test {t} does not exist")
+            elif not (root / t).is_file():
                 problems.append(f"{m.id}: test file {t} does not exist")
         if not m.tests:
             problems.append(f"{m.id}: no tests selected")
@@ -291,6 +437,9 @@ def run_tests(tree: Path, target: Path, tests, timeout: float) -> tuple[str, lis
     dt = time.perf_counter() - t0
     if r.returncode == 0:
         return "survived", [], dt
+    if r.returncode == 5:
+        # no test ran (all skipped, e.g. an optional dependency missing): not a kill
+        return "untested", [r.stdout.strip().splitlines()[-1] if r.stdout.strip() else ""], dt
     killers = FAILED_RE.findall(r.stdout)
     if not killers:
         killers = [f"(pytest exit {r.returncode}) " + r.stdout.strip().splitlines()[-1]
@@ -341,7 +490,7 @@ def main(argv=None) -> int:
         return 1 if problems else 0
     if args.list:
         for m in MUTATIONS:
-            print(f"{m.id:24s} {m.file:24s} {m.what}")
+            print(f"{m.id:30s} {m.file:24s} {m.what}")
         return 0
     todo = list(MUTATIONS)
     if args.only:
@@ -369,22 +518,23 @@ def main(argv=None) -> int:
         print(f"{r['status']} ({r['t_build'] + r['t_test']:.0f} s)", flush=True)
 
     print()
-    print(f"{'mutation':24s} {'status':10s} {'file':22s} killed by / what")
-    print("-" * 100)
+    print(f"{'mutation':30s} {'status':10s} {'file':22s} killed by / what")
+    print("-" * 106)
     for mid, r in results.items():
         killers = ", ".join(k.split("::")[-1] for k in r["killers"][:3]) or r["what"]
-        print(f"{mid:24s} {r['status']:10s} {r['file']:22s} {killers}")
+        print(f"{mid:30s} {r['status']:10s} {r['file']:22s} {killers}")
     for mid, why in EQUIVALENT.items():
-        print(f"{mid:24s} {'equivalent':10s} {'':22s} {why}")
+        print(f"{mid:30s} {'equivalent':10s} {'':22s} {why}")
     n_surv = sum(r["status"] == "survived" for r in results.values())
     n_kill = sum(r["status"].startswith("killed") for r in results.values())
     n_still = sum(r["status"] == "stillborn" for r in results.values())
-    print(f"\n{n_kill} killed, {n_surv} survived, {n_still} stillborn, {len(EQUIVALENT)} equivalent; "
-          f"{time.perf_counter() - t_all:.0f} s")
+    n_untested = sum(r["status"] == "untested" for r in results.values())
+    print(f"\n{n_kill} killed, {n_surv} survived, {n_still} stillborn, {n_untested} untested, "
+          f"{len(EQUIVALENT)} equivalent; {time.perf_counter() - t_all:.0f} s")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps({"results": results, "equivalent": EQUIVALENT}, indent=2))
-    return 1 if n_surv or n_still else 0
+    return 1 if n_surv or n_still or n_untested else 0
 
 
 if __name__ == "__main__":
