@@ -1,6 +1,6 @@
 """Train PPO (Stable-Baselines3) on helisim/Autorotation-v0 through the native vector env.
 
-    python examples/train_autorotation.py --residual     # the policy of the README's table
+    python examples/train_autorotation.py --residual --threads 1   # the README table's policy
     python examples/train_autorotation.py                # PPO from scratch (does not land: README)
 
 The vector env (one batch call per step for all sub-environments) is handed
@@ -50,7 +50,7 @@ def main(argv=None) -> int:
     ap.add_argument("--n-steps", type=int, default=128, help="rollout length per sub-env per update")
     ap.add_argument("--threads", type=int, default=None, help="batch threads (default: all cores)")
     ap.add_argument("--val-episodes", type=int, default=200, help="held-out episodes per validation")
-    ap.add_argument("--val-every", type=int, default=4, help="updates between validations")
+    ap.add_argument("--val-every", type=int, default=8, help="updates between validations")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--eval-episodes", type=int, default=1000)
     ap.add_argument("--out", type=Path, default=None,

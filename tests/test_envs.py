@@ -215,7 +215,7 @@ def test_do_nothing_crashes():
 
 def test_scripted_autorotation_lands():
     """The task is solvable: the scripted controller lands in at least 80 % of 40
-    randomised episodes (0.946 over seeds 0..999, README; with p = 0.946 the chance of
+    randomised episodes (0.949 over seeds 0..999, README; with p = 0.949 the chance of
     fewer than 32 of 40 is below 0.5 %)."""
     res = baselines.evaluate("helisim/Autorotation-v0", baselines.ScriptedAutorotation(), 40,
                              num_envs=40, seed0=5000, progress=False)
