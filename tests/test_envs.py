@@ -402,3 +402,38 @@ def test_train_autorotation_example_runs_end_to_end(tmp_path):
     assert meta["kept_validation_success"] == max(v[2] for v in meta["validation"])
     assert res["eval_episodes"] == 4 and len(res["success"]) == 4
     assert res["success_rate"] == np.mean(res["success"])
+
+
+def test_shipped_trained_policy_lands_at_least_as_often_as_the_scripted_one():
+    """The trained residual policy in examples/results (README table: 0.988 against the
+    scripted 0.949 on seeds 0..999) reloads and flies: on 60 fresh seeds (20000..)
+    it lands in at least 90 % (with p = 0.988 the chance of fewer than 54 of 60 is
+    below 0.1 %) and in no fewer episodes than the scripted controller minus 2 (a
+    margin for the seeds where both are near the crash limits)."""
+    pytest.importorskip("stable_baselines3", reason="the rl/test extra (stable-baselines3) is not installed")
+    import json
+    from pathlib import Path
+
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from helisim.envs.sb3 import SB3VecEnv
+
+    run = Path(__file__).resolve().parents[1] / "examples" / "results" / "ppo_residual_autorotation"
+    if not (run / "model.zip").exists():
+        pytest.fail(f"{run}/model.zip is missing (the test runs from the source tree)")
+    assert json.loads((run / "train.json").read_text())["residual"] is True
+    model = PPO.load(run / "model.zip", device="cpu")
+    vn = VecNormalize.load(str(run / "vecnormalize.pkl"), SB3VecEnv("helisim/Autorotation-v0", 1))
+    vn.training = False
+    scripted = baselines.ScriptedAutorotation()
+
+    def trained(obs, venv):
+        a, _ = model.predict(vn.normalize_obs(obs), deterministic=True)
+        return np.clip(scripted(obs, venv) + a, -1.0, 1.0)
+
+    kw = dict(num_envs=60, seed0=20000, progress=False)
+    res = baselines.evaluate("helisim/Autorotation-v0", trained, 60, **kw)
+    ref = baselines.evaluate("helisim/Autorotation-v0", baselines.ScriptedAutorotation(), 60, **kw)
+    assert res["success"].sum() >= 54, res["reasons"]
+    assert res["success"].sum() >= ref["success"].sum() - 2, (res["reasons"], ref["reasons"])
