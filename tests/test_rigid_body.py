@@ -80,6 +80,27 @@ def test_torque_free_body_conserves_energy_and_angular_momentum(free):
     assert 10 < ratio < 25, ratio
 
 
+def test_tumbling_body_without_forces_keeps_its_inertial_velocity(free):
+    """Newton's first law seen from rotating body axes: with no force (g = 0) the
+    inertial velocity T_ob V_b stays constant and the CG moves in a straight line,
+    however the body tumbles, which only holds when every omega x V term of Eq. 2
+    has its sign.  The tumbling (2-2.5 rad/s about all axes) turns the body
+    velocity (u, v, w) through large angles in 2 s.  Tolerance: RK4's error at the
+    paper's step, (|omega| dt)^4 ~ 2e-9 per radian turned (as in the torque-free
+    test above), ~1e-7 after 2 s; 1e-6 relative allows the constant."""
+    x0 = free.initial_state(u=3.0, v=-2.0, w=1.5, p=2.0, q=-1.5, r=2.5, phi=0.3, theta=-0.2, psi=1.0)
+    V0 = T_ob(x0) @ x0[[S.u, S.v, S.w]]
+    t = 2.0
+    n = int(round(t / free.dt_default))
+    x = free.step(x0, U0, n=n)
+    t = n * free.dt_default
+    np.testing.assert_allclose(T_ob(x) @ x[[S.u, S.v, S.w]], V0, rtol=0, atol=1e-6 * np.linalg.norm(V0))
+    pos = x[[S.x_N, S.x_E, S.x_Z]] - x0[[S.x_N, S.x_E, S.x_Z]]
+    np.testing.assert_allclose(pos, V0 * t, rtol=0, atol=1e-6 * np.linalg.norm(V0) * t)
+    # the body velocity itself turned a lot
+    assert np.linalg.norm(x[[S.u, S.v, S.w]] - x0[[S.u, S.v, S.w]]) > 1.0
+
+
 def test_free_fall_is_exact():
     """RK4 integrates the quadratic free-fall trajectory exactly (to rounding)."""
     h = hs.Helicopter(components=RIGID_BODY_ONLY)
