@@ -7,7 +7,6 @@ numbers, deterministic for a seed.  :func:`helisim.simulate` takes one with
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -64,7 +63,30 @@ class Dryden:
         """Advance and return the gust in F_E (north, east, down) [m/s] for a vehicle
         moving at ``v_rel_E`` (3,) relative to the mean air, F_E axes."""
         v = vector("v_rel_E", v_rel_E, 3)
-        g = self.step(float(np.linalg.norm(v)), dt)
-        chi = math.atan2(v[1], v[0]) if math.hypot(v[0], v[1]) > 0 else 0.0
-        c, s = math.cos(chi), math.sin(chi)
-        return np.array([c * g[0] - s * g[1], s * g[0] + c * g[1], g[2]])
+        return step_earth_many([self], v[None, :], dt)[0]
+
+
+def step_earth_many(generators, v_rel_E, dt: float) -> np.ndarray:
+    """Advance several generators by ``dt`` [s] at once; the gusts in F_E [m/s], (n, 3).
+
+    ``generators`` is a sequence of n :class:`Dryden`, ``v_rel_E`` (n, 3) the
+    vehicles' velocities relative to the mean air in F_E [m/s].  Row i equals
+    ``generators[i].step_earth(v_rel_E[i], dt)`` exactly (that method is this
+    function for one row): the vector environments' gust update, the airspeed
+    and the heading of the relative wind computed for all rows at once.
+    """
+    V = np.asarray(v_rel_E, dtype=float)
+    n = len(generators)
+    if V.shape != (n, 3):
+        raise ValueError(f"v_rel_E must have shape ({n}, 3) (one row per generator), got {V.shape}")
+    if not np.all(np.isfinite(V)):
+        raise ValueError("v_rel_E must be finite")
+    dt = real("dt", dt)
+    speed = np.sqrt(np.einsum("ij,ij->i", V, V))
+    g = np.empty((n, 3))
+    for i, gen in enumerate(generators):
+        g[i] = gen._g.step(float(speed[i]), dt)
+    chi = np.where(np.hypot(V[:, 0], V[:, 1]) > 0, np.arctan2(V[:, 1], V[:, 0]), 0.0)
+    c, s = np.cos(chi), np.sin(chi)
+    return np.stack([c * g[:, 0] - s * g[:, 1], s * g[:, 0] + c * g[:, 1], g[:, 2]], axis=1)
+

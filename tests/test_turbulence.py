@@ -542,3 +542,30 @@ def test_to_earth_rotation(lib):
     np.testing.assert_allclose(list(out), [1.0, 2.0, 3.0], atol=1e-15)
     lib.c.hs_dryden_to_earth(g, math.pi / 2, out)
     np.testing.assert_allclose(list(out), [-2.0, 1.0, 3.0], atol=1e-15)
+
+
+def test_step_earth_many_equals_each_generator_stepped_alone():
+    """The vector environments' gust update advances n generators at once: each
+    row must be what that generator's own step_earth gives (bit for bit: the
+    single-generator method is the same function for one row), including a
+    vehicle at rest relative to the air (heading of the relative wind 0)."""
+    import helisim as hs
+    from helisim.turbulence import step_earth_many
+
+    rng = np.random.default_rng(3)
+    V = rng.normal(0.0, 8.0, size=(6, 3))
+    V[2] = 0.0
+    V[4, :2] = 0.0
+    many = [hs.Dryden(100 + i, altitude=20.0, W20=6.0) for i in range(6)]
+    alone = [hs.Dryden(100 + i, altitude=20.0, W20=6.0) for i in range(6)]
+    for _ in range(5):
+        g = step_earth_many(many, V, 0.02)
+        assert g.shape == (6, 3)
+        for i in range(6):
+            np.testing.assert_array_equal(g[i], alone[i].step_earth(V[i], 0.02))
+    with pytest.raises(ValueError, match="v_rel_E must have shape"):
+        step_earth_many(many, V[:5], 0.02)
+    with pytest.raises(ValueError, match="v_rel_E must be finite"):
+        step_earth_many(many[:1], [[np.nan, 0.0, 0.0]], 0.02)
+    with pytest.raises(ValueError, match="dt"):
+        step_earth_many(many[:1], [[1.0, 0.0, 0.0]], float("nan"))

@@ -27,6 +27,7 @@ import numpy as np
 
 import helisim as hs
 from helisim.state import StateIndex as S
+from helisim.turbulence import step_earth_many
 
 
 DEG = math.pi / 180.0
@@ -206,9 +207,12 @@ class Sim(abc.ABC):
         self.dryden[i] = hs.Dryden(int(rng.integers(2**63)), altitude=max(height, 3.05), W20=W20)
 
     def update_gusts(self, x, active) -> None:
-        Ve = self.earth_velocity(x)
-        for i in np.flatnonzero(active):
-            self.gust[i] = self.dryden[i].step_earth(Ve[i] - self.wind_mean[i], self.dt_ctrl)
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            return
+        Ve = self.earth_velocity(x)[idx]
+        self.gust[idx] = step_earth_many([self.dryden[i] for i in idx], Ve - self.wind_mean[idx],
+                                         self.dt_ctrl)
 
     # ------------------------------------------------------------ stepping
     def advance(self, controls, active) -> None:
