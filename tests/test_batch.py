@@ -328,6 +328,20 @@ def _need_compiler():
         pytest.skip("no C compiler on this machine (set $CC)")
 
 
+def _need_sanitizer(tmp_path, flag):
+    """Skip (with the reason) where the compiler cannot build and run a program with ``flag``."""
+    import subprocess
+
+    from cbuild import compiler
+
+    src = tmp_path / "probe.c"
+    src.write_text("int main(void) { return 0; }\n")
+    probe = subprocess.run([compiler(), flag, str(src), "-o", str(tmp_path / "probe")],
+                           capture_output=True, text=True)
+    if probe.returncode != 0 or subprocess.run([str(tmp_path / "probe")]).returncode != 0:
+        pytest.skip(f"the compiler {compiler()} cannot build and run {flag} here")
+
+
 @pytest.fixture(scope="module")
 def c_batch_exe(tmp_path_factory):
     _need_compiler()
@@ -369,15 +383,8 @@ def test_c_batch_program_under_address_and_ub_sanitizers(tmp_path):
     import os
     import subprocess
 
-    from cbuild import compiler
-
     _need_compiler()
-    src = tmp_path / "probe.c"
-    src.write_text("int main(void) { return 0; }\n")
-    probe = subprocess.run([compiler(), "-fsanitize=address,undefined", str(src), "-o", str(tmp_path / "probe")],
-                           capture_output=True, text=True)
-    if probe.returncode != 0 or subprocess.run([str(tmp_path / "probe")]).returncode != 0:
-        pytest.skip(f"the compiler {compiler()} cannot build and run -fsanitize=address,undefined here")
+    _need_sanitizer(tmp_path, "-fsanitize=address,undefined")
     flags = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g"]
     exe = _c_batch_program(tmp_path, "test_batch_san", flags)
     env = {**os.environ, "ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0", "UBSAN_OPTIONS": "print_stacktrace=1"}
@@ -509,15 +516,8 @@ def test_c_batch_program_under_thread_sanitizer(tmp_path):
     import os
     import subprocess
 
-    from cbuild import compiler
-
     _need_compiler()
-    src = tmp_path / "probe.c"
-    src.write_text("int main(void) { return 0; }\n")
-    probe = subprocess.run([compiler(), "-fsanitize=thread", str(src), "-o", str(tmp_path / "probe")],
-                           capture_output=True, text=True)
-    if probe.returncode != 0 or subprocess.run([str(tmp_path / "probe")]).returncode != 0:
-        pytest.skip(f"the compiler {compiler()} cannot build and run -fsanitize=thread here")
+    _need_sanitizer(tmp_path, "-fsanitize=thread")
     exe = _c_batch_program(tmp_path, "test_batch_tsan", ["-fsanitize=thread", "-g"])
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300,
                           env={**os.environ, "TSAN_OPTIONS": "halt_on_error=1"})
