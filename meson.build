@@ -66,12 +66,18 @@ core_sources = files(
   'csrc/trim.c',
   'csrc/batch.c',
   'csrc/dense_solve.c',
+  'csrc/lanes.c',
 )
 
 # The C core: strict warnings as errors (DESIGN.md Section 3).
+# -fno-math-errno (sqrt without the errno fallback call) and -fno-trapping-math
+# (selects between values computed unconditionally, without the branches that
+# floating-point traps would need) let the lane loops of lanes.c
+# vectorise.  Neither changes a value: the core never reads errno nor enables
+# floating-point traps.  tests/cbuild.py builds the C tests with the same two.
 core_lib = static_library('helisim_core', core_sources,
   include_directories: inc,
-  c_args: lapacke_args,
+  c_args: lapacke_args + ['-fno-math-errno', '-fno-trapping-math'],
   dependencies: [lapacke_dep, m_dep, threads_dep],
   override_options: ['werror=true'],
   pic: true,

@@ -2,9 +2,16 @@
  * batch.c - N vehicles on one immutable model, stepped together by a pool of
  * worker threads (see "batched stepping" in helisim.h).
  *
- * Between the binding and the integrator: knows nothing of Python.  Each
- * vehicle is advanced by hs_step() (the one RK4 of the library), so a batch
- * reproduces single-vehicle stepping bit for bit.  The pool is created once
+ * Between the binding and the integrator: knows nothing of Python.  With the
+ * scalar kernel each vehicle is advanced by hs_step(), so a batch reproduces
+ * single-vehicle stepping bit for bit; with a vector kernel (the default
+ * from HS_LANE_VEHICLES vehicles up) groups of HS_LANE_VEHICLES running
+ * vehicles go through hs_step_block(), the same RK4 with the blade elements
+ * and the coupled solves of the group evaluated together (lanes.h).
+ * A group is made of the running vehicles in index order within a thread's
+ * block, and a vehicle's result does not depend on its group (the lanes are
+ * independent), so neither the partition nor the frozen neighbours can
+ * change any result.  The pool is created once
  * per batch; a call hands every thread one contiguous block of vehicles
  * (block k = vehicles [k n / T, (k+1) n / T)), the calling thread doing block
  * 0, and waits for all blocks.  Vehicles never share data, so the partition
@@ -13,6 +20,8 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "helisim.h"
+#include "integrate.h"
+#include "lanes.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -29,6 +38,9 @@ typedef struct batch_job {
     double dt;
     int nsteps;
     void (*fn)(void *ctx, int i);
+    /* or a thread's whole block of items [lo, hi) at once (block k, whose
+     * scratch b->work[k] it may use) */
+    void (*block_fn)(void *ctx, struct hs_batch *b, int lo, int hi, int k);
     void *ctx;
     int count;       /* items of this call (n for a step) */
 } batch_job_t;
@@ -41,6 +53,8 @@ typedef struct worker_arg {
 struct hs_batch {
     const hs_model_t *m;
     int n, nx, threads;
+    int kernel;      /* resolved enum hs_kernel */
+    hs_block_work_t **work;   /* (threads) the vector path's scratch, one per block */
     double *x;       /* (n, nx) */
     double *t;       /* (n) */
     int *status;     /* (n) */
@@ -59,48 +73,92 @@ struct hs_batch {
 };
 
 /* Index of the state entry that explains a failure, or -1 (HS_ENV_NONE): for
- * an envelope status (or a non-finite result) the quantity hs_rk4_step names
- * in the step from the last good state (x, t): a state index or a negative
- * enum hs_envelope_which code; otherwise the first non-finite entry. */
-static int batch_which_state(const hs_model_t *m, const double *x, double t, const hs_input_t *in,
-                             double dt, int status)
+ * an envelope status (or a non-finite result) the quantity that the failing
+ * step's violation v names (a state index or a negative enum
+ * hs_envelope_which code); otherwise the first non-finite entry of the last
+ * good state x. */
+static int batch_which_state(const hs_model_t *m, const double *x, const hs_violation_t *v,
+                             int status)
 {
-    if (status == HS_EENVELOPE || status == HS_ECRASHED || status == HS_ENONFINITE) {
-        hs_violation_t v;
-        double xn[HS_NX_MAX];
-        const double h = dt > 0.0 ? dt : hs_model_derived(m)->dt_default;
-        if (hs_envelope_check(m, x, in, &v) == HS_OK) hs_rk4_step(m, t, x, in, h, xn, &v);
-        if (v.status == status) return v.which;
-    }
+    if ((status == HS_EENVELOPE || status == HS_ECRASHED || status == HS_ENONFINITE)
+        && v->status == status)
+        return v->which;
     const int nx = hs_model_nx(m);
     for (int i = 0; i < nx; ++i)
         if (!isfinite(x[i])) return i;
     return HS_ENV_NONE;
 }
 
-/* Step vehicles [lo, hi) of b with the current job. */
-static void batch_run_block(hs_batch_t *b, int lo, int hi)
+/* The violation of the step from the last good state (x, t) that hs_step
+ * stopped at: hs_step does not report it, so that step is made again. */
+static void batch_scalar_violation(const hs_model_t *m, const double *x, double t,
+                                   const hs_input_t *in, double dt, hs_violation_t *v)
+{
+    double xn[HS_NX_MAX];
+    const double h = dt > 0.0 ? dt : hs_model_derived(m)->dt_default;
+    v->status = HS_OK;
+    if (hs_envelope_check(m, x, in, v) == HS_OK) hs_rk4_step(m, t, x, in, h, xn, v);
+}
+
+/* Vehicle i's inputs of the current job. */
+static void batch_input(const batch_job_t *j, int i, hs_input_t *in)
+{
+    memset(in, 0, sizeof *in);
+    for (int c = 0; c < HS_NU; ++c) in->controls[c] = j->controls[(size_t)i * HS_NU + c];
+    for (int c = 0; c < 3; ++c) {
+        if (j->wind_E) in->wind_E[c] = j->wind_E[(size_t)i * 3 + c];
+        if (j->force_b) in->force_b[c] = j->force_b[(size_t)i * 3 + c];
+        if (j->moment_b) in->moment_b[c] = j->moment_b[(size_t)i * 3 + c];
+    }
+    in->engine_failed = j->engine_failed ? (j->engine_failed[i] != 0) : 0;
+}
+
+/* Step vehicles [lo, hi) of b with the current job (block k: its scratch). */
+static void batch_run_block(hs_batch_t *b, int lo, int hi, int k)
 {
     const batch_job_t *j = &b->job;
     const int nx = b->nx;
-    for (int i = lo; i < hi; ++i) {
-        if (b->status[i] != HS_OK) continue;   /* frozen until reset */
-        if (j->active != NULL && j->active[i] == 0) continue;
-        hs_input_t in;
-        memset(&in, 0, sizeof in);
-        for (int c = 0; c < HS_NU; ++c) in.controls[c] = j->controls[(size_t)i * HS_NU + c];
-        for (int c = 0; c < 3; ++c) {
-            if (j->wind_E) in.wind_E[c] = j->wind_E[(size_t)i * 3 + c];
-            if (j->force_b) in.force_b[c] = j->force_b[(size_t)i * 3 + c];
-            if (j->moment_b) in.moment_b[c] = j->moment_b[(size_t)i * 3 + c];
+    if (b->kernel == HS_KERNEL_SCALAR) {
+        for (int i = lo; i < hi; ++i) {
+            if (b->status[i] != HS_OK) continue;   /* frozen until reset */
+            if (j->active != NULL && j->active[i] == 0) continue;
+            hs_input_t in;
+            batch_input(j, i, &in);
+            double *x = b->x + (size_t)i * (size_t)nx;
+            const int st = hs_step(b->m, &b->t[i], x, &in, j->dt, j->nsteps);
+            if (st != HS_OK) {
+                hs_violation_t v;
+                b->status[i] = st;
+                batch_scalar_violation(b->m, x, b->t[i], &in, j->dt, &v);
+                b->which[i] = batch_which_state(b->m, x, &v, st);
+            }
         }
-        in.engine_failed = j->engine_failed ? (j->engine_failed[i] != 0) : 0;
-        double *x = b->x + (size_t)i * (size_t)nx;
-        const int st = hs_step(b->m, &b->t[i], x, &in, j->dt, j->nsteps);
-        if (st != HS_OK) {
-            b->status[i] = st;
-            b->which[i] = batch_which_state(b->m, x, b->t[i], &in, j->dt, st);
+        return;
+    }
+    const double dt = j->dt > 0.0 ? j->dt : hs_model_derived(b->m)->dt_default;
+    int i = lo;
+    while (i < hi) {
+        hs_input_t in[HS_LANE_VEHICLES];
+        const hs_input_t *inp[HS_LANE_VEHICLES];
+        double *xp[HS_LANE_VEHICLES], *tp[HS_LANE_VEHICLES];
+        int id[HS_LANE_VEHICLES], st[HS_LANE_VEHICLES], nv = 0;
+        hs_violation_t viol[HS_LANE_VEHICLES];
+        for (; i < hi && nv < HS_LANE_VEHICLES; ++i) {
+            if (b->status[i] != HS_OK) continue;
+            if (j->active != NULL && j->active[i] == 0) continue;
+            batch_input(j, i, &in[nv]);
+            inp[nv] = &in[nv];
+            xp[nv] = b->x + (size_t)i * (size_t)nx;
+            tp[nv] = &b->t[i];
+            id[nv++] = i;
         }
+        if (nv == 0) break;
+        hs_step_block(b->m, b->kernel, b->work[k], nv, xp, tp, inp, dt, j->nsteps, st, viol);
+        for (int v = 0; v < nv; ++v)
+            if (st[v] != HS_OK) {
+                b->status[id[v]] = st[v];
+                b->which[id[v]] = batch_which_state(b->m, xp[v], &viol[v], st[v]);
+            }
     }
 }
 
@@ -111,8 +169,10 @@ static void run_block(hs_batch_t *b, int k)
     const int hi = (int)((long long)(k + 1) * b->job.count / b->threads);
     if (b->job.fn != NULL) {
         for (int i = lo; i < hi; ++i) b->job.fn(b->job.ctx, i);
+    } else if (b->job.block_fn != NULL) {
+        b->job.block_fn(b->job.ctx, b, lo, hi, k);
     } else {
-        batch_run_block(b, lo, hi);
+        batch_run_block(b, lo, hi, k);
     }
 }
 
@@ -170,6 +230,28 @@ static void batch_stop_workers(hs_batch_t *b)
     b->started = 0;
 }
 
+/* AUTO for a batch: the widest vector kernel from one block of vehicles up;
+ * below that a block would run mostly empty lanes, slower than the scalar
+ * kernel (bench_batch.py: N = 1 at 0.4-0.7x). */
+static int batch_auto_kernel(int n)
+{
+    return n >= HS_LANE_VEHICLES ? hs_kernel_resolve(HS_KERNEL_AUTO) : HS_KERNEL_SCALAR;
+}
+
+/* Free what hs_batch_create allocated for b (not the pool's arguments), and b. */
+static void batch_free_memory(hs_batch_t *b)
+{
+    if (b->work != NULL)
+        for (int k = 0; k < b->threads; ++k) free(b->work[k]);
+    free(b->work);
+    free(b->tid);
+    free(b->x);
+    free(b->t);
+    free(b->status);
+    free(b->which);
+    free(b);
+}
+
 int hs_batch_create(const hs_model_t *m, int n, int threads, hs_batch_t **out)
 {
     if (out == NULL) return HS_EINVAL;
@@ -186,18 +268,21 @@ int hs_batch_create(const hs_model_t *m, int n, int threads, hs_batch_t **out)
     b->n = n;
     b->nx = hs_model_nx(m);
     b->threads = threads;
+    b->kernel = batch_auto_kernel(n);
     b->x = calloc((size_t)n * (size_t)b->nx, sizeof *b->x);
     b->t = calloc((size_t)n, sizeof *b->t);
     b->status = calloc((size_t)n, sizeof *b->status);
     b->which = malloc((size_t)n * sizeof *b->which);
+    b->work = calloc((size_t)threads, sizeof *b->work);
+    int work_ok = b->work != NULL;
+    for (int k = 0; work_ok && k < threads; ++k)
+        work_ok = (b->work[k] = aligned_alloc(64, hs_block_work_size())) != NULL;
     worker_arg_t *args = threads > 1 ? malloc((size_t)(threads - 1) * sizeof *args) : NULL;
     b->tid = threads > 1 ? malloc((size_t)(threads - 1) * sizeof *b->tid) : NULL;
-    if (b->x == NULL || b->t == NULL || b->status == NULL || b->which == NULL
+    if (b->x == NULL || b->t == NULL || b->status == NULL || b->which == NULL || !work_ok
         || (threads > 1 && (args == NULL || b->tid == NULL))) {
         free(args);
-        free(b->tid);
-        free(b->x); free(b->t); free(b->status); free(b->which);
-        free(b);
+        batch_free_memory(b);
         return HS_ENOMEM;
     }
     for (int i = 0; i < n; ++i) b->which[i] = -1;
@@ -224,9 +309,7 @@ fail_go:
     pthread_mutex_destroy(&b->mu);
 fail_mu:
     free(args);
-    free(b->tid);
-    free(b->x); free(b->t); free(b->status); free(b->which);
-    free(b);
+    batch_free_memory(b);
     return HS_ENOMEM;
 }
 
@@ -238,12 +321,7 @@ void hs_batch_free(hs_batch_t *b)
     pthread_cond_destroy(&b->go);
     pthread_mutex_destroy(&b->mu);
     free(b->args);
-    free(b->tid);
-    free(b->x);
-    free(b->t);
-    free(b->status);
-    free(b->which);
-    free(b);
+    batch_free_memory(b);
 }
 
 int hs_batch_n(const hs_batch_t *b) { return b ? b->n : 0; }
@@ -253,6 +331,17 @@ double *hs_batch_state(hs_batch_t *b) { return b ? b->x : NULL; }
 double *hs_batch_time(hs_batch_t *b) { return b ? b->t : NULL; }
 const int *hs_batch_status(const hs_batch_t *b) { return b ? b->status : NULL; }
 const int *hs_batch_which(const hs_batch_t *b) { return b ? b->which : NULL; }
+
+int hs_batch_set_kernel(hs_batch_t *b, int kernel)
+{
+    if (b == NULL) return HS_EINVAL;
+    const int k = kernel == HS_KERNEL_AUTO ? batch_auto_kernel(b->n) : hs_kernel_resolve(kernel);
+    if (k < 0) return HS_EINVAL;
+    b->kernel = k;
+    return HS_OK;
+}
+
+int hs_batch_kernel(const hs_batch_t *b) { return b ? b->kernel : HS_KERNEL_SCALAR; }
 
 int hs_batch_step(hs_batch_t *b, const double *controls, const double *wind_E,
                   const double *force_b, const double *moment_b, const int *engine_failed,
@@ -314,6 +403,16 @@ typedef struct average_job {
     int *status;
 } average_job_t;
 
+/* Vehicle i's input of an average job. */
+static void average_input(const average_job_t *j, int i, hs_input_t *in)
+{
+    memset(in, 0, sizeof *in);
+    for (int c = 0; c < HS_NU; ++c) in->controls[c] = j->controls[(size_t)i * HS_NU + c];
+    if (j->wind_E)
+        for (int c = 0; c < 3; ++c) in->wind_E[c] = j->wind_E[(size_t)i * 3 + c];
+    in->engine_failed = j->engine_failed ? (j->engine_failed[i] != 0) : 0;
+}
+
 static void average_one(void *ctx, int i)
 {
     average_job_t *j = ctx;
@@ -323,13 +422,39 @@ static void average_one(void *ctx, int i)
         return;
     }
     hs_input_t in;
-    memset(&in, 0, sizeof in);
-    for (int c = 0; c < HS_NU; ++c) in.controls[c] = j->controls[(size_t)i * HS_NU + c];
-    if (j->wind_E)
-        for (int c = 0; c < 3; ++c) in.wind_E[c] = j->wind_E[(size_t)i * 3 + c];
-    in.engine_failed = j->engine_failed ? (j->engine_failed[i] != 0) : 0;
+    average_input(j, i, &in);
     j->status[i] = hs_periodic_average(b->m, b->x + (size_t)i * (size_t)b->nx, &in, j->settle_revs,
                                        j->hold_omega, NULL, NULL, &j->avg[i]);
+}
+
+/* The vector path: the running vehicles of [lo, hi) in groups of
+ * HS_LANE_VEHICLES through hs_periodic_average_block. */
+static void average_block(void *ctx, hs_batch_t *b, int lo, int hi, int k)
+{
+    average_job_t *j = ctx;
+    int i = lo;
+    while (i < hi) {
+        hs_input_t in[HS_LANE_VEHICLES];
+        const hs_input_t *inp[HS_LANE_VEHICLES];
+        double *xp[HS_LANE_VEHICLES];
+        hs_average_t *ap[HS_LANE_VEHICLES];
+        int id[HS_LANE_VEHICLES], st[HS_LANE_VEHICLES], nv = 0;
+        for (; i < hi && nv < HS_LANE_VEHICLES; ++i) {
+            if (b->status[i] != HS_OK) {
+                j->status[i] = b->status[i];
+                continue;
+            }
+            average_input(j, i, &in[nv]);
+            inp[nv] = &in[nv];
+            xp[nv] = b->x + (size_t)i * (size_t)b->nx;
+            ap[nv] = &j->avg[i];
+            id[nv++] = i;
+        }
+        if (nv == 0) break;
+        hs_periodic_average_block(b->m, b->kernel, b->work[k], nv, xp, inp, j->settle_revs,
+                                  j->hold_omega, ap, st);
+        for (int v = 0; v < nv; ++v) j->status[id[v]] = st[v];
+    }
 }
 
 int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const double *wind_E,
@@ -339,5 +464,12 @@ int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const doubl
     if (b == NULL || controls == NULL || avg == NULL || status == NULL || settle_revs < 0)
         return HS_EINVAL;
     average_job_t j = {b, controls, wind_E, engine_failed, settle_revs, hold_omega, avg, status};
-    return hs_batch_map(b, b->n, average_one, &j);
+    if (b->kernel == HS_KERNEL_SCALAR) return hs_batch_map(b, b->n, average_one, &j);
+    b->job.fn = NULL;
+    b->job.block_fn = average_block;
+    b->job.ctx = &j;
+    b->job.count = b->n;
+    run_job(b);
+    b->job.block_fn = NULL;
+    return HS_OK;
 }

@@ -10,6 +10,8 @@
 #include "helisim.h"
 #include "model.h"
 #include "envelope.h"
+#include "integrate.h"
+#include "lanes.h"
 
 #include <math.h>
 #include <string.h>
@@ -82,4 +84,84 @@ int hs_step(const hs_model_t *m, double *t, double *x, const hs_input_t *in,
         *t = t0 + dt;
     }
     return HS_OK;
+}
+
+/* The vector path: RK4 stage by stage for a block of vehicles, each stage's
+ * derivatives in one hs_derivative_block call over the vehicles still
+ * running.  Statuses as in hs_rk4_step: a derivative failure at the first
+ * stage as it is, at a later stage through diverged(); an envelope failure
+ * of a stage state or of the result through at_stage(). */
+void hs_step_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int nv,
+                   double *const *x, double *const *t,
+                   const hs_input_t *const *in, double dt, int nsteps, int *status,
+                   hs_violation_t *viol)
+{
+    const int nx = m->d.nx;
+    double k[4][HS_LANE_VEHICLES][HS_NX_MAX], xt[HS_LANE_VEHICLES][HS_NX_MAX];
+    const double *xs[HS_LANE_VEHICLES];
+    const hs_input_t *ins[HS_LANE_VEHICLES];
+    double *ks[HS_LANE_VEHICLES];
+    int idx[HS_LANE_VEHICLES], st[HS_LANE_VEHICLES];
+    hs_violation_t vdummy[HS_LANE_VEHICLES];
+    hs_violation_t *vv = viol != NULL ? viol : vdummy;
+    static const double c_stage[3] = {0.5, 0.5, 1.0};   /* x + c dt k for stages 2..4 */
+    for (int v = 0; v < nv; ++v) {
+        vv[v].status = HS_OK;
+        vv[v].which = HS_ENV_NONE;
+        vv[v].value = vv[v].limit = 0.0;
+        vv[v].stage = 0;
+        status[v] = nsteps > 0 ? hs_envelope_check(m, x[v], in[v], &vv[v]) : HS_OK;
+    }
+    for (int s = 0; s < nsteps; ++s) {
+        int na = 0;
+        for (int v = 0; v < nv; ++v)
+            if (status[v] == HS_OK) idx[na++] = v;
+        if (na == 0) return;
+        for (int stage = 0; stage < 4; ++stage) {
+            /* the stage states of the running vehicles: x, then x + c dt k_stage */
+            int nb = 0;
+            for (int a = 0; a < na; ++a) {
+                const int v = idx[a];
+                if (status[v] != HS_OK) continue;
+                if (stage == 0) {
+                    xs[nb] = x[v];
+                } else {
+                    const double h = c_stage[stage - 1] * dt, *kp = k[stage - 1][a];
+                    for (int i = 0; i < nx; ++i) xt[a][i] = x[v][i] + h * kp[i];
+                    const int e = hs_envelope_check_states(m, xt[a], &vv[v]);
+                    if (e != HS_OK) {
+                        status[v] = at_stage(&vv[v], e, stage);
+                        continue;
+                    }
+                    xs[nb] = xt[a];
+                }
+                ins[nb] = in[v];
+                ks[nb] = k[stage][a];
+                st[nb] = a;   /* block slot -> running index */
+                ++nb;
+            }
+            int ds[HS_LANE_VEHICLES];
+            if (nb > 0) hs_derivative_block(m, kernel, work, nb, xs, ins, ks, ds);
+            for (int b = 0; b < nb; ++b)
+                if (ds[b] != HS_OK) {
+                    const int v = idx[st[b]];
+                    status[v] = stage == 0 ? ds[b] : diverged(ds[b]);
+                }
+        }
+        /* the result, checked on every limit */
+        for (int a = 0; a < na; ++a) {
+            const int v = idx[a];
+            if (status[v] != HS_OK) continue;
+            for (int i = 0; i < nx; ++i)
+                xt[a][i] = x[v][i] + dt / 6.0 * (k[0][a][i] + 2.0 * k[1][a][i] + 2.0 * k[2][a][i]
+                                                 + k[3][a][i]);
+            const int e = hs_envelope_check(m, xt[a], in[v], &vv[v]);
+            if (e != HS_OK) {
+                status[v] = at_stage(&vv[v], e, 4);
+                continue;
+            }
+            memcpy(x[v], xt[a], (size_t)nx * sizeof *xt[a]);
+            *t[v] = *t[v] + dt;
+        }
+    }
 }

@@ -88,13 +88,11 @@ static const double GL_W[5] = {0.2369268850561890875143, 0.478628670499366468041
                                0.5688888888888888888889, 0.4786286704993664680413,
                                0.2369268850561890875143};
 
-/* Body axes -> F_HB: C_SB = Ry(gamma_s) (forward tilt, the shaft axis leans ahead). */
-static void shaft_rotation(const hs_params_t *p, double C[9])
+/* Body axes -> F_HB: C_SB = Ry(gamma_s) (forward tilt, the shaft axis leans
+ * ahead), computed once by hs_main_rotor_init. */
+static void shaft_rotation(const hs_model_t *m, double C[9])
 {
-    const double c = cos(p->gamma_s), s = sin(p->gamma_s);
-    C[0] = c;    C[1] = 0.0; C[2] = s;
-    C[3] = 0.0;  C[4] = 1.0; C[5] = 0.0;
-    C[6] = -s;   C[7] = 0.0; C[8] = c;
+    memcpy(C, m->C_shaft, sizeof m->C_shaft);
 }
 
 static void mat3_mul(const double A[9], const double B[9], double C[9])
@@ -243,6 +241,9 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
 
 void hs_main_rotor_init(hs_model_t *m)
 {
+    const double c = cos(m->p.gamma_s), s = sin(m->p.gamma_s);
+    const double C[9] = {c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c};
+    memcpy(m->C_shaft, C, sizeof C);
     const double r0 = m->p.r_c;
     const double ends[2] = {m->p.B_tip * m->d.R_bl, m->d.R_bl};
     hs_quadrature_t *q[2] = {&m->q_lift, &m->q_drag};
@@ -302,39 +303,26 @@ static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const 
     fbl[1] = -s_t * fs_x + c_t * fs_z;
 }
 
-void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
-                   const hs_fl_trig_t *sc, hs_blade_aero_t *a)
+/* The blade's air velocity in its frame: U0, U1 and Uz of blade_air_t. */
+static inline void blade_air(const hs_rotor_env_t *env, const hs_blade_kin_t *kin, blade_air_t *ba)
 {
-    memset(a, 0, sizeof *a);
-    const double sp = sc->s_psi, cp = sc->c_psi;
     const double *T = kin->T_bl;
-    blade_air_t ba;
     double V0w[3];
     for (int c = 0; c < 3; ++c) {
         V0w[c] = kin->V0[c] - env->wind_HB[c];
-        ba.Uz[c] = T[6 + c];   /* T_bl^T z_HB */
+        ba->Uz[c] = T[6 + c];   /* T_bl^T z_HB */
     }
-    hs_mat3T_vec(T, V0w, ba.U0);
-    hs_mat3T_vec(T, kin->V1, ba.U1);
-    /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59).  The
-     * loads are linear in the section force and in r (P = P0 + r P1, dP/dzeta =
-     * dzeta0 + r dzeta1, dP/dbeta = r dbeta1): three sums in the blade frame,
-     * sum w f, sum w r f and sum w (r/R) f (the inflow forcing), serve them all. */
-    double B0[3] = {0.0, 0.0, 0.0}, B1[3] = {0.0, 0.0, 0.0}, Bx[3] = {0.0, 0.0, 0.0};
-    const hs_quadrature_t *qs[2] = {&m->q_lift, &m->q_drag};
-    for (int i = 0; i < 5; ++i)
-        for (int j = 0; j < 2; ++j) {
-            const hs_quadrature_t *q = qs[j];
-            double fbl[2];
-            section_force(m, env, &ba, q, i, j == 0, sp, cp, fbl);
-            const double w = q->w[i], wr = w * q->r[i], wx = w * q->xr[i];
-            B0[0] += w * fbl[0];
-            B0[2] += w * fbl[1];
-            B1[0] += wr * fbl[0];
-            B1[2] += wr * fbl[1];
-            Bx[0] += wx * fbl[0];
-            Bx[2] += wx * fbl[1];
-        }
+    hs_mat3T_vec(T, V0w, ba->U0);
+    hs_mat3T_vec(T, kin->V1, ba->U1);
+}
+
+/* The blade's loads from the three station sums in the blade frame (x, z
+ * components; y is zero): B0 = sum w f, B1 = sum w r f, Bx = sum w (r/R) f. */
+static inline void blade_loads(const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, const double B0[3],
+                        const double B1[3], const double Bx[3], hs_blade_aero_t *a)
+{
+    const double *T = kin->T_bl;
+    const double sp = sc->s_psi, cp = sc->c_psi;
     double S0[3], S1[3], m0[3], m1[3];
     hs_mat3_vec(T, B0, S0);   /* sum w f, F_HB */
     hs_mat3_vec(T, B1, S1);   /* sum w r f */
@@ -350,6 +338,64 @@ void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blad
     const double Tx = -(T[6] * Bx[0] + T[8] * Bx[2]);
     a->T_s = Tx * sp;
     a->T_c = Tx * cp;
+}
+
+void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
+                   const hs_fl_trig_t *sc, hs_blade_aero_t *a)
+{
+    memset(a, 0, sizeof *a);
+    const double sp = sc->s_psi, cp = sc->c_psi;
+    blade_air_t ba;
+    blade_air(env, kin, &ba);
+    /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59).  The
+     * loads are linear in the section force and in r (P = P0 + r P1, dP/dzeta =
+     * dzeta0 + r dzeta1, dP/dbeta = r dbeta1): three sums in the blade frame,
+     * sum w f, sum w r f and sum w (r/R) f (the inflow forcing), serve them all.
+     * (blade_element_lanes.inc computes these sums for many blades at once.) */
+    double B0[3] = {0.0, 0.0, 0.0}, B1[3] = {0.0, 0.0, 0.0}, Bx[3] = {0.0, 0.0, 0.0};
+    const hs_quadrature_t *qs[2] = {&m->q_lift, &m->q_drag};
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 2; ++j) {
+            const hs_quadrature_t *q = qs[j];
+            double fbl[2];
+            section_force(m, env, &ba, q, i, j == 0, sp, cp, fbl);
+            const double w = q->w[i], wr = w * q->r[i], wx = w * q->xr[i];
+            B0[0] += w * fbl[0];
+            B0[2] += w * fbl[1];
+            B1[0] += wr * fbl[0];
+            B1[2] += wr * fbl[1];
+            Bx[0] += wx * fbl[0];
+            Bx[2] += wx * fbl[1];
+        }
+    blade_loads(kin, sc, B0, B1, Bx, a);
+}
+
+void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_env_t *env,
+                           const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, hs_be_lanes_t *L,
+                           int l)
+{
+    blade_air_t ba;
+    blade_air(env, kin, &ba);
+    L->U0x[l] = ba.U0[0];
+    L->U0z[l] = ba.U0[2];
+    L->U1x[l] = ba.U1[0];
+    L->U1z[l] = ba.U1[2];
+    L->Uzx[l] = ba.Uz[0];
+    L->Uzz[l] = ba.Uz[2];
+    /* Eq. 65 as section_force() groups it */
+    L->ORv[l] = env->Omega * m->p.R_rot;
+    L->lam0[l] = env->lambda[0];
+    L->lam1[l] = env->lambda[1] * sc->s_psi + env->lambda[2] * sc->c_psi;
+}
+
+void hs_blade_aero_lane_out(const hs_blade_kin_t *kin, const hs_fl_trig_t *sc,
+                            const hs_be_lanes_t *L, int l, hs_blade_aero_t *a)
+{
+    memset(a, 0, sizeof *a);
+    const double B0[3] = {L->B0x[l], 0.0, L->B0z[l]};
+    const double B1[3] = {L->B1x[l], 0.0, L->B1z[l]};
+    const double Bx[3] = {L->Bxx[l], 0.0, L->Bxz[l]};
+    blade_loads(kin, sc, B0, B1, Bx, a);
 }
 
 /* Total aerodynamic thrust (up, N) of all blades for the given inflow. */
@@ -453,13 +499,14 @@ static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
 }
 
 /* Add a hub load (force F, moment about the hub M) to the CG totals. */
-static void hub_to_cg(const hs_params_t *p, const double F_HB[3], const double M_HB[3],
+static void hub_to_cg(const hs_model_t *m, const double F_HB[3], const double M_HB[3],
                       double Fcg[3], double Mcg[3])
 {
     /* F, M in F_HB: turned to body axes, moment about the CG added */
+    const hs_params_t *p = &m->p;
     const double rH[3] = {p->x_H, p->y_H, p->z_H};
     double C[9], F[3], M[3], rxF[3];
-    shaft_rotation(p, C);
+    shaft_rotation(m, C);
     hs_mat3T_vec(C, F_HB, F);
     hs_mat3T_vec(C, M_HB, M);
     hs_cross(rH, F, rxF);
@@ -478,7 +525,7 @@ static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in
     env->Omega = x[HS_OMEGA];
     double C[9], wind_b[3], g_b[3];
     const double rH_b[3] = {m->p.x_H, m->p.y_H, m->p.z_H};
-    shaft_rotation(&m->p, C);
+    shaft_rotation(m, C);
     hs_mat3_vec(C, x + HS_U, env->V_b);
     hs_mat3_vec(C, x + HS_P, env->omega);
     hs_mat3_vec(C, rH_b, env->r_H);
@@ -500,8 +547,8 @@ void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_inp
     hs_blade_kin_env(m, &env, x, k, out, &sc);
 }
 
-int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
-                       const double controls[HS_NU], hs_rotor_work_t *w)
+int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
+                        const double controls[HS_NU], hs_rotor_work_t *w)
 {
     const hs_params_t *p = &m->p;
     const unsigned comp = m->opt.components;
@@ -534,21 +581,48 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
             if (!isfinite(env.lambda[0])) return HS_ENONFINITE;
         }
     }
-    for (int i = 0; i < 3; ++i) w->Fa[i] = w->Ma_hub[i] = 0.0;
-    for (int k = 0; k < nb; ++k) {
-        if (aero_on) hs_blade_aero(m, &env, &kin[k], &w->trig[k], &w->aero[k]);
+#undef env
+    return HS_OK;
+}
+
+int hs_main_rotor_aero_on(const hs_model_t *m)
+{
+    return (m->opt.components & HS_COMP_ROTOR_AERO) != 0;
+}
+
+void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w)
+{
+    const int aero_on = hs_main_rotor_aero_on(m);
+    for (int k = 0; k < m->p.N_b; ++k) {
+        if (aero_on) hs_blade_aero(m, &w->env, &w->kin[k], &w->trig[k], &w->aero[k]);
         else memset(&w->aero[k], 0, sizeof w->aero[k]);
+    }
+}
+
+void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w)
+{
+    const hs_params_t *p = &m->p;
+    for (int i = 0; i < 3; ++i) w->Fa[i] = w->Ma_hub[i] = 0.0;
+    for (int k = 0; k < p->N_b; ++k) {
         for (int i = 0; i < 3; ++i) {
             w->Fa[i] += w->aero[k].F[i];
             w->Ma_hub[i] += w->aero[k].M_hub[i];
         }
-        gravity_Q(m, &env, &kin[k], &w->Qg[k][0], &w->Qg[k][1]);
+        gravity_Q(m, &w->env, &w->kin[k], &w->Qg[k][0], &w->Qg[k][1]);
     }
-#undef env
     /* the rotation vector of the rotor is -Gamma Omega z_HB: the torque opposing the
      * rotation is Gamma M_z (P = M_z Omega > 0 when the rotor absorbs power, Eq. 72) */
     w->torque = (double)p->Gamma * w->Ma_hub[2];
     w->P_req = w->torque * w->env.Omega;
+}
+
+int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
+                       const double controls[HS_NU], hs_rotor_work_t *w)
+{
+    const int st = hs_main_rotor_begin(m, x, in, controls, w);
+    if (st != HS_OK) return st;
+    hs_main_rotor_blades(m, w);
+    hs_main_rotor_end(m, w);
     return HS_OK;
 }
 
@@ -557,7 +631,6 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
  * (beta_ddot, zeta_ddot) of each blade. */
 #define Z_OMEGA 6
 #define Z_BLADE(k) (7 + 2 * (k))
-#define HS_NZ_MAX (7 + 2 * HS_MAX_BLADES)
 _Static_assert(HS_NZ_MAX <= HS_DENSE_MAXN, "the coupled solve must fit hs_dense_solve");
 
 /* rH x L[0..2] + L[3..5]: a blade load (force, moment about the hub) as a moment
@@ -636,7 +709,7 @@ static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_roto
     loads->angmom_b[2] += -G * m->p.I_hub * Om;
     loads->kinetic_energy = T + m->p.I_hub * (0.5 * Om * Om - G * om[2] * Om);
     double C[9], v[3];
-    shaft_rotation(&m->p, C);
+    shaft_rotation(m, C);
     hs_mat3T_vec(C, loads->momentum_b, v);
     memcpy(loads->momentum_b, v, sizeof v);
     hs_mat3T_vec(C, loads->angmom_b, v);
@@ -644,9 +717,29 @@ static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_roto
     (void)x;
 }
 
+void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot)
+{
+    const int nb = m->p.N_b;
+    const hs_blade_kin_t *kin = w->kin;
+    double C[9], ab[6];   /* body accelerations back to body axes */
+    shaft_rotation(m, C);
+    hs_mat3T_vec(C, z, ab);
+    hs_mat3T_vec(C, z + 3, ab + 3);
+    for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = ab[j];
+    xdot[HS_OMEGA] = z[Z_OMEGA];
+    if (m->opt.components & HS_COMP_ROTOR_DYNAMICS)
+        for (int k = 0; k < nb; ++k) {
+            const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
+            xdot[o + HS_BL_BETA] = kin[k].beta_dot;
+            xdot[o + HS_BL_ZETA] = kin[k].zeta_dot;
+            xdot[o + HS_BL_BETA_DOT] = z[Z_BLADE(k)];
+            xdot[o + HS_BL_ZETA_DOT] = z[Z_BLADE(k) + 1];
+        }
+}
+
 int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w, int omega_free,
                        double Q_drive, const double F_other[3], const double M_other[3],
-                       double *xdot, hs_loads_t *loads)
+                       double *xdot, hs_loads_t *loads, hs_rotor_system_t *defer)
 {
     const hs_params_t *p = &m->p;
     const hs_derived_t *d = &m->d;
@@ -669,7 +762,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     const double *V = env.V_b, *om = env.omega, *g = env.g_HB;
     /* body data in F_HB (shaft tilt; C_SB = identity without it) */
     double C[9], cB[3], IB[9], Fo[3], Mo[3];
-    shaft_rotation(p, C);
+    shaft_rotation(m, C);
     {
         double CI[9], Ct[9];
         hs_mat3_vec(C, d->c_body, cB);
@@ -848,24 +941,15 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         }
     }
 #undef AA
+    if (defer != NULL) {   /* the caller solves (the vector path) and calls hs_main_rotor_apply */
+        defer->n = n;
+        for (int i = 0; i < n * n; ++i) defer->A[(size_t)i * defer->stride] = A[i];
+        for (int i = 0; i < n; ++i) defer->z[(size_t)i * defer->stride] = z[i];
+        return HS_OK;
+    }
     st = hs_dense_solve(n, A, z);
     if (st != HS_OK) return st;
-    {   /* body accelerations back to body axes */
-        double ab[6];
-        hs_mat3T_vec(C, z, ab);
-        hs_mat3T_vec(C, z + 3, ab + 3);
-        for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = ab[j];
-    }
-    xdot[HS_OMEGA] = z[Z_OMEGA];
-    for (int k = 0; k < nb; ++k) {
-        const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
-        if (dyn) {
-            xdot[o + HS_BL_BETA] = kin[k].beta_dot;
-            xdot[o + HS_BL_ZETA] = kin[k].zeta_dot;
-            xdot[o + HS_BL_BETA_DOT] = z[Z_BLADE(k)];
-            xdot[o + HS_BL_ZETA_DOT] = z[Z_BLADE(k) + 1];
-        }
-    }
+    hs_main_rotor_apply(m, w, z, xdot);
 
     if (loads != NULL) {
         memset(loads, 0, sizeof *loads);
@@ -897,8 +981,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             loads->M_MR[i] = 0.0;
         }
         if (loads_on) {
-            hub_to_cg(p, Fa, Ma_hub, loads->F_MR, loads->M_MR);
-            hub_to_cg(p, Fin, Min_hub, loads->F_MR, loads->M_MR);
+            hub_to_cg(m, Fa, Ma_hub, loads->F_MR, loads->M_MR);
+            hub_to_cg(m, Fin, Min_hub, loads->F_MR, loads->M_MR);
         }
         for (int i = 0; i < 3; ++i) {
             loads->F_total[i] = F_other[i] + loads->F_MR[i];

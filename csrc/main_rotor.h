@@ -8,6 +8,7 @@
 #include "model.h"
 #include "flaplag_gen.h"
 #include "frames.h"
+#include "lanes.h"
 
 /* Rotor-level quantities shared by the blades in one evaluation. */
 typedef struct hs_rotor_env {
@@ -65,6 +66,37 @@ typedef struct hs_rotor_work {
 int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
                        const double controls[HS_NU], hs_rotor_work_t *w);
 
+/* hs_main_rotor_aero in three parts, so that the vector path (model.c) can
+ * evaluate the blades of many vehicles together between them:
+ * begin: attitude, the rotor's environment, blade kinematics, the inflow;
+ * blades: each blade's aerodynamics, hs_blade_aero (zero when the rotor
+ * aerodynamics is switched off: hs_main_rotor_aero_on);
+ * end: the rotor's aerodynamic sums, gravity forces, torque and power. */
+int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
+                        const double controls[HS_NU], hs_rotor_work_t *w);
+int hs_main_rotor_aero_on(const hs_model_t *m);
+void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
+void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);
+
+/* The lane inputs of one blade (lane l of L) and its loads from lane l's sums:
+ * hs_blade_aero = lane_in, hs_be_lanes_eval, lane_out (up to the kernel's
+ * atan2 and log). */
+void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_env_t *env,
+                           const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, hs_be_lanes_t *L,
+                           int l);
+void hs_blade_aero_lane_out(const hs_blade_kin_t *kin, const hs_fl_trig_t *sc,
+                            const hs_be_lanes_t *L, int l, hs_blade_aero_t *a);
+
+/* Where the vector path wants one vehicle's coupled system (7 + 2 N_b
+ * unknowns): entry k of the row-major A at A[k stride], of the right-hand side
+ * at z[k stride]; hs_main_rotor_eval sets n. */
+#define HS_NZ_MAX (7 + 2 * HS_MAX_BLADES)
+typedef struct hs_rotor_system {
+    int n;
+    double *A, *z;
+    size_t stride;
+} hs_rotor_system_t;
+
 /* Phase 2: the dynamic inflow rates and the accelerations of the whole vehicle
  * in one linear solve: body accelerations, rotor acceleration Omega_dot and the
  * flap-lag accelerations of every blade (see main_rotor.c).  omega_free = 0: the
@@ -75,6 +107,12 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
  * of xdot; fills loads (may be NULL). */
 int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w, int omega_free,
                        double Q_drive, const double F_other[3], const double M_other[3],
-                       double *xdot, hs_loads_t *loads);
+                       double *xdot, hs_loads_t *loads, hs_rotor_system_t *defer);
+
+/* The vector path's split of hs_main_rotor_eval: with defer != NULL (and
+ * loads NULL) it stops before the solve and leaves the system A z = b in
+ * defer; the caller solves it (z receives the accelerations) and
+ * hs_main_rotor_apply writes them into xdot, as hs_main_rotor_eval would. */
+void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot);
 
 #endif

@@ -20,6 +20,7 @@
 #include "tail_rotor.h"
 #include "fuselage.h"
 #include "envelope.h"
+#include "lanes.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -225,26 +226,37 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
     return st;
 }
 
-static int evaluate(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
-                    double *xdot, hs_loads_t *loads)
+/* One evaluation's intermediate results, from eval_begin to eval_finish. */
+typedef struct eval_work {
+    double pos[HS_NU];     /* actuator positions: the blade pitches the rotors see */
+    int sat[HS_NU];
+    hs_rotor_work_t w;     /* the main rotor's phase 1 */
+} eval_work_t;
+
+/* evaluate() in two parts around the main rotor's blade aerodynamics, which
+ * the vector path evaluates for many vehicles at once (hs_derivative_block).
+ * eval_begin: actuators and the main rotor up to its blades' aerodynamics;
+ * *done = 1 when the derivative is already complete (the rigid body alone). */
+static int eval_begin(const hs_model_t *m, const double *x, const hs_input_t *in, double *xdot,
+                      const hs_loads_t *loads, eval_work_t *e, int *done)
 {
-    (void)t;   /* the model is autonomous: time enters through the inputs */
     const int nx = m->d.nx;
     const unsigned comp = m->opt.components;
+    double *pos = e->pos;
+    *done = 0;
 
     memset(xdot, 0, (size_t)nx * sizeof *xdot);
 
     /* actuators: the blade pitches the rotors see */
-    double pos[HS_NU];
-    int sat[HS_NU];
     hs_actuators(&m->p, (comp & HS_COMP_ACTUATORS) != 0, x, in->controls, pos,
-                 xdot + HS_ACT_THETA_0, sat);
+                 xdot + HS_ACT_THETA_0, e->sat);
 
     const unsigned loaded = HS_COMP_ROTOR_DYNAMICS | HS_COMP_ROTOR_AERO | HS_COMP_ROTOR_LOADS
                           | HS_COMP_TAIL_ROTOR | HS_COMP_FUSELAGE | HS_COMP_EMPENNAGE
                           | HS_COMP_GROUND_CONTACT;
     if ((comp & loaded) == 0 && loads == NULL) {
         /* no component with loads: the rigid body alone under the external loads */
+        *done = 1;
         xdot[HS_PSI_ROTOR] = x[HS_OMEGA];
         hs_attitude_t att;
         hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &att);
@@ -255,10 +267,23 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
         return st;
     }
 
-    /* main rotor, phase 1: loads that do not depend on accelerations */
-    hs_rotor_work_t w;
-    int st = hs_main_rotor_aero(m, x, in, pos, &w);
-    if (st != HS_OK) return st;
+    /* main rotor, phase 1 (loads that do not depend on accelerations): up to the blades */
+    return hs_main_rotor_begin(m, x, in, pos, &e->w);
+}
+
+/* The rest of evaluate(), once e->w.aero[] holds the blades' aerodynamics.
+ * defer != NULL (loads NULL): stop before the coupled solve, which the caller
+ * makes (see hs_main_rotor_apply). */
+static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *in, double *xdot,
+                       hs_loads_t *loads, eval_work_t *e, hs_rotor_system_t *defer)
+{
+    const int nx = m->d.nx;
+    const unsigned comp = m->opt.components;
+    const double *pos = e->pos;
+    const int *sat = e->sat;
+    hs_rotor_work_t *w = &e->w;
+    hs_main_rotor_end(m, w);
+    int st;
 
     xdot[HS_PSI_ROTOR] = x[HS_OMEGA];   /* azimuth of blade 0 */
 
@@ -270,7 +295,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
         M[i] = in->moment_b[i];
     }
     double wind_b[3], V_air[3];
-    hs_mat3T_vec(w.att.T, in->wind_E, wind_b);   /* T_ob from the rotor's phase 1 */
+    hs_mat3T_vec(w->att.T, in->wind_E, wind_b);   /* T_ob from the rotor's phase 1 */
     const double omega[3] = {x[HS_P], x[HS_Q], x[HS_R]};
     for (int i = 0; i < 3; ++i) V_air[i] = x[HS_U + i] - wind_b[i];
     hs_tail_rotor_out_t tr;
@@ -302,12 +327,12 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
 
     /* engine (Eqs. 71-73): drive torque on the rotor, or a held rotor speed */
     hs_powerplant_out_t pp;
-    hs_powerplant(&m->p, &m->d, m->opt.engine, in->engine_failed, x, w.P_req, tr.power, &pp);
+    hs_powerplant(&m->p, &m->d, m->opt.engine, in->engine_failed, x, w->P_req, tr.power, &pp);
     xdot[HS_P_SHAFT] = pp.P_shaft_dot;
 
     /* main rotor, phase 2: body, rotor-speed and blade accelerations in one solve */
-    st = hs_main_rotor_eval(m, x, &w, !pp.governed, pp.torque, F, M, xdot, loads);
-    if (st != HS_OK) return st;
+    st = hs_main_rotor_eval(m, x, w, !pp.governed, pp.torque, F, M, xdot, loads, defer);
+    if (st != HS_OK || defer != NULL) return st;
 
     if (loads != NULL) {
         loads->P_shaft = pp.P_shaft;
@@ -338,6 +363,95 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
     }
     if (!all_finite(xdot, nx)) return HS_EDIVERGED;
     return HS_OK;
+}
+
+static int evaluate(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
+                    double *xdot, hs_loads_t *loads)
+{
+    (void)t;   /* the model is autonomous: time enters through the inputs */
+    eval_work_t e;
+    int done;
+    const int st = eval_begin(m, x, in, xdot, loads, &e, &done);
+    if (st != HS_OK || done) return st;
+    hs_main_rotor_blades(m, &e.w);
+    return eval_finish(m, x, in, xdot, loads, &e, NULL);
+}
+
+/* The block's scratch: kept in one struct so that it can live in a
+ * caller-provided (per-thread) buffer rather than on the stack. */
+struct hs_block_work {
+    eval_work_t e[HS_LANE_VEHICLES];
+    hs_be_lanes_t L;
+    hs_lu_lanes_t S;
+};
+
+size_t hs_block_work_size(void)
+{
+    return (sizeof(hs_block_work_t) + 63) / 64 * 64;   /* for aligned_alloc(64, .) */
+}
+
+void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, int nv,
+                         const double *const *x, const hs_input_t *const *in, double *const *xdot,
+                         int *status)
+{
+#define bw (*bwp)
+    eval_work_t *e = bw.e;
+    hs_be_lanes_t *L = &bw.L;
+    hs_lu_lanes_t *S = &bw.S;
+    int lane0[HS_LANE_VEHICLES], done[HS_LANE_VEHICLES], slot[HS_LANE_VEHICLES];
+    const int aero_on = hs_main_rotor_aero_on(m), nb = m->p.N_b;
+    L->n = 0;
+    for (int v = 0; v < nv; ++v) {
+        /* the checks of hs_model_evaluate */
+        int st = HS_OK;
+        done[v] = 1;
+        if (!all_finite(x[v], m->d.nx) || !input_finite(in[v])) st = HS_ENONFINITE;
+        else if (x[v][HS_OMEGA] < 0.0) st = HS_EDOMAIN;
+        else if ((st = eval_begin(m, x[v], in[v], xdot[v], NULL, &e[v], &done[v])) == HS_ENONFINITE)
+            st = HS_EDIVERGED;   /* computed, not an input: as hs_model_evaluate */
+        status[v] = st;
+        if (st != HS_OK || done[v]) continue;
+        if (aero_on) {
+            lane0[v] = L->n;
+            for (int k = 0; k < nb; ++k, ++L->n)
+                hs_blade_aero_lane_in(m, &e[v].w.env, &e[v].w.kin[k], &e[v].w.trig[k], L, L->n);
+        } else {
+            hs_main_rotor_blades(m, &e[v].w);
+        }
+    }
+    if (L->n > 0) hs_be_lanes_eval(m, kernel, L);
+    /* the rest up to the coupled solve; the systems gathered into the solver's lanes */
+    S->nl = 0;
+    for (int v = 0; v < nv; ++v) {
+        if (status[v] != HS_OK || done[v]) continue;
+        if (aero_on)
+            for (int k = 0; k < nb; ++k)
+                hs_blade_aero_lane_out(&e[v].w.kin[k], &e[v].w.trig[k], L, lane0[v] + k,
+                                       &e[v].w.aero[k]);
+        const int l = S->nl;   /* the system goes straight into lane l of the solver */
+        hs_rotor_system_t sy = {0, S->A + l, S->b + l, HS_LANE_VEHICLES};
+        int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy);
+        if (st == HS_ENONFINITE) st = HS_EDIVERGED;
+        status[v] = st;
+        if (st != HS_OK) continue;
+        S->n = sy.n;   /* one model: the same size for every vehicle */
+        slot[v] = S->nl++;
+    }
+    if (S->nl == 0) return;
+    hs_lu_lanes_solve(kernel, S);
+    for (int v = 0; v < nv; ++v) {
+        if (status[v] != HS_OK || done[v]) continue;
+        const int l = slot[v], n = S->n;
+        if (S->status[l] != HS_OK) {
+            status[v] = S->status[l];
+            continue;
+        }
+        double z[HS_NZ_MAX];
+        for (int i = 0; i < n; ++i) z[i] = S->b[(size_t)i * HS_LANE_VEHICLES + l];
+        hs_main_rotor_apply(m, &e[v].w, z, xdot[v]);
+        if (!all_finite(xdot[v], m->d.nx)) status[v] = HS_EDIVERGED;
+    }
+#undef bw
 }
 
 int hs_derivative(const hs_model_t *m, double t, const double *x,

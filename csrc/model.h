@@ -21,6 +21,7 @@ struct hs_model {
     double *af_data;    /* storage of af.re, af.cl, af.cd, af.cm, af.log_re */
     hs_quadrature_t q_lift;  /* r_c .. B R_bl */
     hs_quadrature_t q_drag;  /* r_c .. R_bl */
+    double C_shaft[9];       /* body axes -> F_HB, Ry(gamma_s) (main_rotor.c) */
     hs_fuselage_table_t fus; /* fuselage table, arrays owned by the model */
     double *fus_data;
     hs_tail_surface_t ht, vt;    /* horizontal and vertical tails */
@@ -30,5 +31,17 @@ struct hs_model {
 /* hs_derivative and hs_loads in one call (loads may be NULL). */
 int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
                       double *xdot, hs_loads_t *loads);
+
+/* hs_derivative of nv <= HS_LANE_VEHICLES vehicles (the model is autonomous:
+ * no time), the main rotor's blade elements and the coupled solves of all of
+ * them evaluated together by the vector kernel `kernel` (resolved, not
+ * SCALAR); status[v] receives what hs_derivative would return for vehicle v
+ * (xdot[v] is meaningful only when it is HS_OK).  work: scratch of
+ * hs_block_work_size() bytes, 64-byte aligned, one per concurrent caller. */
+typedef struct hs_block_work hs_block_work_t;
+size_t hs_block_work_size(void);
+void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int nv,
+                         const double *const *x, const hs_input_t *const *in, double *const *xdot,
+                         int *status);
 
 #endif

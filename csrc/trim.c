@@ -31,6 +31,8 @@
 #include "helisim.h"
 #include "model.h"
 #include "frames.h"
+#include "integrate.h"
+#include "lanes.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -92,6 +94,32 @@ static int finite_n(const double *v, int n)
     return 1;
 }
 
+/* One of the 24 samples of the averaged revolution added to avg. */
+static void average_add(hs_average_t *avg, int nx, const double *xd, const hs_loads_t *L)
+{
+    for (int i = 0; i < nx; ++i) avg->xdot[i] += xd[i] / 24.0;
+    avg->power += L->power / 24.0;
+    avg->thrust += L->thrust / 24.0;
+    avg->torque += L->torque / 24.0;
+    avg->power_TR += L->power_TR / 24.0;
+    for (int i = 0; i < 3; ++i) {
+        avg->F_MR[i] += L->F_MR[i] / 24.0;
+        avg->M_MR[i] += L->M_MR[i] / 24.0;
+        avg->lambda[i] += L->lambda[i] / 24.0;
+    }
+    avg->beta_0 += L->beta_0 / 24.0;
+    avg->beta_1c += L->beta_1c / 24.0;
+    avg->beta_1s += L->beta_1s / 24.0;
+}
+
+static int average_finite(const hs_average_t *avg, int nx)
+{
+    return finite_n(avg->xdot, nx) && isfinite(avg->power) && isfinite(avg->thrust)
+        && isfinite(avg->torque) && isfinite(avg->power_TR) && finite_n(avg->F_MR, 3)
+        && finite_n(avg->M_MR, 3) && finite_n(avg->lambda, 3) && isfinite(avg->beta_0)
+        && isfinite(avg->beta_1c) && isfinite(avg->beta_1s);
+}
+
 /* hs_periodic_average with a 64-bit revolution count (trim settles for
  * 3 settle_revs revolutions, which overflows an int near INT_MAX / 3). */
 static int periodic_average(const hs_model_t *m, double *x, const hs_input_t *in, int64_t settle_revs,
@@ -122,27 +150,11 @@ static int periodic_average(const hs_model_t *m, double *x, const hs_input_t *in
         st = hs_model_evaluate(m, 0.0, x, in, xd, &L);
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
         if (st != HS_OK) return st;
-        for (int i = 0; i < nx; ++i) avg->xdot[i] += xd[i] / 24.0;
-        avg->power += L.power / 24.0;
-        avg->thrust += L.thrust / 24.0;
-        avg->torque += L.torque / 24.0;
-        avg->power_TR += L.power_TR / 24.0;
-        for (int i = 0; i < 3; ++i) {
-            avg->F_MR[i] += L.F_MR[i] / 24.0;
-            avg->M_MR[i] += L.M_MR[i] / 24.0;
-            avg->lambda[i] += L.lambda[i] / 24.0;
-        }
-        avg->beta_0 += L.beta_0 / 24.0;
-        avg->beta_1c += L.beta_1c / 24.0;
-        avg->beta_1s += L.beta_1s / 24.0;
+        average_add(avg, nx, xd, &L);
         st = held_rk4(m, x, in, hold_omega, dt, 1);
         if (st != HS_OK) return st;
     }
-    if (!finite_n(avg->xdot, nx) || !isfinite(avg->power) || !isfinite(avg->thrust)
-        || !isfinite(avg->torque) || !isfinite(avg->power_TR) || !finite_n(avg->F_MR, 3)
-        || !finite_n(avg->M_MR, 3) || !finite_n(avg->lambda, 3) || !isfinite(avg->beta_0)
-        || !isfinite(avg->beta_1c) || !isfinite(avg->beta_1s))
-        return HS_EDIVERGED;
+    if (!average_finite(avg, nx)) return HS_EDIVERGED;
     return HS_OK;
 }
 
@@ -150,6 +162,110 @@ int hs_periodic_average(const hs_model_t *m, double *x, const hs_input_t *in, in
                         int hold_omega, hs_interrupt_fn interrupt, void *ctx, hs_average_t *avg)
 {
     return periodic_average(m, x, in, settle_revs, hold_omega, interrupt, ctx, avg);
+}
+
+/* held_rk4 for the vehicles v with status[v] == HS_OK of a block, in lock
+ * step, each with its own step dt[v]; the derivatives by hs_derivative_block
+ * with the body rows (and the rotor speed and shaft power when hold_omega)
+ * zeroed.  Statuses as held_rk4 returns them; a vehicle that fails keeps x as
+ * held_rk4 leaves it. */
+static void held_rk4_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int nv,
+                           double *const *x, const hs_input_t *const *in, int hold_omega,
+                           const double *dt, int n, int *status)
+{
+    const int nx = m->d.nx;
+    double k[4][HS_LANE_VEHICLES][HS_NX_MAX], xt[HS_LANE_VEHICLES][HS_NX_MAX];
+    const double *xs[HS_LANE_VEHICLES];
+    const hs_input_t *ins[HS_LANE_VEHICLES];
+    double *ks[HS_LANE_VEHICLES];
+    int id[HS_LANE_VEHICLES], ds[HS_LANE_VEHICLES];
+    static const double c_stage[3] = {0.5, 0.5, 1.0};   /* x + c dt k for stages 2..4 */
+    for (int s = 0; s < n; ++s) {
+        for (int stage = 0; stage < 4; ++stage) {
+            int nb = 0;
+            for (int v = 0; v < nv; ++v) {
+                if (status[v] != HS_OK) continue;
+                if (stage == 0) {
+                    xs[nb] = x[v];
+                } else {
+                    const double h = c_stage[stage - 1] * dt[v], *kp = k[stage - 1][v];
+                    for (int i = 0; i < nx; ++i) xt[v][i] = x[v][i] + h * kp[i];
+                    xs[nb] = xt[v];
+                }
+                ins[nb] = in[v];
+                ks[nb] = k[stage][v];
+                id[nb++] = v;
+            }
+            if (nb == 0) return;
+            hs_derivative_block(m, kernel, work, nb, xs, ins, ks, ds);
+            for (int b = 0; b < nb; ++b) {
+                const int v = id[b];
+                if (ds[b] != HS_OK) {
+                    status[v] = ds[b] == HS_ENONFINITE ? HS_EDIVERGED : ds[b];
+                    continue;
+                }
+                for (int i = HS_X_N; i <= HS_R; ++i) ks[b][i] = 0.0;   /* the body held */
+                if (hold_omega) {
+                    ks[b][HS_OMEGA] = 0.0;
+                    ks[b][HS_P_SHAFT] = 0.0;
+                }
+            }
+        }
+        for (int v = 0; v < nv; ++v) {
+            if (status[v] != HS_OK) continue;
+            for (int i = 0; i < nx; ++i) {
+                x[v][i] += dt[v] / 6.0 * (k[0][v][i] + 2.0 * k[1][v][i] + 2.0 * k[2][v][i] + k[3][v][i]);
+                if (!isfinite(x[v][i])) {
+                    status[v] = HS_EDIVERGED;
+                    break;
+                }
+            }
+        }
+    }
+}
+
+void hs_periodic_average_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int nv,
+                               double *const *x, const hs_input_t *const *in, int settle_revs,
+                               int hold_omega, hs_average_t *const *avg, int *status)
+{
+    const int nx = m->d.nx;
+    double dt[HS_LANE_VEHICLES];
+    for (int v = 0; v < nv; ++v) {   /* the checks of periodic_average */
+        const hs_input_t *iv = in[v];
+        dt[v] = 0.0;
+        if (settle_revs < 0 || !(m->opt.components & HS_COMP_RIGID_BODY)) status[v] = HS_EINVAL;
+        else if (!finite_n(x[v], nx) || !finite_n(iv->controls, HS_NU) || !finite_n(iv->wind_E, 3)
+                 || !finite_n(iv->force_b, 3) || !finite_n(iv->moment_b, 3))
+            status[v] = HS_ENONFINITE;
+        else if (!(x[v][HS_OMEGA] > 0.0)) status[v] = HS_EINVAL;
+        else {
+            status[v] = HS_OK;
+            dt[v] = 2.0 * PI / (24.0 * x[v][HS_OMEGA]);
+        }
+    }
+    for (int rev = 0; rev < settle_revs; ++rev)
+        held_rk4_block(m, kernel, work, nv, x, in, hold_omega, dt, 24, status);
+    for (int v = 0; v < nv; ++v)
+        if (status[v] == HS_OK) {
+            memset(avg[v], 0, sizeof *avg[v]);
+            memcpy(avg[v]->x_start, x[v], (size_t)nx * sizeof(double));
+        }
+    for (int s = 0; s < 24; ++s) {
+        for (int v = 0; v < nv; ++v) {
+            if (status[v] != HS_OK) continue;
+            double xd[HS_NX_MAX];
+            hs_loads_t L;
+            int st = hs_model_evaluate(m, 0.0, x[v], in[v], xd, &L);
+            if (st != HS_OK) {
+                status[v] = st == HS_ENONFINITE ? HS_EDIVERGED : st;
+                continue;
+            }
+            average_add(avg[v], nx, xd, &L);
+        }
+        held_rk4_block(m, kernel, work, nv, x, in, hold_omega, dt, 1, status);
+    }
+    for (int v = 0; v < nv; ++v)
+        if (status[v] == HS_OK && !average_finite(avg[v], nx)) status[v] = HS_EDIVERGED;
 }
 
 /* ------------------------------------------------------------------- trim */

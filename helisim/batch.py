@@ -38,6 +38,12 @@ STATUS_NAMES = {
 WHICH_NAMES = {-2: "advance ratio mu", -3: "touchdown sink rate"}
 
 
+def available_kernels() -> list[str]:
+    """The :class:`Batch` kernels this build runs on this CPU, narrowest first
+    (``"scalar"`` and ``"baseline"``/``"portable"`` always)."""
+    return list(_core.available_kernels())
+
+
 def status_name(code: int) -> str:
     """Short name of a status code, with the C core's explanation for unnamed codes."""
     code = int(code)
@@ -84,20 +90,40 @@ class Batch:
     threads : int, optional
         Threads to step with, the caller's included; ``None``: one per CPU
         (at most ``n`` are used).  Results do not depend on it.
+    kernel : str, optional
+        How :meth:`step` evaluates the model (see :attr:`kernel`):
+        ``"auto"`` (default) the widest vector kernel this CPU runs, for a
+        batch of 16 vehicles or more (one block; fewer run ``"scalar"``, as
+        a block of mostly empty lanes is slower),
+        ``"avx512"``, ``"avx2"``, ``"baseline"`` (x86-64 SSE2; ``"portable"``
+        on other CPUs) or ``"scalar"``.  :func:`available_kernels` lists them.
 
     Notes
     -----
+    Kernels.  ``"scalar"`` steps each vehicle with the single-vehicle RK4, so
+    that vehicle ``i`` matches :meth:`helisim.Helicopter.step` bit for bit.
+    The vector kernels run the same RK4 and envelope checks on groups of 8
+    vehicles in lock step, evaluating the main rotor's blade-element stations
+    of all their blades together in SIMD registers; they differ from the
+    scalar path only through their own ``atan2`` and ``log`` (a few units in
+    the last place), which stays below 1e-11 relative in the states after a
+    revolution (``tests/test_batch.py`` measures it), and every vector kernel
+    gives the same bits as the others.  On every kernel a vehicle's result is
+    independent of the thread count, of its place in the batch and of its
+    neighbours.
+
     Every state starts at zero: set them through :attr:`state` (a writable
     view), :meth:`reset` or :meth:`from_trim`.  Memory: ``nx`` doubles of
     state plus a time, a status and a failing-state index per vehicle
-    (:attr:`bytes_per_vehicle`).  One :meth:`step` at a time per batch: a call
+    (:attr:`bytes_per_vehicle`), plus a scratch of about 160 kB per thread for
+    the vector kernels.  One :meth:`step` at a time per batch: a call
     from a second Python thread while one runs raises ``RuntimeError``.
     """
 
     #: Short names of the status codes (see :func:`status_name`, :meth:`explain`).
     status_names = STATUS_NAMES
 
-    def __init__(self, heli, n: int, threads: int | None = None) -> None:
+    def __init__(self, heli, n: int, threads: int | None = None, kernel: str = "auto") -> None:
         from .helicopter import Helicopter
 
         if not isinstance(heli, Helicopter):
@@ -110,12 +136,14 @@ class Batch:
             raise ValueError(f"argument 'threads' must be >= 1 (or None: one per CPU), got {threads}")
         self._heli = heli
         self._b = _core.Batch(heli._model, int(n), 0 if threads is None else int(threads))
+        self.kernel = kernel
         self._state = self._b.state
         self._names = heli.state_names
         self._index = {name: i for i, name in enumerate(self._names)}
 
     @classmethod
-    def from_trim(cls, heli, trim_result, n: int, threads: int | None = None) -> "Batch":
+    def from_trim(cls, heli, trim_result, n: int, threads: int | None = None,
+                  kernel: str = "auto") -> "Batch":
         """A batch of ``n`` vehicles, each at the periodic state of ``trim_result``
         (a :class:`helisim.TrimResult` of ``heli``); fly them with
         ``batch.step(np.tile(trim_result.controls, (n, 1)))``."""
@@ -123,7 +151,7 @@ class Batch:
 
         if not isinstance(trim_result, TrimResult):
             raise TypeError(f"argument 'trim_result' must be a helisim.TrimResult, got {type(trim_result).__name__}")
-        b = cls(heli, n, threads)
+        b = cls(heli, n, threads, kernel)
         x = np.asarray(trim_result.state, dtype=float)
         if x.shape != (b.nx,):
             raise ValueError(f"argument 'trim_result': its state has shape {x.shape}, the model needs ({b.nx},)")
@@ -150,6 +178,19 @@ class Batch:
     def threads(self) -> int:
         """Threads :meth:`step` uses (the caller's included)."""
         return self._b.threads
+
+    @property
+    def kernel(self) -> str:
+        """The kernel :meth:`step` uses: ``"scalar"``, ``"baseline"`` (or
+        ``"portable"``), ``"avx2"`` or ``"avx512"``.  Settable, also to
+        ``"auto"``; a kernel this CPU cannot run raises ``ValueError``."""
+        return self._b.kernel
+
+    @kernel.setter
+    def kernel(self, name: str) -> None:
+        if not isinstance(name, str):
+            raise TypeError(f"argument 'kernel' must be a str, got {type(name).__name__}")
+        self._b.kernel = name
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -295,8 +336,8 @@ class Batch:
         return out
 
     def __repr__(self) -> str:
-        return (f"Batch(n={self.n}, nx={self.nx}, threads={self.threads}, "
+        return (f"Batch(n={self.n}, nx={self.nx}, threads={self.threads}, kernel={self.kernel!r}, "
                 f"running={int(np.count_nonzero(self.running))})")
 
 
-__all__ = ["Batch", "STATUS_NAMES", "WHICH_NAMES", "status_name"]
+__all__ = ["Batch", "STATUS_NAMES", "WHICH_NAMES", "available_kernels", "status_name"]

@@ -1,9 +1,12 @@
 """helisim.Batch: many vehicles stepped in C by a thread pool.
 
-Every vehicle of a batch is stepped by hs_step, the function behind
-Helicopter.step, so the comparisons below are exact (bit for bit): any
-difference would mean the batch mixes vehicles up, uses another integrator or
-lets threads interfere.
+With the scalar kernel every vehicle of a batch is stepped by hs_step, the
+function behind Helicopter.step, so those comparisons are exact (bit for bit):
+any difference would mean the batch mixes vehicles up, uses another integrator
+or lets threads interfere.  The vector kernels (blade elements of 16 vehicles
+evaluated together) differ from it only through their own atan2 and log, so
+they are compared with a stated tolerance; among themselves, and whatever the
+thread count, the position in the batch or the neighbours, they are exact.
 """
 from __future__ import annotations
 
@@ -15,6 +18,13 @@ import pytest
 
 import helisim as hs
 from helisim import StateIndex as S
+from helisim.batch import available_kernels
+
+KERNELS = available_kernels()
+VECTOR_KERNELS = [k for k in KERNELS if k != "scalar"]
+# The block of vehicles the vector path evaluates together (HS_LANE_VEHICLES in
+# csrc/lanes.h): the tests put vehicles on both sides of a block edge.
+BLOCK = 16
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +51,21 @@ def _scatter(heli, n, seed=0):
     return x, u, wind, force, moment, failed
 
 
+# The vector kernels against Helicopter.step: see
+# test_vector_kernels_match_single_vehicle_steps_over_a_revolution for the bound.
+VECTOR_TOL = 1e-11
+# The mechanics tests (resets, masks, inputs) run on the scalar kernel, compared
+# bit for bit, and on the widest vector kernel, compared within VECTOR_TOL.
+TWO_PATHS = ["scalar", VECTOR_KERNELS[-1]]
+
+
+def _agrees(kernel, a, ref):
+    """a equals ref: exactly on the scalar kernel, within VECTOR_TOL on a vector one."""
+    if kernel == "scalar":
+        return np.array_equal(a, ref)
+    return np.allclose(a, ref, rtol=VECTOR_TOL, atol=VECTOR_TOL)
+
+
 def _single(heli, x, u, wind, force, moment, failed, nsteps):
     return np.array([heli.step(x[i], u[i], n=nsteps, wind=wind[i], force=force[i], moment=moment[i],
                                engine_failed=bool(failed[i])) for i in range(len(x))])
@@ -49,7 +74,7 @@ def _single(heli, x, u, wind, force, moment, failed, nsteps):
 def test_batch_equals_single_vehicle_steps_bit_for_bit(heli):
     n, nsteps = 7, 12
     x, u, wind, force, moment, failed = _scatter(heli, n)
-    b = hs.Batch(heli, n, threads=2)
+    b = hs.Batch(heli, n, threads=2, kernel="scalar")
     b.state[:] = x
     st = b.step(u, nsteps, wind=wind, force=force, moment=moment, engine_failed=failed)
     assert np.all(st == 0)
@@ -68,12 +93,70 @@ def test_batch_equals_single_vehicle_steps_bit_for_bit(heli):
     assert np.array_equal(b.state, ref2)
 
 
-def test_identical_whatever_the_thread_count(heli):
-    n = 13
+def test_vector_kernels_match_single_vehicle_steps_over_a_revolution(heli):
+    """Every vector kernel against Helicopter.step over one revolution (24 steps), and
+    over ten, in states scattered around hover (wind, external loads, engine failures)."""
+    assert VECTOR_KERNELS, "the portable/baseline vector kernel is always available"
+    n = BLOCK + 5   # one full block and a partial one
+    x, u, wind, force, moment, failed = _scatter(heli, n, seed=11)
+    for revs in (1, 10):
+        ref = _single(heli, x, u, wind, force, moment, failed, 24 * revs)
+        scale = 1.0 + np.abs(ref)   # relative for large entries, absolute for small ones
+        first = None
+        for kernel in VECTOR_KERNELS:
+            b = hs.Batch(heli, n, threads=2, kernel=kernel)
+            b.state[:] = x
+            b.step(u, 24 * revs, wind=wind, force=force, moment=moment, engine_failed=failed)
+            assert np.all(b.status == 0)
+            err = np.max(np.abs(b.state - ref) / scale)
+            # measured: 2e-14 after one revolution, 1.4e-13 after ten.  The kernel's atan2
+            # and log are within a few ulp (1e-15 relative) of libm's; the flight amplifies
+            # that difference (its states grow on the unstable hover modes), so the bound
+            # grows with time: 1e-11 per revolution leaves a factor of 500 or more.
+            assert err < VECTOR_TOL * revs, (kernel, revs, err)
+            assert err > 0.0 or kernel == "scalar"   # it is a different computation
+            if first is None:
+                first = b.state.copy()
+            else:   # the instruction sets compute the same bits (no FMA, same order)
+                assert np.array_equal(b.state, first), kernel
+        np.testing.assert_array_equal(b.time, np.full(n, b.time[0]))
+
+
+def test_kernel_choice_and_errors(heli):
+    assert hs.Batch(heli, BLOCK).kernel == VECTOR_KERNELS[-1]   # auto: the widest this CPU runs,
+    b = hs.Batch(heli, 3)
+    assert b.kernel == "scalar"      # ... from one block of vehicles up
+    assert KERNELS[0] == "scalar" and KERNELS[1] in ("baseline", "portable")
+    for k in KERNELS:
+        b.kernel = k
+        assert b.kernel == k
+        assert hs.Batch(heli, 2, kernel=k).kernel == k
+    b.kernel = "auto"
+    assert b.kernel == "scalar"
+    big = hs.Batch(heli, BLOCK + 1, kernel="scalar")
+    big.kernel = "auto"
+    assert big.kernel == VECTOR_KERNELS[-1]
+    # the generic vector kernel answers to both of its names
+    other = {"baseline": "portable", "portable": "baseline"}[KERNELS[1]]
+    assert hs.Batch(heli, 2, kernel=other).kernel == KERNELS[1]
+    with pytest.raises(ValueError, match="argument 'kernel' must be one of"):
+        hs.Batch(heli, 2, kernel="sse9")
+    with pytest.raises(TypeError, match="argument 'kernel' must be a str"):
+        b.kernel = 2
+    for k in ("avx2", "avx512"):
+        if k not in KERNELS:   # a CPU without it: refused, naming the argument
+            with pytest.raises(ValueError, match="'kernel'.*not available"):
+                hs.Batch(heli, 2, kernel=k)
+    assert "kernel=" in repr(b)
+
+
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_identical_whatever_the_thread_count(heli, kernel):
+    n = BLOCK + 13
     x, u, wind, force, moment, failed = _scatter(heli, n, seed=3)
     out = []
-    for threads in (1, 2, 3, 13):
-        b = hs.Batch(heli, n, threads=threads)
+    for threads in (1, 2, 3, n):
+        b = hs.Batch(heli, n, threads=threads, kernel=kernel)
         assert b.threads == threads
         b.state[:] = x
         b.step(u, 6, wind=wind, force=force, moment=moment, engine_failed=failed)
@@ -84,16 +167,17 @@ def test_identical_whatever_the_thread_count(heli):
     assert hs.Batch(heli, 2, threads=8).threads == 2
 
 
-def test_identical_wherever_a_vehicle_sits(heli):
-    n = 6
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_identical_wherever_a_vehicle_sits(heli, kernel):
+    n = BLOCK + 4
     x, u, wind, force, moment, failed = _scatter(heli, n, seed=5)
     probe = [a[0].copy() for a in (x, u, wind, force, moment, failed)]
     results = []
-    for pos in range(n):
+    for pos in (0, 1, 7, BLOCK - 1, BLOCK, n - 1):   # in the first block, at its edges, in the second
         xs, us, ws, fs, ms, es = (np.roll(a, pos, axis=0).copy() for a in (x, u, wind, force, moment, failed))
         for a, p in zip((xs, us, ws, fs, ms, es), probe):
             assert np.array_equal(a[pos], p)
-        b = hs.Batch(heli, n, threads=2)
+        b = hs.Batch(heli, n, threads=2, kernel=kernel)
         b.state[:] = xs
         b.step(us, 5, wind=ws, force=fs, moment=ms, engine_failed=es)
         results.append(b.state[pos].copy())
@@ -101,21 +185,22 @@ def test_identical_wherever_a_vehicle_sits(heli):
         assert np.array_equal(r, results[0])
 
 
-def _run(heli, x, u, nsteps, threads=2):
-    b = hs.Batch(heli, len(x), threads=threads)
+def _run(heli, x, u, nsteps, threads=2, kernel="auto"):
+    b = hs.Batch(heli, len(x), threads=threads, kernel=kernel)
     b.state[:] = x
     b.step(u, nsteps)
     return b
 
 
+@pytest.mark.parametrize("kernel", KERNELS)
 @pytest.mark.parametrize("threads", [1, 2])
-def test_nan_state_is_frozen_and_flagged_neighbours_unchanged(heli, threads):
+def test_nan_state_is_frozen_and_flagged_neighbours_unchanged(heli, threads, kernel):
     n = 5
     x, u, *_ = _scatter(heli, n, seed=7)
-    good = _run(heli, x, u, 4, threads)
+    good = _run(heli, x, u, 4, threads, kernel)
     bad_x = x.copy()
     bad_x[2, S.Omega] = np.nan
-    b = _run(heli, bad_x, u, 4, threads)
+    b = _run(heli, bad_x, u, 4, threads, kernel)
     assert b.status[2] == 3  # HS_ENONFINITE
     assert b.which[2] == S.Omega  # the entry named
     assert b.time[2] == 0.0  # no step taken
@@ -131,15 +216,16 @@ def test_nan_state_is_frozen_and_flagged_neighbours_unchanged(heli, threads):
     assert np.array_equal(b.state[others], good.state[others])
 
 
-def test_over_speeding_rotor_is_stopped_neighbours_unchanged(heli):
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_over_speeding_rotor_is_stopped_neighbours_unchanged(heli, kernel):
     """Random actions used to spin the rotor to 3.4e9 rad/s: such a vehicle must stop
     (the status says why) and leave its neighbours untouched."""
     n = 4
     x, u, *_ = _scatter(heli, n, seed=8)
-    good = _run(heli, x, u, 3)
+    good = _run(heli, x, u, 3, kernel=kernel)
     fast = x.copy()
     fast[1, S.Omega] = 3.4e9
-    b = _run(heli, fast, u, 3)
+    b = _run(heli, fast, u, 3, kernel=kernel)
     assert b.status[1] != 0
     assert b.time[1] < 3 * heli.dt_default
     assert np.all(np.isfinite(b.state[1]))  # frozen at a (finite) last good step
@@ -147,12 +233,13 @@ def test_over_speeding_rotor_is_stopped_neighbours_unchanged(heli):
     assert np.all(b.status[[0, 2, 3]] == 0)
 
 
-def test_absurd_controls(heli):
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_absurd_controls(heli, kernel):
     """NaN controls are refused with the entry named; huge finite ones are clipped to the
     actuator limits like Helicopter.step does, leaving the other vehicles alone."""
     n = 3
     x, u, *_ = _scatter(heli, n, seed=9)
-    b = hs.Batch(heli, n)
+    b = hs.Batch(heli, n, kernel=kernel)
     b.state[:] = x
     bad = u.copy()
     bad[1, 2] = np.nan
@@ -164,22 +251,26 @@ def test_absurd_controls(heli):
     b.step(huge, 2)
     assert np.all(b.status == 0)
     ref = np.array([heli.step(x[i], huge[i], n=2) for i in range(n)])
-    assert np.array_equal(b.state, ref)
-    good = _run(heli, x, u, 2)
+    if kernel == "scalar":
+        assert np.array_equal(b.state, ref)
+    else:   # the tolerance of test_vector_kernels_match_single_vehicle_steps_over_a_revolution
+        np.testing.assert_allclose(b.state, ref, rtol=VECTOR_TOL, atol=VECTOR_TOL)
+    good = _run(heli, x, u, 2, kernel=kernel)
     assert np.array_equal(b.state[[0, 2]], good.state[[0, 2]])
 
 
-def test_resets_through_the_view_and_reset(heli):
+@pytest.mark.parametrize("kernel", TWO_PATHS)
+def test_resets_through_the_view_and_reset(heli, kernel):
     n = 4
     x, u, *_ = _scatter(heli, n, seed=11)
-    b = hs.Batch(heli, n)
+    b = hs.Batch(heli, n, kernel=kernel)
     b.state[:] = x
     b.step(u, 2)
     # reset vehicle 3 by writing its row, and its time
     b.state[3] = x[0]
     b.time[3] = 0.0
     b.step(u, 2)
-    assert np.array_equal(b.state[3], heli.step(x[0], u[3], n=2))
+    assert _agrees(kernel, b.state[3], heli.step(x[0], u[3], n=2))
     # named channel views write through
     b["Omega"][0] = 150.0
     assert b.state[0, S.Omega] == 150.0
@@ -195,7 +286,7 @@ def test_resets_through_the_view_and_reset(heli):
     b.reset(mask, x[1])
     assert b.status[1] == 0 and b.which[1] == -1 and b.time[1] == 0.0
     b.step(u, 2)
-    assert np.array_equal(b.state[1], heli.step(x[1], u[1], n=2))
+    assert _agrees(kernel, b.state[1], heli.step(x[1], u[1], n=2))
     # by indices, with times
     b.reset([0, 2], x[[0, 2]], t=[1.0, 2.0])
     assert np.array_equal(b.state[[0, 2]], x[[0, 2]]) and list(b.time[[0, 2]]) == [1.0, 2.0]
@@ -207,19 +298,22 @@ def test_resets_through_the_view_and_reset(heli):
         b.reset(np.ones(n + 1, bool))
 
 
-def test_from_trim(heli):
+@pytest.mark.parametrize("kernel", TWO_PATHS)
+def test_from_trim(heli, kernel):
     tr = heli.trim()
-    b = hs.Batch.from_trim(heli, tr, 3)
+    b = hs.Batch.from_trim(heli, tr, 3, kernel=kernel)
+    assert b.kernel == kernel
     assert np.array_equal(b.state, np.tile(tr.state, (3, 1)))
     b.step(tr.controls, 24)
-    assert np.array_equal(b.state[2], heli.step(tr.state, tr.controls, n=24))
+    assert _agrees(kernel, b.state[2], heli.step(tr.state, tr.controls, n=24))
     with pytest.raises(TypeError, match="trim_result"):
         hs.Batch.from_trim(heli, tr.state, 3)
 
 
-def test_inputs_checked_naming_the_argument(heli):
+@pytest.mark.parametrize("kernel", TWO_PATHS)
+def test_inputs_checked_naming_the_argument(heli, kernel):
     n = 3
-    b = hs.Batch(heli, n)
+    b = hs.Batch(heli, n, kernel=kernel)
     x, u, *_ = _scatter(heli, n, seed=12)
     b.state[:] = x
     with pytest.raises(ValueError, match=r"'controls' must have shape \(3, 4\), got \(3, 3\)"):
@@ -251,12 +345,12 @@ def test_inputs_checked_naming_the_argument(heli):
     wind_f = np.asfortranarray(np.ones((n, 3), dtype=np.float32))
     b.step(big[:, ::2], 2, wind=wind_f, engine_failed=[True, False, True])
     ref = np.array([heli.step(x[i], u[i], n=2, wind=np.ones(3), engine_failed=i != 1) for i in range(n)])
-    assert np.array_equal(b.state, ref)
+    assert _agrees(kernel, b.state, ref)
     # a (4,) control vector is broadcast to all vehicles
-    b2 = hs.Batch(heli, n)
+    b2 = hs.Batch(heli, n, kernel=kernel)
     b2.state[:] = x
     b2.step(u[0])
-    assert np.array_equal(b2.state[1], heli.step(x[1], u[0]))
+    assert _agrees(kernel, b2.state[1], heli.step(x[1], u[0]))
     with pytest.raises(TypeError, match="'heli'"):
         hs.Batch(heli._model, 3)
     with pytest.raises(ValueError, match="'n'"):
@@ -348,6 +442,23 @@ def c_batch_exe(tmp_path_factory):
     return _c_batch_program(tmp_path_factory.mktemp("cbatch"), "test_batch")
 
 
+def test_the_vector_kernels_pieces_from_c(tmp_path):
+    """tests/c/test_lanes.c: the vector kernels' own atan2 and log, the only arithmetic
+    in which they differ from the scalar path, within a few ulp of libm's; their
+    linear solve equal to hs_dense_solve bit for bit on systems that pivot."""
+    import re
+    import subprocess
+
+    from cbuild import ROOT, build, core_sources
+
+    _need_compiler()
+    exe = build(tmp_path / "test_lanes", core_sources() + [ROOT / "tests" / "c" / "test_lanes.c"])
+    proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
+    assert m is not None and int(m.group(1)) == 8 and int(m.group(2)) == 0, proc.stdout
+
+
 def test_c_batch_program(c_batch_exe):
     import subprocess
 
@@ -428,6 +539,37 @@ def test_periodic_averages_equal_one_by_one(heli):
         periodic_averages(heli, bad, u, 1)
 
 
+def test_periodic_averages_on_the_vector_path(heli):
+    """From one block of rows up, the averages run on the vector kernels (as linearize()'s
+    26 columns do): within a stated tolerance of the one-by-one averages, the same bits
+    for every vector kernel, the failing row named."""
+    n = BLOCK + 5
+    x, u, *_ = _scatter(heli, n, seed=23)
+    ref = np.array([heli._model.periodic_average(x[i], u[i], 2, True)["xdot"] for i in range(n)])
+    first = None
+    for kernel in VECTOR_KERNELS:
+        b = hs.Batch(heli, n, kernel=kernel)
+        b.state[:] = x
+        xdot, power, st = b._b.periodic_average(u, 2, True)
+        assert np.all(st == 0)
+        err = np.max(np.abs(xdot - ref) / (1.0 + np.abs(ref)))
+        # measured 1.2e-11: three revolutions of the held RK4 (states within 1e-13, see
+        # test_vector_kernels_match_single_vehicle_steps_over_a_revolution), whose averaged
+        # derivatives amplify the state differences by the blades' stiffness (Omega^2 ~ 2e4);
+        # 1e-9 leaves a factor of about 100
+        assert 0.0 < err < 1e-9, (kernel, err)
+        if first is None:
+            first = xdot.copy()
+        else:
+            assert np.array_equal(xdot, first), kernel
+    from helisim.batch import periodic_averages
+    assert np.allclose(periodic_averages(heli, x, u, 2), ref, rtol=1e-9, atol=1e-9)
+    bad = x.copy()
+    bad[BLOCK + 1, S.Omega] = -1.0
+    with pytest.raises(hs.SimulationError, match=f"row {BLOCK + 1}"):
+        periodic_averages(heli, bad, u, 1)
+
+
 @pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="no os.fork on this platform")
 def test_a_forked_process_steps_its_copy_without_the_workers(heli):
     """After fork() the child has none of the parent's worker threads: its copy of a
@@ -491,16 +633,17 @@ def test_the_gil_is_released_and_a_concurrent_call_is_refused(heli):
     assert np.array_equal(b.state, ref)
 
 
-def test_active_mask_steps_only_the_selected_vehicles(heli):
+@pytest.mark.parametrize("kernel", TWO_PATHS)
+def test_active_mask_steps_only_the_selected_vehicles(heli, kernel):
     n = 6
     x, u, *_ = _scatter(heli, n, seed=31)
-    b = hs.Batch(heli, n, threads=2)
+    b = hs.Batch(heli, n, threads=2, kernel=kernel)
     b.state[:] = x
     active = np.array([True, False, True, True, False, True])
     b.step(u, 3, active=active)
     for i in range(n):
         if active[i]:
-            assert np.array_equal(b.state[i], heli.step(x[i], u[i], n=3)) and b.time[i] > 0
+            assert _agrees(kernel, b.state[i], heli.step(x[i], u[i], n=3)) and b.time[i] > 0
         else:
             assert np.array_equal(b.state[i], x[i]) and b.time[i] == 0.0
     with pytest.raises(ValueError, match=r"'active' must have shape \(6,\)"):
@@ -525,7 +668,8 @@ def test_c_batch_program_under_thread_sanitizer(tmp_path):
     assert "ThreadSanitizer" not in proc.stderr, proc.stderr
 
 
-def test_a_vehicle_stopped_by_its_inputs_stays_frozen_until_reset(heli):
+@pytest.mark.parametrize("kernel", TWO_PATHS)
+def test_a_vehicle_stopped_by_its_inputs_stays_frozen_until_reset(heli, kernel):
     """A failed vehicle is frozen until reset even when a later call's inputs would let
     it fly on: a 100 m/s wind gives vehicle 1 an advance ratio of about 100 / (Omega R)
     = 100 / 127 = 0.79, beyond the envelope's 0.5, so its first step fails (status
@@ -534,7 +678,7 @@ def test_a_vehicle_stopped_by_its_inputs_stays_frozen_until_reset(heli):
     alone, while its neighbours step on as single vehicles do."""
     n = 3
     x, u, *_ = _scatter(heli, n, seed=13)
-    b = hs.Batch(heli, n, threads=2)
+    b = hs.Batch(heli, n, threads=2, kernel=kernel)
     b.state[:] = x
     wind = np.zeros((n, 3))
     wind[1, 0] = 100.0
@@ -552,4 +696,4 @@ def test_a_vehicle_stopped_by_its_inputs_stays_frozen_until_reset(heli):
         ref = x[i]
         for _ in range(3):          # their wind is zero in all three calls
             ref = heli.step(ref, u[i], n=3)
-        assert np.array_equal(b.state[i], ref)
+        assert _agrees(kernel, b.state[i], ref)

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import helisim as hs
+from helisim.batch import available_kernels
 from cbuild import ROOT, build, compiler, core_sources
 
 S = hs.StateIndex
@@ -261,9 +262,10 @@ def test_the_state_random_actions_overspeed_from_is_far_outside_the_envelope():
     assert ei.value.stage == 0 and ei.value.state == "beta_0" and ei.value.value < -1.0
 
 
-def test_a_batch_freezes_the_vehicles_that_leave_and_names_what_left(heli):
+@pytest.mark.parametrize("kernel", ["scalar", available_kernels()[-1]])
+def test_a_batch_freezes_the_vehicles_that_leave_and_names_what_left(heli, kernel):
     x0 = heli.initial_state(altitude=30.0)
-    b = hs.Batch(heli, 4, threads=2)
+    b = hs.Batch(heli, 4, threads=2, kernel=kernel)
     b.state[:] = x0
     b.state[1, S.Omega] = 400.0     # over-speed
     b.state[2, S.u] = 80.0          # advance ratio 0.63
@@ -273,7 +275,11 @@ def test_a_batch_freezes_the_vehicles_that_leave_and_names_what_left(heli):
     assert b.which[1] == S.Omega and b.which[2] == -2 and b.which[0] == b.which[3] == -1
     lines = b.explain()
     assert "left the envelope" in lines[0] and "'Omega'" in lines[0] and "advance ratio mu" in lines[1]
-    assert np.array_equal(b.state[0], heli.step(x0, U[0], n=3))   # the others go on, bit for bit
+    ref = heli.step(x0, U[0], n=3)   # the others go on: bit for bit on the scalar kernel,
+    if kernel == "scalar":          # within the vector kernels' tolerance (tests/test_batch.py)
+        assert np.array_equal(b.state[0], ref)
+    else:
+        np.testing.assert_allclose(b.state[0], ref, rtol=1e-11, atol=1e-11)
     assert b.state[1, S.Omega] == 400.0                           # frozen at its last good state
 
 

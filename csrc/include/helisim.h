@@ -729,10 +729,18 @@ int hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
  * The batch owns its memory: the states as one contiguous row-major (N, nx)
  * block (vehicle i at state + i nx), a time [s], a status (enum hs_status;
  * HS_OK while the vehicle runs) and a "which state" index per vehicle (the
- * state entry that made it fail, -1 when none is named).  Each vehicle is
+ * state entry that made it fail, -1 when none is named).
+ * Two paths (hs_batch_set_kernel): with HS_KERNEL_SCALAR each vehicle is
  * advanced by hs_step() itself, so a batch of N gives, bit for bit, what N
- * hs_step() calls give, whatever the thread count and wherever the vehicle
- * sits.  A vehicle whose step fails is frozen at its last good RK4 step with
+ * hs_step() calls give.  The vector kernels (the default for 16 vehicles or
+ * more, HS_KERNEL_AUTO) run the same RK4 with the same envelope checks on blocks of 8 vehicles in
+ * lock step and evaluate the main rotor's blade-element stations of all
+ * their blades together, vectorised across the blades; they differ from the
+ * scalar path only through their own atan2 and log (a few units in the last
+ * place; measured in tests/test_batch.py), and every vector kernel gives the
+ * same bits as the others.  On either path a vehicle's result does not
+ * depend on the thread count, on where it sits in the batch or on the other
+ * vehicles.  A vehicle whose step fails is frozen at its last good RK4 step with
  * the step's status and is skipped by later calls until hs_batch_reset();
  * the others go on.  A pool of worker threads is created once with the batch
  * (contiguous blocks of vehicles, one per thread); hs_batch_step neither
@@ -757,6 +765,37 @@ double *hs_batch_time(hs_batch_t *b);       /* (n) [s], writable */
 const int *hs_batch_status(const hs_batch_t *b); /* (n) enum hs_status */
 const int *hs_batch_which(const hs_batch_t *b);  /* (n) failing state index, a negative
                                                     enum hs_envelope_which code, or -1 */
+
+/* Kernels of the batch's step.  SCALAR: hs_step per vehicle.  GENERIC: the
+ * vector path compiled for the build's generic target ("baseline": x86-64
+ * SSE2, or "portable" on other CPUs).  AVX2, AVX512: the same code compiled
+ * for those instruction sets (x86-64 builds with GCC or clang), used when the
+ * CPU has them.  AUTO: the widest available. */
+enum hs_kernel {
+    HS_KERNEL_AUTO = -1,
+    HS_KERNEL_SCALAR = 0,
+    HS_KERNEL_GENERIC = 1,
+    HS_KERNEL_AVX2 = 2,
+    HS_KERNEL_AVX512 = 3
+};
+/* 1 when this build can run `kernel` on this CPU (AUTO, SCALAR, GENERIC:
+ * always), else 0 (unknown values too). */
+int hs_kernel_available(int kernel);
+/* AUTO -> the widest available vector kernel; an available kernel -> itself;
+ * otherwise -2. */
+int hs_kernel_resolve(int kernel);
+/* "auto", "scalar", "baseline" or "portable" (GENERIC), "avx2", "avx512";
+ * NULL for an unknown value. */
+const char *hs_kernel_name(int kernel);
+
+/* Choose the kernel of b's later steps (batches start with AUTO, resolved).
+ * For a batch, AUTO is the widest vector kernel when it has at least 16
+ * vehicles (one block), else SCALAR (a block would run mostly empty lanes,
+ * which is slower).  HS_EINVAL for b NULL or a kernel that is unknown or not
+ * available here. */
+int hs_batch_set_kernel(hs_batch_t *b, int kernel);
+/* The resolved kernel in use (never AUTO). */
+int hs_batch_kernel(const hs_batch_t *b);
 
 /* Advance every running vehicle by nsteps >= 0 RK4 steps of dt [s] (dt <= 0:
  * the model's dt_default) with its inputs held over the call.  Inputs, row i
@@ -789,7 +828,10 @@ int hs_batch_map(hs_batch_t *b, int count, void (*fn)(void *ctx, int i), void *c
  * advanced as that function does), concurrently: controls (n, HS_NU),
  * wind_E (n, 3) or NULL, engine_failed (n) or NULL; avg[i] and status[i]
  * receive vehicle i's average and status (a stopped vehicle is skipped and
- * keeps its status).  Vehicle statuses and times are not changed. */
+ * keeps its status).  Vehicle statuses and times are not changed.  With the
+ * scalar kernel each vehicle goes through hs_periodic_average itself (bit for
+ * bit); with a vector kernel the held-body RK4 of groups of 16 runs on the
+ * vector path (the tolerance of the batch's step). */
 int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const double *wind_E,
                               const int *engine_failed, int settle_revs, int hold_omega,
                               hs_average_t *avg, int *status);

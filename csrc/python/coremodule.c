@@ -1760,6 +1760,63 @@ static PyObject *Batch_get_threads(BatchObject *self, void *c)
     return PyLong_FromLong(hs_batch_threads(self->batch));
 }
 
+/* kernel: the name of the resolved kernel; set by name ("auto", "scalar",
+ * "baseline"/"portable", "avx2", "avx512"), refused (ValueError naming the
+ * choices) when unknown or not available on this CPU. */
+static PyObject *Batch_get_kernel(BatchObject *self, void *c)
+{
+    (void)c;
+    if (self->batch == NULL) Py_RETURN_NONE;
+    return PyUnicode_FromString(hs_kernel_name(hs_batch_kernel(self->batch)));
+}
+
+static int kernel_from_name(const char *name)
+{
+    const int all[] = {HS_KERNEL_AUTO, HS_KERNEL_SCALAR, HS_KERNEL_GENERIC, HS_KERNEL_AVX2,
+                       HS_KERNEL_AVX512};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; ++i)
+        if (strcmp(name, hs_kernel_name(all[i])) == 0) return all[i];
+    /* the generic kernel under its other name */
+    if (strcmp(name, "baseline") == 0 || strcmp(name, "portable") == 0) return HS_KERNEL_GENERIC;
+    return -2;
+}
+
+static int Batch_set_kernel(BatchObject *self, PyObject *value, void *c)
+{
+    (void)c;
+    if (value == NULL) {
+        PyErr_SetString(PyExc_AttributeError, "cannot delete attribute 'kernel'");
+        return -1;
+    }
+    if (self->batch == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "Batch is not initialised");
+        return -1;
+    }
+    if (!PyUnicode_Check(value)) {
+        PyErr_Format(PyExc_TypeError, "argument 'kernel' must be a str, got %s", Py_TYPE(value)->tp_name);
+        return -1;
+    }
+    const char *name = PyUnicode_AsUTF8(value);
+    if (name == NULL) return -1;
+    const int k = kernel_from_name(name);
+    if (k == -2) {
+        PyErr_Format(PyExc_ValueError,
+                     "argument 'kernel' must be one of 'auto', 'scalar', 'baseline' (or 'portable'), "
+                     "'avx2', 'avx512', got '%s'", name);
+        return -1;
+    }
+    if (self->busy) {
+        PyErr_SetString(PyExc_RuntimeError, "Batch.kernel cannot change while step() runs");
+        return -1;
+    }
+    if (hs_batch_set_kernel(self->batch, k) != HS_OK) {
+        PyErr_Format(PyExc_ValueError, "argument 'kernel': '%s' is not available on this CPU or build "
+                     "(helisim.batch.available_kernels() lists those that are)", name);
+        return -1;
+    }
+    return 0;
+}
+
 static PyMethodDef Batch_methods[] = {
     {"step", (PyCFunction)(void (*)(void))Batch_step, METH_VARARGS | METH_KEYWORDS,
      "step(controls, n=1, *, dt=None, wind=None, force=None, moment=None, engine_failed=None, active=None) -> "
@@ -1780,6 +1837,8 @@ static PyGetSetDef Batch_getset[] = {
     {"n", (getter)Batch_get_n, NULL, "number of vehicles", NULL},
     {"nx", (getter)Batch_get_nx, NULL, "state length of one vehicle", NULL},
     {"threads", (getter)Batch_get_threads, NULL, "threads used by step (the caller's included)", NULL},
+    {"kernel", (getter)Batch_get_kernel, (setter)Batch_set_kernel,
+     "kernel of step: 'scalar', 'baseline'/'portable', 'avx2' or 'avx512' (set: also 'auto')", NULL},
     {NULL, NULL, NULL, NULL, NULL}
 };
 
@@ -1964,7 +2023,29 @@ static PyObject *core_strerror(PyObject *module, PyObject *arg)
     return PyUnicode_FromString(hs_strerror((int)st));
 }
 
+static PyObject *core_available_kernels(PyObject *module, PyObject *noargs)
+{
+    (void)module;
+    (void)noargs;
+    const int all[] = {HS_KERNEL_SCALAR, HS_KERNEL_GENERIC, HS_KERNEL_AVX2, HS_KERNEL_AVX512};
+    PyObject *t = PyList_New(0);
+    if (t == NULL) return NULL;
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; ++i) {
+        if (!hs_kernel_available(all[i])) continue;
+        PyObject *name = PyUnicode_FromString(hs_kernel_name(all[i]));
+        if (name == NULL || PyList_Append(t, name) < 0) {
+            Py_XDECREF(name);
+            Py_DECREF(t);
+            return NULL;
+        }
+        Py_DECREF(name);
+    }
+    return t;
+}
+
 static PyMethodDef core_methods[] = {
+    {"available_kernels", core_available_kernels, METH_NOARGS,
+     "available_kernels() -> list of the batch kernels this build can run on this CPU"},
     {"param_table", core_param_table, METH_NOARGS,
      "param_table() -> tuple of (name, unit, group, doc, kind) for every parameter"},
     {"trex_params", core_trex_params, METH_NOARGS, "trex_params() -> dict of the built-in T-REX values"},

@@ -1,8 +1,11 @@
 /*
- * test_batch.c - the C batch API (hs_batch_*) from C alone: a batch equals N
- * hs_step calls bit for bit with 1, 2 and 4 threads; failing vehicles (NaN
- * state, NaN control, over-speeding rotor) are frozen and flagged while their
- * neighbours are unchanged; reset; the error paths; and, when the
+ * test_batch.c - the C batch API (hs_batch_*) from C alone: with the scalar
+ * kernel a batch equals N hs_step calls bit for bit with 1, 2 and 4 threads;
+ * every vector kernel this CPU runs is within 1e-11 of them and gives the same
+ * bits as the others, whatever the thread count; on the scalar and the
+ * widest vector kernel, failing vehicles (NaN state, NaN control,
+ * over-speeding rotor) are frozen and flagged while their neighbours are
+ * unchanged; reset; the kernel choice; the error paths; and, when the
  * allocation counter tests/c/alloc_count.c is preloaded, no allocation inside
  * hs_batch_step (nor in hs_step).
  * Built and run by tests/test_batch.py; prints one line per failed check,
@@ -19,13 +22,7 @@
 extern void hs_test_alloc_arm(int on) __attribute__((weak));
 extern long hs_test_alloc_count(void) __attribute__((weak));
 
-static int passed = 0, failed = 0;
-
-#define CHECK(cond, what)                                               \
-    do {                                                                \
-        if (cond) ++passed;                                             \
-        else { ++failed; printf("FAIL line %d: %s\n", __LINE__, what); } \
-    } while (0)
+#include "check.h"
 
 #define NV 9
 #define NSTEP 10
@@ -101,6 +98,17 @@ static int rows_equal(const double *a, const double *b, int nx, int i)
     return memcmp(a + i * nx, b + i * nx, (size_t)nx * sizeof *a) == 0;
 }
 
+/* Largest |a - b| / (1 + |b|) over n entries. */
+static double max_rel_diff(const double *a, const double *b, int n)
+{
+    double e = 0.0;
+    for (int k = 0; k < n; ++k) {
+        const double d = fabs(a[k] - b[k]) / (1.0 + fabs(b[k]));
+        e = d > e ? d : e;
+    }
+    return e;
+}
+
 /* hs_batch_map item: out[i] = i * i (each item written by exactly one thread). */
 static void square(void *ctx, int i)
 {
@@ -123,12 +131,32 @@ int main(void)
     reference(m, x0, &in, xref, tref);
     long allocs = -1;
 
-    /* a batch equals NV hs_step calls, bit for bit, whatever the thread count */
+    /* the kernels: scalar, then the vector ones this CPU runs */
+    int kernels[4], nk = 0;
+    const int all_kernels[4] = {HS_KERNEL_SCALAR, HS_KERNEL_GENERIC, HS_KERNEL_AVX2, HS_KERNEL_AVX512};
+    for (int k = 0; k < 4; ++k)
+        if (hs_kernel_available(all_kernels[k])) kernels[nk++] = all_kernels[k];
+    CHECK(nk >= 2 && kernels[1] == HS_KERNEL_GENERIC, "scalar and generic kernels always there");
+    CHECK(hs_kernel_resolve(HS_KERNEL_AUTO) == kernels[nk - 1], "auto: the widest");
+    CHECK(hs_kernel_resolve(99) == -2 && !hs_kernel_available(99) && hs_kernel_name(99) == NULL,
+          "unknown kernel");
+    CHECK(strcmp(hs_kernel_name(HS_KERNEL_SCALAR), "scalar") == 0, "kernel names");
+    double xvec[NV * HS_NX_MAX];   /* the vector kernels' result (all give the same bits) */
+    int have_xvec = 0;
+
+    /* scalar kernel: a batch equals NV hs_step calls, bit for bit, whatever the thread
+     * count; vector kernels: within 1e-11 of them (the kernel's own atan2 and log; see
+     * tests/test_batch.py), bit for bit the same for every kernel and thread count */
     const int thread_counts[3] = {1, 2, 4};
+    for (int kk = 0; kk < nk; ++kk)
     for (int c = 0; c < 3; ++c) {
+        const int kernel = kernels[kk];
         hs_batch_t *b = NULL;
         CHECK(hs_batch_create(m, NV, thread_counts[c], &b) == HS_OK && b != NULL, "create");
         if (b == NULL) continue;
+        CHECK(hs_batch_kernel(b) == (NV >= 16 ? kernels[nk - 1] : HS_KERNEL_SCALAR),
+              "a new batch: auto (the widest kernel from 16 vehicles up)");
+        CHECK(hs_batch_set_kernel(b, kernel) == HS_OK && hs_batch_kernel(b) == kernel, "set kernel");
         CHECK(hs_batch_n(b) == NV && hs_batch_nx(b) == nx, "sizes");
         CHECK(hs_batch_threads(b) == thread_counts[c], "thread count kept");
         memcpy(hs_batch_state(b), x0, (size_t)NV * (size_t)nx * sizeof(double));
@@ -149,8 +177,16 @@ int main(void)
                   "step");
         }
         CHECK(nf == 0, "nobody failed");
-        CHECK(memcmp(hs_batch_state(b), xref, (size_t)NV * (size_t)nx * sizeof(double)) == 0,
-              "batch == hs_step bit for bit");
+        const size_t bytes = (size_t)NV * (size_t)nx * sizeof(double);
+        if (kernel == HS_KERNEL_SCALAR) {
+            CHECK(memcmp(hs_batch_state(b), xref, bytes) == 0, "scalar batch == hs_step bit for bit");
+        } else {
+            CHECK(max_rel_diff(hs_batch_state(b), xref, NV * nx) < 1e-11, "vector batch ~ hs_step");
+            if (!have_xvec) memcpy(xvec, hs_batch_state(b), bytes);
+            have_xvec = 1;
+            CHECK(memcmp(hs_batch_state(b), xvec, bytes) == 0,
+                  "vector kernels and thread counts: the same bits");
+        }
         CHECK(memcmp(hs_batch_time(b), tref, sizeof tref) == 0, "times == hs_step times");
         int ok = 1;
         for (int i = 0; i < NV; ++i) ok &= hs_batch_status(b)[i] == HS_OK && hs_batch_which(b)[i] == -1;
@@ -158,10 +194,17 @@ int main(void)
         hs_batch_free(b);
     }
 
+    /* the mechanics on the scalar and the widest vector kernel, against the same
+     * kernel's clean result */
+    const int two_paths[2] = {HS_KERNEL_SCALAR, kernels[nk - 1]};
+    for (int path = 0; path < 2; ++path) {
+    const int kernel = two_paths[path];
+    const double *kref = kernel == HS_KERNEL_SCALAR ? xref : xvec;
     /* active mask: the inactive vehicles are left exactly as they are */
     {
         hs_batch_t *b = NULL;
         CHECK(hs_batch_create(m, NV, 2, &b) == HS_OK, "create");
+        CHECK(hs_batch_set_kernel(b, kernel) == HS_OK, "set kernel");
         memcpy(hs_batch_state(b), x0, (size_t)NV * (size_t)nx * sizeof(double));
         int active[NV];
         for (int i = 0; i < NV; ++i) active[i] = i % 3 != 1;
@@ -170,7 +213,7 @@ int main(void)
               && nf == 0, "step with an active mask");
         int ok = 1;
         for (int i = 0; i < NV; ++i) {
-            const double *ref = active[i] ? xref : x0;
+            const double *ref = active[i] ? kref : x0;
             ok &= rows_equal(hs_batch_state(b), ref, nx, i);
             ok &= hs_batch_time(b)[i] == (active[i] ? tref[i] : 0.0);
         }
@@ -182,6 +225,9 @@ int main(void)
     {
         hs_batch_t *b = NULL;
         CHECK(hs_batch_create(m, NV, 2, &b) == HS_OK, "create");
+        CHECK(hs_batch_set_kernel(b, kernel) == HS_OK, "set kernel");
+        CHECK(hs_batch_set_kernel(b, 99) == HS_EINVAL && hs_batch_kernel(b) == kernel,
+              "unknown kernel refused, the kernel kept");
         double *x = hs_batch_state(b);
         memcpy(x, x0, (size_t)NV * (size_t)nx * sizeof(double));
         x[4 * nx + HS_OMEGA] = NAN;             /* NaN state */
@@ -206,7 +252,7 @@ int main(void)
         CHECK(fin, "over-speeding vehicle frozen at a finite last good step");
         int same = 1;
         for (int i = 0; i < NV; ++i)
-            if (i != 2 && i != 4 && i != 7) same &= rows_equal(x, xref, nx, i) && st[i] == HS_OK;
+            if (i != 2 && i != 4 && i != 7) same &= rows_equal(x, kref, nx, i) && st[i] == HS_OK;
         CHECK(same, "neighbours bit for bit unchanged");
         /* skipped on the next call, until reset */
         double t4 = hs_batch_time(b)[4];
@@ -233,6 +279,8 @@ int main(void)
         hs_batch_free(b);
         vehicle_inputs(2, in.u + 2 * HS_NU, in.wind + 6, in.force + 6, in.moment + 6, &in.ef[2]);
     }
+    }
+    CHECK(hs_batch_set_kernel(NULL, HS_KERNEL_SCALAR) == HS_EINVAL, "set kernel: NULL batch");
     /* hs_batch_map: every item exactly once, whatever the count and thread count */
     for (int c = 0; c < 3; ++c) {
         hs_batch_t *pool = NULL;

@@ -9,13 +9,7 @@
 
 #include "helisim.h"
 
-static int passed = 0, failed = 0;
-
-#define CHECK(cond, what)                                               \
-    do {                                                                \
-        if (cond) ++passed;                                             \
-        else { ++failed; printf("FAIL line %d: %s\n", __LINE__, what); } \
-    } while (0)
+#include "check.h"
 
 /* Expect hs_params_validate to fail with HS_EPARAM and name `field`. */
 static void expect_bad(const hs_params_t *p, const char *field, const char *what)

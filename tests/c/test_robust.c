@@ -13,13 +13,7 @@
 
 #include "helisim.h"
 
-static int passed = 0, failed = 0;
-
-#define CHECK(cond, what)                                               \
-    do {                                                                \
-        if (cond) ++passed;                                             \
-        else { ++failed; printf("FAIL line %d: %s\n", __LINE__, what); } \
-    } while (0)
+#include "check.h"
 
 /* Interrupt callback: asks to stop at its n-th poll (ctx: {polls, stop_at}). */
 static int stop_after(void *ctx)

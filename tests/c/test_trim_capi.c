@@ -10,13 +10,7 @@
 
 #include "helisim.h"
 
-static int passed = 0, failed = 0;
-
-#define CHECK(cond, what)                                               \
-    do {                                                                \
-        if (cond) ++passed;                                             \
-        else { ++failed; printf("FAIL line %d: %s\n", __LINE__, what); } \
-    } while (0)
+#include "check.h"
 
 #define PI 3.14159265358979323846
 

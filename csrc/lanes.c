@@ -1,0 +1,150 @@
+/*
+ * lanes.c - the vector kernels of the batch (see lanes.h): the blade-element
+ * stations of many blades and the linear solves of many vehicles at once,
+ * and the choice of the instruction set at run time.
+ *
+ * The kernel bodies (blade_element_lanes.inc, dense_solve_lanes.inc) are
+ * compiled once for the generic target of the build (on x86-64 the baseline,
+ * SSE2; elsewhere whatever the compiler targets: the portable path) and, on
+ * x86-64 with GCC or clang, once each for AVX2 and AVX-512 through target()
+ * attributes, so one binary runs everywhere and uses the widest vectors the
+ * CPU has.
+ */
+#include "lanes.h"
+
+#ifndef HS_LU_LANES_MIN
+#define HS_LU_LANES_MIN 8
+#endif
+
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#if (defined(__x86_64__) || defined(_M_X64)) && (defined(__GNUC__) || defined(__clang__))
+#define HS_X86_DISPATCH 1
+#else
+#define HS_X86_DISPATCH 0
+#endif
+
+#define HS_KATTR
+#define HS_KSUF _generic
+#include "blade_element_lanes.inc"
+#include "dense_solve_lanes.inc"
+#undef HS_KATTR
+#undef HS_KSUF
+
+#if HS_X86_DISPATCH
+#define HS_KATTR __attribute__((target("avx2")))
+#define HS_KSUF _avx2
+#include "blade_element_lanes.inc"
+#include "dense_solve_lanes.inc"
+#undef HS_KATTR
+#undef HS_KSUF
+
+#define HS_KATTR __attribute__((target("avx512f,avx512dq,avx512vl,avx2")))
+#define HS_KSUF _avx512
+#include "blade_element_lanes.inc"
+#include "dense_solve_lanes.inc"
+#undef HS_KATTR
+#undef HS_KSUF
+#endif
+
+int hs_kernel_available(int kernel)
+{
+    switch (kernel) {
+    case HS_KERNEL_AUTO:
+    case HS_KERNEL_SCALAR:
+    case HS_KERNEL_GENERIC:
+        return 1;
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX2:
+        return __builtin_cpu_supports("avx2") ? 1 : 0;
+    case HS_KERNEL_AVX512:
+        return (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")
+                && __builtin_cpu_supports("avx512vl")) ? 1 : 0;
+#endif
+    default:
+        return 0;
+    }
+}
+
+int hs_kernel_resolve(int kernel)
+{
+    if (kernel == HS_KERNEL_AUTO) {
+        if (hs_kernel_available(HS_KERNEL_AVX512)) return HS_KERNEL_AVX512;
+        if (hs_kernel_available(HS_KERNEL_AVX2)) return HS_KERNEL_AVX2;
+        return HS_KERNEL_GENERIC;
+    }
+    return hs_kernel_available(kernel) ? kernel : -2;
+}
+
+const char *hs_kernel_name(int kernel)
+{
+    switch (kernel) {
+    case HS_KERNEL_AUTO: return "auto";
+    case HS_KERNEL_SCALAR: return "scalar";
+    case HS_KERNEL_GENERIC: return HS_X86_DISPATCH ? "baseline" : "portable";
+    case HS_KERNEL_AVX2: return "avx2";
+    case HS_KERNEL_AVX512: return "avx512";
+    default: return NULL;
+    }
+}
+
+void hs_be_lanes_eval(const hs_model_t *m, int kernel, hs_be_lanes_t *L)
+{
+    /* whole vectors only (8 doubles: an AVX-512 register): the padding lanes
+     * get no air velocity, so the kernel gives them no force, and a short
+     * block runs one vector iteration instead of a scalar remainder loop */
+    const int n = L->n, np = (n + 7) / 8 * 8;
+    for (int l = n; l < np; ++l)
+        L->U0x[l] = L->U0z[l] = L->U1x[l] = L->U1z[l] = L->Uzx[l] = L->Uzz[l] = L->ORv[l] =
+            L->lam0[l] = L->lam1[l] = 0.0;
+    L->n = np;
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        be_lanes_avx512(m, L);
+        return;
+    case HS_KERNEL_AVX2:
+        be_lanes_avx2(m, L);
+        return;
+#endif
+    default:
+        be_lanes_generic(m, L);
+        break;
+    }
+    L->n = n;
+}
+
+void hs_lu_lanes_solve(int kernel, hs_lu_lanes_t *S)
+{
+    if (S->nl < HS_LU_LANES_MIN) {
+        /* too few systems for the lanes to pay (they always solve all of
+         * them): one by one, with the same arithmetic */
+        const int n = S->n;
+        for (int l = 0; l < S->nl; ++l) {
+            double A[HS_DENSE_MAXN * HS_DENSE_MAXN], b[HS_DENSE_MAXN];
+            for (int i = 0; i < n * n; ++i) A[i] = S->A[(size_t)i * HS_LANE_VEHICLES + l];
+            for (int i = 0; i < n; ++i) b[i] = S->b[(size_t)i * HS_LANE_VEHICLES + l];
+            S->status[l] = hs_dense_solve(n, A, b);
+            for (int i = 0; i < n; ++i) S->b[(size_t)i * HS_LANE_VEHICLES + l] = b[i];
+        }
+        return;
+    }
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        lu_lanes_avx512(S);
+        return;
+    case HS_KERNEL_AVX2:
+        lu_lanes_avx2(S);
+        return;
+#endif
+    default:
+        lu_lanes_generic(S);
+        return;
+    }
+}
+
+double hs_be_atan2(double y, double x) { return v_atan2_generic(y, x); }
+double hs_be_log(double x) { return v_log_generic(x); }

@@ -1,0 +1,145 @@
+/*
+ * test_lanes.c - the vector kernels' pieces (csrc/lanes.c) from C:
+ * - their own atan2 and log (blade_element_lanes.inc, generic variant)
+ *   against libm's, which are within an ulp of the exact values: every
+ *   quadrant, signed zeros, both magnitude orders, near the octant and
+ *   half-angle boundaries, and the Reynolds-number range the kernel takes the
+ *   log of (and beyond);
+ * - the lanes' linear solve (dense_solve_lanes.inc), every kernel this CPU
+ *   runs, against hs_dense_solve bit for bit on random systems that need
+ *   pivoting, with a singular lane flagged among regular ones.
+ * Built and run by tests/test_batch.py; prints the worst errors in ulp of the
+ * libm value and "N passed, N failed"; exits non-zero on any failure.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "lanes.h"
+#include "dense_solve.h"
+
+#include "check.h"
+
+/* |a - b| in units of the last place of b (b finite, nonzero). */
+static double ulps(double a, double b)
+{
+    return fabs(a - b) / (nextafter(fabs(b), INFINITY) - fabs(b));
+}
+
+/* a tiny deterministic generator (xorshift64*) */
+static uint64_t rng = 0x9E3779B97F4A7C15u;
+static double uniform(void)
+{
+    rng ^= rng >> 12;
+    rng ^= rng << 25;
+    rng ^= rng >> 27;
+    return (double)((rng * 2685821657736338717u) >> 11) * 0x1.0p-53;
+}
+
+int main(void)
+{
+    /* atan2: 1e6 random directions with magnitudes over 1e-150..1e150, plus the
+     * angles of the octant boundaries (y/x = +-1) and the axes */
+    double worst_atan2 = 0.0;
+    int exact_specials = 1;
+    for (int i = 0; i < 1000000; ++i) {
+        const double ang = (2.0 * uniform() - 1.0) * 3.14159265358979323846;
+        const double mag = pow(10.0, 300.0 * uniform() - 150.0);
+        const double y = mag * sin(ang), x = mag * cos(ang);
+        const double ref = atan2(y, x), got = hs_be_atan2(y, x);
+        if (ref != 0.0) {
+            const double e = ulps(got, ref);
+            worst_atan2 = e > worst_atan2 ? e : worst_atan2;
+        }
+    }
+    const double sp[][2] = {{0.0, 1.0}, {-0.0, 1.0}, {0.0, -1.0}, {-0.0, -1.0}, {1.0, 0.0},
+                            {-1.0, 0.0}, {1.0, 1.0}, {-1.0, 1.0}, {1.0, -1.0}, {-1.0, -1.0},
+                            {0.0, 0.0}, {-0.0, 0.0}, {0.0, -0.0}, {-0.0, -0.0}, {3.0, 3.0}};
+    for (size_t i = 0; i < sizeof sp / sizeof sp[0]; ++i) {
+        const double ref = atan2(sp[i][0], sp[i][1]), got = hs_be_atan2(sp[i][0], sp[i][1]);
+        /* the same value and the same sign (signed zeros, +-pi) */
+        exact_specials &= (ref == 0.0 ? got == 0.0 : ulps(got, ref) <= 1.0)
+                          && signbit(got) == signbit(ref);
+    }
+    printf("atan2: worst %.2f ulp\n", worst_atan2);
+    /* 6 ulp: the ratio, two half-angle steps (each a square root and a division,
+     * one to two ulp of relative error each) and a polynomial summed in double;
+     * measured 4.0 at worst over these samples */
+    CHECK(worst_atan2 <= 6.0, "atan2 within 6 ulp of libm");
+    CHECK(exact_specials, "atan2: axes, diagonals and signed zeros as libm");
+
+    /* log: 1e6 random values over 1e-300..1e300, the kernel's range (Re 1e-159..1e9
+     * and beyond), and powers of two and their neighbours */
+    double worst_log = 0.0;
+    for (int i = 0; i < 1000000; ++i) {
+        const double x = pow(10.0, 600.0 * uniform() - 300.0);
+        const double ref = log(x);
+        if (ref != 0.0) {
+            const double e = ulps(hs_be_log(x), ref);
+            worst_log = e > worst_log ? e : worst_log;
+        }
+    }
+    int pow2_ok = 1;
+    for (int k = -1000; k <= 1000; ++k) {
+        const double x = ldexp(1.0, k);
+        const double xs[3] = {nextafter(x, 0.0), x, nextafter(x, INFINITY)};
+        for (int j = 0; j < 3; ++j) {
+            const double ref = log(xs[j]), got = hs_be_log(xs[j]);
+            pow2_ok &= ref == 0.0 ? fabs(got) <= 4.5e-16 : ulps(got, ref) <= 4.0;
+        }
+    }
+    printf("log: worst %.2f ulp\n", worst_log);
+    /* 4 ulp: the division (m - 1)/(m + 1), the series and the exponent term; measured
+     * 2.0 at worst over these samples */
+    CHECK(worst_log <= 4.0, "log within 4 ulp of libm");
+    CHECK(pow2_ok, "log at powers of two and their neighbours");
+    CHECK(hs_be_log(INFINITY) > 700.0, "log(inf): above every table Reynolds number");
+    /* the lanes' solve: sizes 1, 11 (two blades) and HS_DENSE_MAXN, random
+     * entries in [-1, 1] (pivoting needed), nl = all lanes and fewer */
+    static hs_lu_lanes_t S;
+    const int kernels[3] = {HS_KERNEL_GENERIC, HS_KERNEL_AVX2, HS_KERNEL_AVX512};
+    const int sizes[3] = {1, 11, HS_DENSE_MAXN};
+    int same = 1, swaps = 0, singular_ok = 1;
+    for (int kk = 0; kk < 3; ++kk) {
+        if (!hs_kernel_available(kernels[kk])) continue;
+        for (int si = 0; si < 3; ++si)
+            for (int rep = 0; rep < 20; ++rep) {
+                const int n = sizes[si], nl = rep % 2 ? HS_LANE_VEHICLES : HS_LANE_VEHICLES - 3;
+                static double A[HS_LANE_VEHICLES][HS_DENSE_MAXN * HS_DENSE_MAXN];
+                static double bb[HS_LANE_VEHICLES][HS_DENSE_MAXN];
+                S.n = n;
+                S.nl = nl;
+                for (int l = 0; l < nl; ++l)
+                    for (int i = 0; i < n; ++i) {
+                        for (int j = 0; j < n; ++j)
+                            A[l][i * n + j] = S.A[((size_t)i * n + j) * HS_LANE_VEHICLES + l] =
+                                2.0 * uniform() - 1.0;
+                        bb[l][i] = S.b[(size_t)i * HS_LANE_VEHICLES + l] = 2.0 * uniform() - 1.0;
+                    }
+                const int sing = rep == 4 ? 2 : -1;   /* lane 2: column 0 all zero */
+                if (sing >= 0)
+                    for (int i = 0; i < n; ++i)
+                        A[sing][i * n] = S.A[(size_t)i * n * HS_LANE_VEHICLES + sing] = 0.0;
+                for (int l = 0; l < nl; ++l)   /* would the scalar solve swap rows? */
+                    swaps += n > 1 && fabs(A[l][n]) > fabs(A[l][0]);
+                hs_lu_lanes_solve(kernels[kk], &S);
+                for (int l = 0; l < nl; ++l) {
+                    const int st = hs_dense_solve(n, A[l], bb[l]);
+                    if (l == sing) {
+                        singular_ok &= st == HS_ESINGULAR && S.status[l] == HS_ESINGULAR;
+                        continue;
+                    }
+                    same &= st == HS_OK && S.status[l] == HS_OK;
+                    for (int i = 0; i < n; ++i)
+                        same &= memcmp(&bb[l][i], &S.b[(size_t)i * HS_LANE_VEHICLES + l],
+                                       sizeof(double)) == 0;
+                }
+            }
+    }
+    CHECK(swaps > 100, "the random systems pivot");
+    CHECK(same, "lanes' solve == hs_dense_solve bit for bit, every kernel");
+    CHECK(singular_ok, "a singular lane flagged, its neighbours solved");
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed != 0;
+}
