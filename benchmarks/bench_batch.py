@@ -4,7 +4,10 @@ Usage:  python benchmarks/bench_batch.py [--quick] [--repeat R] [--out benchmark
 
 Rows: helisim.Batch (C, RK4 at the default 1/24-revolution step, every
 component of the default model on, a hover trim state) for N = 1, 16, 256,
-1024, 4096 vehicles with 1 and 2 threads; a Python loop over single
+1024, 4096 vehicles with 1 and 2 threads, each with the widest vector kernel
+the CPU runs and with the scalar kernel (the other vector kernels at
+N = 1024); the ratios vector/scalar and 2 threads/1 thread, from the same
+run; a Python loop over single
 Helicopter.step calls; the Python-side cost of one Batch.step call; and
 JSBSim's AH-1S helicopter flown from its shipped script
 (``ah1s_flight_test.xml``), in the same run, when the ``jsbsim`` wheel is
@@ -84,6 +87,7 @@ def main() -> int:
     ap.add_argument("--out", type=Path, default=HERE / "results" / "bench_batch.json")
     args = ap.parse_args()
     import helisim as hs
+    from helisim.batch import available_kernels
 
     repeat = args.repeat or (2 if args.quick else 7)
     heli = hs.Helicopter()
@@ -91,20 +95,27 @@ def main() -> int:
     dt = heli.dt_default
     sizes = (1, 16, 256) if args.quick else (1, 16, 256, 1024, 4096)
     work = 1024 if args.quick else 8192    # vehicle-steps per timed call
+    kernels = available_kernels()
+    widest = kernels[-1]
     rows = []
+    best = {}   # (n, threads, kernel) -> steps/s best
     for n in sizes:
         for threads in (1, 2):
-            b = hs.Batch.from_trim(heli, tr, n, threads=threads)
-            U = np.tile(tr.controls, (n, 1))
-            k = max(1, work // n)
+            extra = [k for k in kernels[1:-1] if n == 1024]   # the narrower vector kernels
+            for kernel in (widest, "scalar", *extra):
+                b = hs.Batch.from_trim(heli, tr, n, threads=threads, kernel=kernel)
+                U = np.tile(tr.controls, (n, 1))
+                k = max(1, work // n)
 
-            def go(b=b, U=U, k=k):
-                b.step(U, k)
+                def go(b=b, U=U, k=k):
+                    b.step(U, k)
 
-            times = timed(go, repeat)
-            assert np.all(b.status == 0), b.explain()
-            rows.append(row(f"Batch N={n}, {threads} thread(s)", n * k, dt, times, n=n, threads=threads,
-                            steps_per_call=k))
+                times = timed(go, repeat)
+                assert np.all(b.status == 0), b.explain()
+                r = row(f"Batch N={n}, {threads} thread(s), {kernel}", n * k, dt, times, n=n,
+                        threads=threads, kernel=kernel, steps_per_call=k)
+                rows.append(r)
+                best[n, threads, kernel] = r["steps_per_s_best"]
 
     # Python loop over single-vehicle steps
     nloop = 16
@@ -141,6 +152,16 @@ def main() -> int:
               f"{r['sim_s_per_wall_s_best']:>13,.1f} {r['sim_s_per_wall_s_median']:>9,.1f}")
     if reason:
         print(f"JSBSim row skipped: {reason}")
+    ratios = []
+    for n in sizes:
+        for threads in (1, 2):
+            ratios.append({"n": n, "threads": threads, "vector_over_scalar":
+                           best[n, threads, widest] / best[n, threads, "scalar"]})
+        ratios[-1]["two_threads_over_one"] = best[n, 2, widest] / best[n, 1, widest]
+    print(f"vector kernel: {widest} (available: {', '.join(kernels)})")
+    for r in ratios:
+        scal = f", 2 threads / 1: {r['two_threads_over_one']:.2f}x" if "two_threads_over_one" in r else ""
+        print(f"N={r['n']}, {r['threads']} thread(s): {widest} / scalar {r['vector_over_scalar']:.2f}x{scal}")
     for n, o in overhead.items():
         print(f"Python-side cost of Batch.step at N={n}: {o['call_s_min'] * 1e6:.1f} us a call, "
               f"{100 * o['share']:.2f} % of a 1-step call")
@@ -150,7 +171,7 @@ def main() -> int:
         "machine": {"platform": platform.platform(), "processor": platform.processor(),
                     "python": platform.python_version(), "cpus": os.cpu_count(),
                     "load_average": os.getloadavg() if hasattr(os, "getloadavg") else None},
-        "kernel": "scalar (hs_step per vehicle)",
+        "kernel": widest, "kernels_available": kernels, "ratios_best": ratios,
         "dt_s": dt, "rows": rows, "jsbsim_skipped": reason,
         "python_overhead": {str(k): v for k, v in overhead.items()},
         "bytes_per_vehicle": b1.bytes_per_vehicle,
