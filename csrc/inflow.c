@@ -85,18 +85,21 @@ static double mt_root(double Vx, double Vz, int largest)
         }
     }
 
-    double S = hypot(Vx, Vz);
+    /* S = |(Vx, Vz)| > 1e4 (and > 1e50), tested without forming S: the
+     * squares are formed only where they cannot overflow */
+    const double ax = Vx, az = fabs(Vz);
+    const int S_gt_1e4 = ax > 1.0e4 || az > 1.0e4 || ax * ax + az * az > 1.0e8;
     int small_root = !largest || Vz >= 0.0 || 8.0 * Vx * Vx >= Vz * Vz;
-    if (S > 1.0e4 && small_root) {
+    if (S_gt_1e4 && small_root) {
         /* The root sought is ~1/S: fixed-point iteration of v = 1/hypot(Vx,
          * Vz + v), contraction factor ~1/S^2 <= 1e-8, three steps give full
          * double precision. */
-        double v = 1.0 / S;
+        double v = 1.0 / hypot(Vx, Vz);
         for (int i = 0; i < 3; ++i)
             v = 1.0 / hypot(Vx, Vz + v);
         return v;
     }
-    if (S > 1.0e50) {
+    if (ax > 1.0e50 || az > 1.0e50 || ax * ax + az * az > 1.0e100) {
         /* Largest root with three roots and astronomically large speed:
          * v (Vz + v) ~ 1, v ~ -Vz (never used by the Johnson model). */
         return -Vz;
@@ -135,7 +138,16 @@ static double mt_root(double Vx, double Vz, int largest)
      * 10-20 wasted steps a root.)  Near the fold of h (a double root) Newton
      * converges linearly, the ratio test fails and the loop runs to the
      * 1e-15 criteria as before. */
-    double x = largest ? hi : 0.5 * (lo + hi);
+    /* Start of the largest root: the axial-flow root of v (Vz + v) = 1 (exact at
+     * Vx = 0, within O(Vx^2) of the root for small Vx, above it since
+     * h(v_ax) = 1 + v_ax^2 Vx^2), where it lies in the bracket, else hi.
+     * Near hover, where most calls come from, Newton then needs two steps. */
+    double x = 0.5 * (lo + hi);
+    if (largest) {
+        const double hz = 0.5 * Vz, rt = sqrt(1.0 + hz * hz);   /* |Vz| <= 1e50 here */
+        const double v_ax = (Vz >= 0.0) ? 1.0 / (hz + rt) : -hz + rt;
+        x = (v_ax > lo && v_ax < hi) ? v_ax : hi;
+    }
     int polish = 0;
     double step_prev = HUGE_VAL;
     for (int it = 0; it < 200; ++it) {
@@ -317,15 +329,17 @@ double hs_inflow_johnson(double Vx, double Vz)
     if (!(Vz < 0.0 && Vx < J_VXM))
         return vb;
 
+    double Dp = J_VZD;
+    if (!(Vz < Dp))
+        return vb;   /* above D' = VzD: no VRS increment (tested before the powers) */
     double s = Vx / J_VXM;
     double om = 1.0 - s * s;
     double mid = 0.5 * (J_VZN + J_VZX);
     double half = 0.5 * (J_VZN - J_VZX);
     double Np = mid + half * pow(om, 0.2);
-    double Xp = mid - half * pow(om, 1.5);
+    double Xp = mid - half * om * sqrt(om);   /* om^1.5 */
     double Ep = J_VZE + (Xp - J_VZX);
-    double Dp = J_VZD;
-    if (!(Vz > Ep && Vz < Dp))
+    if (!(Vz > Ep))
         return vb;
 
     double s3 = s * s * s;
