@@ -56,6 +56,44 @@ static double time_derivative(const hs_params_t *p, unsigned comp, int inflow, l
     return 1e9 * best / (double)n;
 }
 
+/* The hover trim of the full model at 30 m (hs_trim's defaults): its periodic
+ * state in x, its controls in in.  Exits on failure. */
+static void hover_trim(const hs_model_t *m, double *x, hs_input_t *in)
+{
+    hs_trim_spec_t spec;
+    hs_trim_spec_default(&spec);
+    hs_trim_result_t res;
+    if (hs_trim(m, &spec, &res) != HS_OK) {
+        fprintf(stderr, "bench_core: hover trim failed\n");
+        exit(1);
+    }
+    memcpy(x, res.x, sizeof res.x);
+    memset(in, 0, sizeof *in);
+    for (int i = 0; i < HS_NU; ++i) in->controls[i] = res.controls[i];
+}
+
+/* ns per RK4 step of the full model from its hover trim: the representative
+ * flight condition (the batch benchmark's) */
+static double time_step_hover(const hs_params_t *p, long ns)
+{
+    hs_model_t *m = NULL;
+    if (hs_model_create(p, NULL, &m, NULL, 0) != HS_OK) exit(1);
+    double x0[HS_NX_MAX], x[HS_NX_MAX];
+    hs_input_t in;
+    hover_trim(m, x0, &in);
+    double best = 1e300;
+    for (int rep = 0; rep < 5; ++rep) {
+        memcpy(x, x0, sizeof x);
+        double t = 0.0, t0 = now();
+        for (long i = 0; i < ns; ++i) hs_step(m, &t, x, &in, 0.0, 1);
+        double dt = now() - t0;
+        if (dt < best) best = dt;
+        sink += x[HS_P];
+    }
+    hs_model_free(m);
+    return 1e9 * best / (double)ns;
+}
+
 /* n derivatives (or RK4 steps) of the full model and nothing else: run under
  * valgrind --tool=callgrind by bench_core.py, which takes the difference of two
  * n to count the instructions of one call (robust on a loaded machine). */
@@ -73,6 +111,7 @@ static int count_only(const hs_params_t *p, long n, int steps)
     hs_input_t in;
     memset(&in, 0, sizeof in);
     in.controls[HS_THETA_0] = 0.08;
+    if (steps == 2) hover_trim(m, x, &in);   /* steps from the hover trim */
     double t = 0.0;
     for (long i = 0; i < n; ++i) {
         if (steps) {
@@ -95,6 +134,7 @@ int main(int argc, char **argv)
     hs_params_trex(&p);
     if (argc > 2 && strcmp(argv[2], "count-derivative") == 0) return count_only(&p, n, 0);
     if (argc > 2 && strcmp(argv[2], "count-step") == 0) return count_only(&p, n, 1);
+    if (argc > 2 && strcmp(argv[2], "count-step-hover") == 0) return count_only(&p, n, 2);
 
     const unsigned D = HS_COMP_DEFAULT;
     const int DYN = HS_INFLOW_DYNAMIC;
@@ -137,7 +177,9 @@ int main(int argc, char **argv)
     }
     const double inflow_ns = 1e9 * (now() - t0) / (double)n;
 
-    /* RK4 step of the full model */
+    const double step_hover = time_step_hover(&p, n / 4 > 0 ? n / 4 : 1);
+
+    /* RK4 step of the full model from rest (falling from 30 m) */
     hs_model_t *m = NULL;
     if (hs_model_create(&p, NULL, &m, NULL, 0) != HS_OK) return 1;
     double x[HS_NX_MAX] = {0};
@@ -159,8 +201,9 @@ int main(int argc, char **argv)
            "\"derivative_with_actuators_ground_ns\": %.1f, "
            "\"derivative_rigid_body_only_ns\": %.1f, \"flaplag_generated_per_blade_ns\": %.1f, "
            "\"flaplag_generated_share\": %.4f, \"inflow_update_ns\": %.1f, \"step_ns\": %.1f, "
+           "\"step_hover_ns\": %.1f, "
            "\"n\": %ld, \"checksum\": %.3e}\n",
            full, uniform, no_aero, no_tr, no_fus, no_dyn, with_act, rigid, gen_per_blade,
-           2.0 * gen_per_blade / full, inflow_ns, step, n, sink + x[HS_PSI]);
+           2.0 * gen_per_blade / full, inflow_ns, step, step_hover, n, sink + x[HS_PSI]);
     return 0;
 }

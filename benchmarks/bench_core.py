@@ -62,11 +62,14 @@ def bench_c(quick: bool, runs: int) -> dict:
         res = {k: min(o[k] for o in outs) for k in outs[0]}   # best of the runs
         res["derivative_ns_median_of_runs"] = statistics.median(o["derivative_ns"] for o in outs)
         res["step_ns_median_of_runs"] = statistics.median(o["step_ns"] for o in outs)
+        res["step_hover_ns_median_of_runs"] = statistics.median(o["step_hover_ns"] for o in outs)
         res["runs"] = runs
         if shutil.which("valgrind"):
             n1, n2 = (20, 120) if quick else (200, 1200)
             res["instructions_per_derivative"] = _instructions(exe, "count-derivative", n1, n2)
             res["instructions_per_step"] = _instructions(exe, "count-step", n1 // 4, n2 // 4)
+            res["instructions_per_step_hover"] = _instructions(exe, "count-step-hover", n1 // 4,
+                                                               n2 // 4)
     return res
 
 
@@ -112,7 +115,9 @@ def main() -> int:
         ("  generated flap-lag code, per blade (C)", c["flaplag_generated_per_blade_ns"]),
         ("  dynamic-inflow update alone (C)", c["inflow_update_ns"]),
         ("  same, median of the runs (C)", c["derivative_ns_median_of_runs"]),
-        ("hs_step, 1 RK4 step, full model (C)", c["step_ns"]),
+        ("hs_step, 1 RK4 step, full model, hover trim (C)", c["step_hover_ns"]),
+        ("  same, median of the runs (C)", c["step_hover_ns_median_of_runs"]),
+        ("hs_step, 1 RK4 step, full model, from rest (C)", c["step_ns"]),
         ("  same, median of the runs (C)", c["step_ns_median_of_runs"]),
         ("Helicopter.derivative (Python)", py["derivative_ns"]),
         ("Helicopter.step n=1 (Python)", py["step_ns"]),
@@ -124,7 +129,8 @@ def main() -> int:
     print(f"generated flap-lag code share of the full derivative: {100 * c['flaplag_generated_share']:.1f} %")
     if "instructions_per_derivative" in c:
         print(f"instructions (callgrind): {c['instructions_per_derivative']:.0f} per derivative, "
-              f"{c['instructions_per_step']:.0f} per RK4 step")
+              f"{c['instructions_per_step_hover']:.0f} per RK4 step from the hover trim, "
+              f"{c['instructions_per_step']:.0f} per RK4 step from rest")
     result = {
         "benchmark": "bench_core",
         "quick": args.quick,
