@@ -138,16 +138,7 @@ static double mt_root(double Vx, double Vz, int largest)
      * 10-20 wasted steps a root.)  Near the fold of h (a double root) Newton
      * converges linearly, the ratio test fails and the loop runs to the
      * 1e-15 criteria as before. */
-    /* Start of the largest root: the axial-flow root of v (Vz + v) = 1 (exact at
-     * Vx = 0, within O(Vx^2) of the root for small Vx, above it since
-     * h(v_ax) = 1 + v_ax^2 Vx^2), where it lies in the bracket, else hi.
-     * Near hover, where most calls come from, Newton then needs two steps. */
-    double x = 0.5 * (lo + hi);
-    if (largest) {
-        const double hz = 0.5 * Vz, rt = sqrt(1.0 + hz * hz);   /* |Vz| <= 1e50 here */
-        const double v_ax = (Vz >= 0.0) ? 1.0 / (hz + rt) : -hz + rt;
-        x = (v_ax > lo && v_ax < hi) ? v_ax : hi;
-    }
+    double x = largest ? hi : 0.5 * (lo + hi);
     int polish = 0;
     double step_prev = HUGE_VAL;
     for (int it = 0; it < 200; ++it) {
@@ -637,18 +628,20 @@ int hs_inflow_dynamic_rates(const double lam_hub[3], double mu_x, double mu_y, d
                             double Omega, double dlam_hub_dt[3])
 {
     if (lam_hub == NULL || dlam_hub_dt == NULL) return HS_EINVAL;
-    /* states and loading harmonics into TPP wind axes */
-    double lam_w[3] = {lam_hub[0], 0.0, 0.0}, Cs_w, Cc_w;
-    hs_inflow_hub_to_wind(mu_x, mu_y, Gamma, lam_hub[1], lam_hub[2], &lam_w[1], &lam_w[2]);
-    hs_inflow_hub_to_wind(mu_x, mu_y, Gamma, Cs_hub, Cc_hub, &Cs_w, &Cc_w);
+    /* states and loading harmonics into TPP wind axes (the rotations of
+     * hs_inflow_hub_to_wind and hs_inflow_wind_to_hub, psi_0 found once) */
+    double c0, s0;
+    psi0_cs(mu_x, mu_y, Gamma, &c0, &s0);
+    double lam_w[3] = {lam_hub[0], lam_hub[1] * c0 - lam_hub[2] * s0,
+                       lam_hub[2] * c0 + lam_hub[1] * s0};
+    const double Cs_w = Cs_hub * c0 - Cc_hub * s0, Cc_w = Cc_hub * c0 + Cs_hub * s0;
     /* forcing (C_T, -C_L, -C_M) with -C_L = Cs_w, -C_M = Cc_w (see the header) */
     const double mu = sqrt(mu_x * mu_x + mu_y * mu_y);
     double d[3];
     int st = hs_inflow_pp_rhs(lam_w, mu, mu_z, C_T, -Cs_w, -Cc_w, k_ge, HS_INFLOW_VT_JOHNSON_MF, d);
     if (st != HS_OK) return st;
     /* back to hub axes; d/dt = Omega d/dtau (paper Eq. 62) */
-    double ds, dc;
-    hs_inflow_wind_to_hub(mu_x, mu_y, Gamma, d[1], d[2], &ds, &dc);
+    const double ds = d[1] * c0 + d[2] * s0, dc = d[2] * c0 - d[1] * s0;
     dlam_hub_dt[0] = Omega * d[0];
     dlam_hub_dt[1] = Omega * ds;
     dlam_hub_dt[2] = Omega * dc;

@@ -151,11 +151,19 @@ static double dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* blade pitch at the flap hinge (Eq. 23 without the twist term) */
-static double blade_pitch(const hs_params_t *p, const double *u, double psi, double beta, double zeta)
+/* blade pitch at the flap hinge (Eq. 23 without the twist term); sp, cp the
+ * sine and cosine of psi, those of psi + psi_PA without a call when the phase
+ * angle is zero (psi + 0 = psi exactly) */
+static double blade_pitch(const hs_params_t *p, const double *u, double psi, double sp, double cp,
+                          double beta, double zeta)
 {
-    const double a = psi + p->psi_PA;
-    return u[HS_THETA_0] + u[HS_THETA_1C] * cos(a) + u[HS_THETA_1S] * sin(a)
+    double ca = cp, sa = sp;
+    if (p->psi_PA != 0.0) {
+        const double a = psi + p->psi_PA;
+        ca = cos(a);
+        sa = sin(a);
+    }
+    return u[HS_THETA_0] + u[HS_THETA_1C] * ca + u[HS_THETA_1S] * sa
          - p->K_theta_beta * beta - p->K_theta_zeta * zeta;
 }
 
@@ -172,7 +180,8 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
     const double beta = beta_s + p->beta_P;
     const double bd = x[o + HS_BL_BETA_DOT], zd = x[o + HS_BL_ZETA_DOT];
     const double psi = x[HS_PSI_ROTOR] + 2.0 * PI * (double)k / (double)p->N_b;
-    const double theta = blade_pitch(p, env->controls, psi, beta_s, zeta);
+    const double sp = sin(psi), cp = cos(psi);
+    const double theta = blade_pitch(p, env->controls, psi, sp, cp, beta_s, zeta);
     kin->psi = psi;
     kin->theta = theta;
     kin->beta = beta;
@@ -180,7 +189,7 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
     kin->beta_dot = bd;
     kin->zeta_dot = zd;
 
-    const double sp = sin(psi), cp = cos(psi), st = sin(theta), ct = cos(theta);
+    const double st = sin(theta), ct = cos(theta);
     const double sz = sin(zeta), cz = cos(zeta), sb = sin(beta), cb = cos(beta);
     /* the same angles as the generated flap-lag code's input (fill_flaplag_in) */
     sc->s_psi = sp;

@@ -105,7 +105,9 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     };
     /* thrust axis t = (0, G cos c, -sin c) for the cant c; in-plane axes x_b and
      * (0, sin c, G cos c) (c = 0: t = G y_b, the paper's Eq. 78) */
-    const double cc = cos(p->cant_TR), sc = sin(p->cant_TR);
+    /* (no cant, no delta3: the exact values without the calls, as in the T-REX) */
+    const double cc = p->cant_TR == 0.0 ? 1.0 : cos(p->cant_TR);
+    const double sc = p->cant_TR == 0.0 ? 0.0 : sin(p->cant_TR);
     const double tax[3] = {0.0, G * cc, -sc};
     const double mu_x = Vh[0] / tip, mu_zz = (sc * Vh[1] + G * cc * Vh[2]) / tip;   /* in-plane */
     const double mu2 = mu_x * mu_x + mu_zz * mu_zz;
@@ -122,7 +124,8 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
      * C_T = (a sigma/2)(theta~ t2 - lambda t1) is linear in theta~, so
      * C_T = (a sigma/2)/D (theta' t2 - lambda t1), D = 1 + (a sigma/2) k A t2. */
     const double A = p->rho * HS_PI * Om * Om * R * R * R * R;    /* T = C_T A */
-    const double k_cpl = p->dbeta0_dT_TR * tan(p->delta3_TR);
+    const double k_cpl = p->delta3_TR == 0.0 ? 0.0
+                                             : p->dbeta0_dT_TR * tan(p->delta3_TR);
     const double D = 1.0 + 0.5 * a * sigma * k_cpl * A * t2;
     if (!isfinite(D)) {   /* overflow from a diverging state (mu2 or Omega) */
         zero_out(out);
