@@ -138,7 +138,17 @@ static double mt_root(double Vx, double Vz, int largest)
      * 10-20 wasted steps a root.)  Near the fold of h (a double root) Newton
      * converges linearly, the ratio test fails and the loop runs to the
      * 1e-15 criteria as before. */
-    double x = largest ? hi : 0.5 * (lo + hi);
+    /* Start of the largest root: the axial-flow root of v (Vz + v) = 1 (exact at
+     * Vx = 0, within O(Vx^2) of the root for small Vx, above it since
+     * h(v_ax) = 1 + v_ax^2 Vx^2) where it lies in the bracket, else hi: 42 %
+     * fewer Newton steps than starting at hi over Vx in 1e-4..10, Vz in -4.8..3.2
+     * (none fewer near hover, where hi = 1 is as close). */
+    double x = 0.5 * (lo + hi);
+    if (largest) {
+        const double hz = 0.5 * Vz, rt = sqrt(1.0 + hz * hz);   /* |Vz| <= 1e50 here */
+        const double v_ax = (Vz >= 0.0) ? 1.0 / (hz + rt) : -hz + rt;
+        x = (v_ax > lo && v_ax < hi) ? v_ax : hi;
+    }
     int polish = 0;
     double step_prev = HUGE_VAL;
     for (int it = 0; it < 200; ++it) {
@@ -228,13 +238,13 @@ static double hermite(double x, double x0, double y0, double m0,
  * (checked numerically).  For 0.9 VxC <= Vx < VxC the bridge is blended into
  * momentum theory with a smoothstep weight (unique root there), which keeps
  * the values at A' and B' and so continuity in Vz.
- * Returns v and dv/dVz.
+ * Returns v and dv/dVz (dv may be NULL: not computed).
  */
 static void jb_baseline(double Vx, double Vz, double *v, double *dv)
 {
     if (Vz >= 0.0 || Vx >= J_VXC) {
         *v = mt_root(Vx, Vz, 1);
-        *dv = mt_dv(Vx, Vz, *v);
+        if (dv) *dv = mt_dv(Vx, Vz, *v);
         return;
     }
     double r = Vx / J_VXC;
@@ -246,12 +256,12 @@ static void jb_baseline(double Vx, double Vz, double *v, double *dv)
     }
     if (Vz >= A) {
         *v = mt_root(Vx, Vz, 1);
-        *dv = mt_dv(Vx, Vz, *v);
+        if (dv) *dv = mt_dv(Vx, Vz, *v);
         return;
     }
     if (Vz <= B) {
         *v = mt_root(Vx, Vz, 0);
-        *dv = mt_dv(Vx, Vz, *v);
+        if (dv) *dv = mt_dv(Vx, Vz, *v);
         return;
     }
     double vA = mt_root(Vx, A, 1);
@@ -267,15 +277,15 @@ static void jb_baseline(double Vx, double Vz, double *v, double *dv)
         dvc += w * (dvm - dvc);
     }
     *v = vc;
-    *dv = dvc;
+    if (dv) *dv = dvc;
 }
 
 double hs_inflow_johnson_baseline(double Vx, double Vz)
 {
-    double v, dv;
+    double v;
     if (isnan(Vx) || isnan(Vz))
         return NAN;
-    jb_baseline(fabs(Vx), Vz, &v, &dv);
+    jb_baseline(fabs(Vx), Vz, &v, NULL);
     return v;
 }
 
@@ -315,8 +325,8 @@ double hs_inflow_johnson(double Vx, double Vz)
     if (isnan(Vx) || isnan(Vz))
         return NAN;
     Vx = fabs(Vx);
-    double vb, dvb;
-    jb_baseline(Vx, Vz, &vb, &dvb);
+    double vb;
+    jb_baseline(Vx, Vz, &vb, NULL);   /* its slope is not needed */
     if (!(Vz < 0.0 && Vx < J_VXM))
         return vb;
 
@@ -459,16 +469,20 @@ double hs_inflow_vt_eff(double mu, double mu_z, double C_T)
     double m = fabs(mu);
     double lh = sqrt(0.5 * fabs(C_T));
     double mz = (C_T < 0.0) ? -mu_z : mu_z;   /* mirror image for C_T < 0 */
-    double S = hypot(m, mz);
     double vt;
     if (isnan(m) || isnan(mz) || isnan(lh))
         return NAN;
+    /* S = |(m, mz)| > 1e4 lambda_h, tested without forming S (the squares
+     * only where each side is below L; for L beyond 1e154 an overflowing
+     * L^2 sends the call to Johnson's model, right there too) */
+    const double L = 1.0e4 * lh, az = fabs(mz);
     if (lh == 0.0) {
-        vt = S;                          /* no induced flow: free stream */
-    } else if (S > 1.0e4 * lh) {
+        vt = hypot(m, mz);               /* no induced flow: free stream */
+    } else if (m > L || az > L || m * m + az * az > L * L) {
         /* Far outside Johnson's special regions (which need |Vx|, |Vz| < 2.2):
          * momentum theory, lambda_emp ~ lambda_h^2 / V (one fixed-point step,
          * relative error < (lambda_h / S)^4); V_T,eff = V_T at lambda_emp. */
+        const double S = hypot(m, mz);
         double le = lh * lh / hypot(m, mz + lh * lh / S);
         vt = hypot(m, mz + le);
     } else {

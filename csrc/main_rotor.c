@@ -253,6 +253,15 @@ void hs_main_rotor_init(hs_model_t *m)
     const double c = cos(m->p.gamma_s), s = sin(m->p.gamma_s);
     const double C[9] = {c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c};
     memcpy(m->C_shaft, C, sizeof C);
+    /* the body's first moment and inertia in F_HB, for hs_main_rotor_eval */
+    {
+        double CI[9], Ct[9];
+        hs_mat3_vec(C, m->d.c_body, m->c_body_HB);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) Ct[3 * i + j] = C[3 * j + i];
+        mat3_mul(C, m->d.inertia_body, CI);
+        mat3_mul(CI, Ct, m->I_body_HB);
+    }
     const double r0 = m->p.r_c;
     const double ends[2] = {m->p.B_tip * m->d.R_bl, m->d.R_bl};
     hs_quadrature_t *q[2] = {&m->q_lift, &m->q_drag};
@@ -769,19 +778,13 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     const double *rH = env.r_H;                          /* F_HB, as everything below */
     const double G = (double)p->Gamma;
     const double *V = env.V_b, *om = env.omega, *g = env.g_HB;
-    /* body data in F_HB (shaft tilt; C_SB = identity without it) */
-    double C[9], cB[3], IB[9], Fo[3], Mo[3];
+    /* body data in F_HB (shaft tilt; C_SB = identity without it), the
+     * constant ones from hs_main_rotor_init */
+    double C[9], Fo[3], Mo[3];
+    const double *cB = m->c_body_HB, *IB = m->I_body_HB;
     shaft_rotation(m, C);
-    {
-        double CI[9], Ct[9];
-        hs_mat3_vec(C, d->c_body, cB);
-        hs_mat3_vec(C, F_other, Fo);
-        hs_mat3_vec(C, M_other, Mo);
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) Ct[3 * i + j] = C[3 * j + i];
-        mat3_mul(C, d->inertia_body, CI);
-        mat3_mul(CI, Ct, IB);
-    }
+    hs_mat3_vec(C, F_other, Fo);
+    hs_mat3_vec(C, M_other, Mo);
 
     int st = HS_OK;
     /* dynamic inflow forced by the instantaneous blade loads (Eq. 62) */

@@ -22,6 +22,8 @@ struct hs_model {
     hs_quadrature_t q_lift;  /* r_c .. B R_bl */
     hs_quadrature_t q_drag;  /* r_c .. R_bl */
     double C_shaft[9];       /* body axes -> F_HB, Ry(gamma_s) (main_rotor.c) */
+    double c_body_HB[3];     /* d.c_body in F_HB: C_shaft c_body (main_rotor.c) */
+    double I_body_HB[9];     /* d.inertia_body in F_HB: C_shaft I C_shaft^T */
     hs_fuselage_table_t fus; /* fuselage table, arrays owned by the model */
     double *fus_data;
     hs_tail_surface_t ht, vt;    /* horizontal and vertical tails */

@@ -345,6 +345,27 @@ def test_heave_damping_at_shifted_points(lib):
             assert abs(up) < 0.01 and abs(dn) < 0.01
 
 
+def test_vt_eff_far_field(lib):
+    """Far from the rotor's own induced speed (|(mu, mu_z)| > 1e4 lambda_h) V_T,eff is
+    momentum theory's V_T with one fixed-point step for lambda_emp; on both sides of that
+    switch, and for speeds whose squares overflow, it is the momentum-theory V_T."""
+    ct = 0.006
+    lh = math.sqrt(ct / 2)
+    for scale in (0.999e4, 1.001e4, 1e6, 1e150, 1e300):
+        for ang in (0.0, 0.4, 1.2, math.pi / 2, 2.0, math.pi):
+            mu, muz = scale * lh * math.cos(ang), scale * lh * math.sin(ang)
+            v = lib.c.hs_inflow_vt_eff(mu, muz, ct)
+            S = math.hypot(mu, muz)
+            # lambda_emp ~ lambda_h^2 / S, so V_T = S (1 + O(1e-8)); 1e-7 relative covers it
+            assert math.isfinite(v) and v == pytest.approx(S, rel=1e-7), (scale, ang)
+            if scale < 1e100:
+                vx, vz = abs(mu) / lh, muz / lh
+                le = lh * mt_polish(vx, vz, mt_roots(vx, vz)[-1]) if vz >= 0 else None
+                if le is not None:
+                    # the momentum-theory root itself: equal to rounding (2e-16 x a few)
+                    assert v == pytest.approx(math.hypot(mu, muz + le), rel=1e-13), (scale, ang)
+
+
 def test_positive_finite_extremes(lib):
     big = [0.0, 1e-300, 1e-12, 1e-6, 0.1, 0.5, 0.62, 0.75, 0.95, 1.0, 3.0, 1e4, 1e8, 1e150, 1e300]
     vxs = np.array(big + [-x for x in big[1:]])
