@@ -34,13 +34,13 @@ static const double J_VZA = -1.5;
 static const double J_VZB = -2.1;
 static const double J_VXC = 0.75;
 /* VRS parameters [J05]. */
-static const double J_VZD = -0.2;
+static const double J_VZD = HS_J05_VZD;
 static const double J_VZN = -0.45;
 static const double J_QN = 0.85;    /* (Vz + v) at N */
 static const double J_VZX = -1.5;
 static const double J_QX = 1.25;    /* (Vz + v) at X */
 static const double J_VZE = -2.0;
-static const double J_VXM = 0.95;
+static const double J_VXM = HS_J05_VXM;
 /* Start (as a fraction of VxC) of the blend of the A'-B' bridge into momentum
  * theory; see jb_baseline.  Momentum theory has a single root for every Vz
  * once Vx > 0.62 (checked numerically), so it is unambiguous on the blend. */

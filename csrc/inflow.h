@@ -53,6 +53,11 @@ extern "C" {
  * with zero thrust and zero speed the uniform inflow then still decays, with
  * a time constant of at most M11 / (2e-3) = 424 / Omega (3 s at 141 rad/s). */
 #define HS_INFLOW_V_MIN 1.0e-3
+/* Two of Johnson's VRS parameters [J05] (inflow.c), for the lane version of
+ * hs_inflow_lambda_emp (inflow_lanes.inc): in-plane speed VxM above which,
+ * and climb speed VzD above which, there is no VRS increment. */
+#define HS_J05_VXM 0.95
+#define HS_J05_VZD (-0.2)
 
 /* Ground-effect cap: the Cheeseman-Bennett formula is evaluated at
  * max(z/R, HS_INFLOW_GE_ZR_CAP).  The formula diverges at z/R = 0.25 (hover:

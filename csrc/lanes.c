@@ -11,6 +11,7 @@
  * CPU has.
  */
 #include "lanes.h"
+#include "inflow.h"
 
 #ifndef HS_LU_LANES_MIN
 #define HS_LU_LANES_MIN 8
@@ -30,6 +31,7 @@
 #define HS_KSUF _generic
 #include "blade_element_lanes.inc"
 #include "dense_solve_lanes.inc"
+#include "inflow_lanes.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 
@@ -38,6 +40,7 @@
 #define HS_KSUF _avx2
 #include "blade_element_lanes.inc"
 #include "dense_solve_lanes.inc"
+#include "inflow_lanes.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 
@@ -45,6 +48,7 @@
 #define HS_KSUF _avx512
 #include "blade_element_lanes.inc"
 #include "dense_solve_lanes.inc"
+#include "inflow_lanes.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 #endif
@@ -142,6 +146,24 @@ void hs_lu_lanes_solve(int kernel, hs_lu_lanes_t *S)
 #endif
     default:
         lu_lanes_generic(S);
+        return;
+    }
+}
+
+void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z,
+                         const double *C, double *lam)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        lambda_emp_lanes_avx512(n, mu, mu_z, C, lam);
+        return;
+    case HS_KERNEL_AVX2:
+        lambda_emp_lanes_avx2(n, mu, mu_z, C, lam);
+        return;
+#endif
+    default:
+        lambda_emp_lanes_generic(n, mu, mu_z, C, lam);
         return;
     }
 }

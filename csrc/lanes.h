@@ -10,7 +10,10 @@
  *   the kernel's own branch-free polynomial atan2 and log (a few units in
  *   the last place from libm's), which the compiler can vectorise;
  * - the coupled linear solve of every vehicle of the block
- *   (dense_solve_lanes.inc), bit for bit hs_dense_solve's.
+ *   (dense_solve_lanes.inc), bit for bit hs_dense_solve's;
+ * - Johnson's induced inflow, hs_inflow_lambda_emp, of the tail rotors of the
+ *   block, one evaluation of each vehicle's inflow solve at a time
+ *   (inflow_lanes.inc), bit for bit hs_inflow_lambda_emp's.
  *
  * Each kernel is compiled for several instruction sets and one is picked at
  * run time (enum hs_kernel in helisim.h).  Every variant gives the same
@@ -68,6 +71,11 @@ void hs_lu_lanes_solve(int kernel, hs_lu_lanes_t *S);
 /* Evaluate lanes [0, L->n) with kernel (a resolved enum hs_kernel other than
  * HS_KERNEL_SCALAR, available on this CPU: see hs_kernel_resolve). */
 void hs_be_lanes_eval(const hs_model_t *m, int kernel, hs_be_lanes_t *L);
+
+/* lam[l] = hs_inflow_lambda_emp(mu[l], mu_z[l], C[l]) for l < n <=
+ * HS_LANE_VEHICLES, bit for bit, with kernel (resolved, not SCALAR). */
+void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z,
+                         const double *C, double *lam);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);

@@ -271,11 +271,23 @@ static int eval_begin(const hs_model_t *m, const double *x, const hs_input_t *in
     return hs_main_rotor_begin(m, x, in, pos, &e->w);
 }
 
+/* The vehicle's velocity relative to the air in body axes (Eqs. 51, 81),
+ * with T_ob from the main rotor's phase 1. */
+static void air_velocity(const eval_work_t *e, const double *x, const hs_input_t *in,
+                         double V_air[3])
+{
+    double wind_b[3];
+    hs_mat3T_vec(e->w.att.T, in->wind_E, wind_b);
+    for (int i = 0; i < 3; ++i) V_air[i] = x[HS_U + i] - wind_b[i];
+}
+
 /* The rest of evaluate(), once e->w.aero[] holds the blades' aerodynamics.
  * defer != NULL (loads NULL): stop before the coupled solve, which the caller
- * makes (see hs_main_rotor_apply). */
+ * makes (see hs_main_rotor_apply).  tr_pre != NULL: the tail rotor's loads
+ * and status, computed by the caller (the vector path), else computed here. */
 static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *in, double *xdot,
-                       hs_loads_t *loads, eval_work_t *e, hs_rotor_system_t *defer)
+                       hs_loads_t *loads, eval_work_t *e, hs_rotor_system_t *defer,
+                       const hs_tail_rotor_out_t *tr_pre, int tr_pre_status)
 {
     const int nx = m->d.nx;
     const unsigned comp = m->opt.components;
@@ -294,14 +306,18 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
         F[i] = in->force_b[i];
         M[i] = in->moment_b[i];
     }
-    double wind_b[3], V_air[3];
-    hs_mat3T_vec(w->att.T, in->wind_E, wind_b);   /* T_ob from the rotor's phase 1 */
+    double V_air[3];
+    air_velocity(e, x, in, V_air);
     const double omega[3] = {x[HS_P], x[HS_Q], x[HS_R]};
-    for (int i = 0; i < 3; ++i) V_air[i] = x[HS_U + i] - wind_b[i];
     hs_tail_rotor_out_t tr;
     memset(&tr, 0, sizeof tr);
     if (comp & HS_COMP_TAIL_ROTOR) {
-        st = hs_tail_rotor(&m->p, x[HS_OMEGA], V_air, omega, pos[HS_THETA_TR], &tr);
+        if (tr_pre != NULL) {
+            tr = *tr_pre;
+            st = tr_pre_status;
+        } else {
+            st = hs_tail_rotor(&m->p, x[HS_OMEGA], V_air, omega, pos[HS_THETA_TR], &tr);
+        }
         if (st != HS_OK && st != HS_ENOCONV) return st;   /* ENOCONV: finite last iterate */
     }
     double Ff[3] = {0, 0, 0}, Mf[3] = {0, 0, 0};
@@ -374,7 +390,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
     const int st = eval_begin(m, x, in, xdot, loads, &e, &done);
     if (st != HS_OK || done) return st;
     hs_main_rotor_blades(m, &e.w);
-    return eval_finish(m, x, in, xdot, loads, &e, NULL);
+    return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK);
 }
 
 /* The block's scratch: kept in one struct so that it can live in a
@@ -383,7 +399,50 @@ struct hs_block_work {
     eval_work_t e[HS_LANE_VEHICLES];
     hs_be_lanes_t L;
     hs_lu_lanes_t S;
+    hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
+    hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
 };
+
+/* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
+ * done, as hs_tail_rotor computes them (bit for bit): each vehicle's inflow
+ * solve one step at a time, the induced-inflow evaluations of all of them
+ * together (hs_lambda_emp_lanes).  tr_status[v] receives hs_tail_rotor's
+ * status. */
+static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *bw, int nv,
+                              const double *const *x, const hs_input_t *const *in,
+                              const int *status, const int *done, int *tr_status)
+{
+    hs_tr_solve_t *s = bw->trs;
+    for (int v = 0; v < nv; ++v) {
+        s[v].pending = 0;
+        s[v].final = 1;
+        if (status[v] != HS_OK || done[v]) continue;
+        double V_air[3];
+        air_velocity(&bw->e[v], x[v], in[v], V_air);
+        const double omega[3] = {x[v][HS_P], x[v][HS_Q], x[v][HS_R]};
+        tr_status[v] = hs_tail_rotor_begin(&m->p, x[v][HS_OMEGA], V_air, omega,
+                                           bw->e[v].pos[HS_THETA_TR], HS_TR_MAX_ITER, HS_TR_TOL,
+                                           &s[v], &bw->tro[v]);
+    }
+    for (;;) {
+        double mu[HS_LANE_VEHICLES], mu_z[HS_LANE_VEHICLES], C[HS_LANE_VEHICLES];
+        double lam[HS_LANE_VEHICLES];
+        int who[HS_LANE_VEHICLES], nq = 0;
+        for (int v = 0; v < nv; ++v) {
+            if (!s[v].pending) continue;
+            mu[nq] = s[v].mu_xy;
+            mu_z[nq] = -s[v].mu_z;
+            C[nq] = s[v].C_req;
+            who[nq++] = v;
+        }
+        if (nq == 0) break;
+        hs_lambda_emp_lanes(kernel, nq, mu, mu_z, C, lam);
+        for (int j = 0; j < nq; ++j) hs_tail_rotor_advance(&s[who[j]], lam[j]);
+    }
+    for (int v = 0; v < nv; ++v)
+        if (status[v] == HS_OK && !done[v])
+            tr_status[v] = hs_tail_rotor_end(&m->p, &s[v], &bw->tro[v]);
+}
 
 size_t hs_block_work_size(void)
 {
@@ -420,6 +479,9 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         }
     }
     if (L->n > 0) hs_be_lanes_eval(m, kernel, L);
+    const int tr_on = (m->opt.components & HS_COMP_TAIL_ROTOR) != 0;
+    int tr_status[HS_LANE_VEHICLES];
+    if (tr_on) block_tail_rotors(m, kernel, bwp, nv, x, in, status, done, tr_status);
     /* the rest up to the coupled solve; the systems gathered into the solver's lanes */
     S->nl = 0;
     for (int v = 0; v < nv; ++v) {
@@ -430,7 +492,8 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
                                        &e[v].w.aero[k]);
         const int l = S->nl;   /* the system goes straight into lane l of the solver */
         hs_rotor_system_t sy = {0, S->A + l, S->b + l, HS_LANE_VEHICLES};
-        int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy);
+        int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
+                             tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK);
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
         status[v] = st;
         if (st != HS_OK) continue;

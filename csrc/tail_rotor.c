@@ -28,46 +28,120 @@ static void zero_out(hs_tail_rotor_out_t *out)
     if (out != NULL) memset(out, 0, sizeof *out);
 }
 
-/* Constants of one residual evaluation (fixed during the inflow solve). */
-typedef struct tr_ctx {
-    double c;     /* (a sigma / 2) / D: blade-element factor incl. the Eq. 74 coupling */
-    double t1;    /* Eq. 75a */
-    double N;     /* theta' t2 + mu_z t1 */
-    double mu_xy; /* in-plane advance ratio */
-    double mu_z;  /* axial, positive against the thrust (see tail_rotor.h) */
-} tr_ctx_t;
+/* What the pending inflow evaluation of the solve is for (hs_tr_solve_t.pending). */
+enum { TR_DONE = 0, TR_ITER, TR_LO, TR_HI, TR_MID };
 
-/* Induced inflow of thrust coefficient C: Johnson's empirical model (inflow.h),
- * whose "climb" velocity is the hub's motion along the thrust, -mu_z. */
-static double tr_induced(const tr_ctx_t *k, double C)
+/* The next evaluation: lambda_i at C, for `what`. */
+static void tr_request(hs_tr_solve_t *s, int what, double C)
 {
-    return hs_inflow_lambda_emp(k->mu_xy, -k->mu_z, C);
+    s->pending = what;
+    s->C_req = C;
 }
 
-/* Residual of the thrust coefficient: C - C_BE(lambda_i(C)), increasing in C. */
-/* r(C) = C - C_BE(lambda_i(C)); lambda_i(C) in *lam */
-static double tr_res(const tr_ctx_t *k, double C, double *lam)
+/* The iterate after s->C: cand, for the next iteration. */
+static void tr_next(hs_tr_solve_t *s, double cand)
 {
-    *lam = tr_induced(k, C);
-    return C - k->c * (k->N - *lam * k->t1);
+    s->C_prev = s->C;
+    s->r_prev = s->r;
+    s->C = cand;
+    ++s->it;
+    tr_request(s, TR_ITER, cand);
 }
 
-int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
-                     const double omega_b[3], double theta_TR, int max_iter, double tol,
-                     hs_tail_rotor_out_t *out)
+/* Illinois regula falsi on the bracket, and a bisection every 8th iteration. */
+static void tr_falsi(hs_tr_solve_t *s)
 {
+    double cand = s->lo - s->r_lo * (s->hi - s->lo) / (s->r_hi - s->r_lo);
+    if (!(cand > s->lo && cand < s->hi) || s->it % 8 == 0) cand = 0.5 * (s->lo + s->hi);
+    tr_next(s, cand);
+}
+
+void hs_tail_rotor_advance(hs_tr_solve_t *s, double lam)
+{
+    /* residual of the thrust coefficient at C_req: C - C_BE(lambda_i(C)), increasing in C */
+    const double r = s->C_req - s->c * (s->N - lam * s->t1);
+    switch (s->pending) {
+    case TR_MID:          /* the bracket has collapsed: its midpoint, with its inflow */
+        s->lam = lam;
+        s->conv = 1;
+        s->pending = TR_DONE;
+        return;
+    case TR_LO:           /* the bracket ends, for a regula-falsi step */
+        s->r_lo = r;
+        if (isnan(s->r_hi)) tr_request(s, TR_HI, s->hi);
+        else tr_falsi(s);
+        return;
+    case TR_HI:
+        s->r_hi = r;
+        tr_falsi(s);
+        return;
+    case TR_ITER:
+        break;
+    default:
+        return;
+    }
+    /* iteration s->it at the iterate C */
+    const double C = s->C;
+    s->lam = lam;
+    if (fabs(r) <= s->tolC) {
+        s->conv = 1;
+        s->pending = TR_DONE;
+        return;
+    }
+    if (r < 0.0) {
+        s->lo = C; s->r_lo = r;
+        if (s->side == -1) s->r_hi *= 0.5;
+        s->side = -1;
+    } else {
+        s->hi = C; s->r_hi = r;
+        if (s->side == 1) s->r_lo *= 0.5;
+        s->side = 1;
+    }
+    if (s->hi - s->lo <= 1e-3 * s->tolC) {
+        s->C = 0.5 * (s->lo + s->hi);
+        tr_request(s, TR_MID, s->C);
+        return;
+    }
+    if (s->it == s->max_iter) {      /* keep the last evaluated iterate */
+        s->pending = TR_DONE;
+        return;
+    }
+    /* secant on the last two iterates where it stays in the bracket, else
+     * Illinois regula falsi on the bracket, and a bisection every 8th */
+    double cand;
+    if (isnan(s->r_prev))    /* first step: Newton with dlambda/dC ~ 0.75 lambda/C
+                              * (0.5 in hover, 1 in fast flow) */
+        cand = C - r / (1.0 + s->c * s->t1 * 0.75 * lam / C);
+    else
+        cand = (r != s->r_prev) ? C - r * (C - s->C_prev) / (r - s->r_prev) : NAN;
+    s->r = r;
+    if (!(cand > s->lo && cand < s->hi) || s->it % 8 == 0) {
+        if (isnan(s->r_lo)) tr_request(s, TR_LO, s->lo);
+        else if (isnan(s->r_hi)) tr_request(s, TR_HI, s->hi);
+        else tr_falsi(s);
+        return;
+    }
+    tr_next(s, cand);
+}
+
+int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
+                        const double omega_b[3], double theta_TR, int max_iter, double tol,
+                        hs_tr_solve_t *s, hs_tail_rotor_out_t *out)
+{
+    s->pending = TR_DONE;
+    s->final = 1;   /* until the solve is set up: out is the result */
     if (p == NULL || V_air_b == NULL || omega_b == NULL || out == NULL || max_iter < 1
         || !(tol > 0.0)) {
         zero_out(out);
-        return HS_EINVAL;
+        return s->status = HS_EINVAL;
     }
     if (!isfinite(Omega_MR) || !finite3(V_air_b) || !finite3(omega_b) || !isfinite(theta_TR)) {
         zero_out(out);
-        return HS_ENONFINITE;
+        return s->status = HS_ENONFINITE;
     }
     if (Omega_MR < 0.0) {
         zero_out(out);
-        return HS_EINVAL;
+        return s->status = HS_EINVAL;
     }
     if (!(p->R_TR > 0.0) || !(p->c_TR > 0.0) || !(p->B_TR > 0.0) || !(p->cl_alpha_TR > 0.0)
         || !(p->Omega_nom > 0.0) || !isfinite(p->Omega_TR_nom) || p->N_b_TR < 1
@@ -76,7 +150,7 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
         || !isfinite(p->theta_bias_TR) || !isfinite(p->dbeta0_dT_TR)
         || !isfinite(p->delta3_TR)) {
         zero_out(out);
-        return HS_EPARAM;
+        return s->status = HS_EPARAM;
     }
     zero_out(out);
 
@@ -93,7 +167,7 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     const double tip = Om * R;
     if (!(fabs(tip) >= HS_TR_TIP_SPEED_MIN)) {
         out->converged = 1;       /* stopped rotor: no loads */
-        return HS_OK;
+        return s->status = HS_OK;
     }
 
     /* Hub velocity relative to the air, V + omega x r_TR. */
@@ -129,94 +203,85 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     const double D = 1.0 + 0.5 * a * sigma * k_cpl * A * t2;
     if (!isfinite(D)) {   /* overflow from a diverging state (mu2 or Omega) */
         zero_out(out);
-        return HS_ENONFINITE;
+        return s->status = HS_ENONFINITE;
     }
     if (!(D > 0.0)) {
         /* the pitch-flap coupling (negative for delta3 * dbeta0/dT < 0) exceeds the
          * thrust slope at this speed: no thrust solves Eq. 74, outside the model */
         zero_out(out);
-        return HS_EDOMAIN;
+        return s->status = HS_EDOMAIN;
     }
 
-    tr_ctx_t k;
-    k.c = 0.5 * a * sigma / D;
-    k.t1 = t1;
-    k.N = theta_p * t2 + mu_z * t1;
-    k.mu_xy = mu_xy;
-    k.mu_z = mu_z;
+    s->c = 0.5 * a * sigma / D;
+    s->t1 = t1;
+    s->N = theta_p * t2 + mu_z * t1;
+    s->mu_xy = mu_xy;
+    s->mu_z = mu_z;
+    s->a = a;
+    s->sigma = sigma;
+    s->B = B;
+    s->R = R;
+    s->A = A;
+    s->k_cpl = k_cpl;
+    s->theta_p = theta_p;
+    s->mu2 = mu2;
+    s->cc = cc;
+    s->sc = sc;
+    s->G = G;
+    s->Om = Om;
+    s->max_iter = max_iter;
+    s->final = 0;
 
     const double mu_tot = sqrt(mu2 + mu_z * mu_z);
     /* |r(C)| <= tol c t1 max(1, mu_tot): an error of at most tol in lambda_dw */
-    const double tolC = tol * k.c * t1 * (mu_tot > 1.0 ? mu_tot : 1.0);
+    s->tolC = tol * s->c * t1 * (mu_tot > 1.0 ? mu_tot : 1.0);
 
-    /* ---- inflow solve: root of r(C) = C - C_BE(lambda_i(C)) (see tail_rotor.h) */
-    double C = 0.0, lam = 0.0;
-    int it = 0, conv = 0;
-    if (k.N == 0.0) {
-        conv = 1;                  /* r(0) = 0: no thrust, no induced flow */
-    } else {
-        const double cN = k.c * k.N;
-        /* bracket r(lo) <= 0 <= r(hi) (r increasing): the end at 0 has r = -c N
-         * exactly (lambda_i(0) = 0); the end at c N is evaluated only when a
-         * regula-falsi step needs it (NAN until then) */
-        double lo = 0.0, hi = cN, r_lo = -cN, r_hi = NAN;
-        if (hi < lo) { lo = cN; hi = 0.0; r_lo = NAN; r_hi = -cN; }
-        /* start: the exact hover root of 2 lam|lam| = c (N - lam t1), as C */
-        {
-            double cn = k.c * t1;
-            double l0 = (-cn + sqrt(cn * cn + 8.0 * k.c * fabs(k.N))) / 4.0;
-            C = (k.N > 0.0) ? 2.0 * l0 * l0 : -2.0 * l0 * l0;
-            if (!(C > lo && C < hi)) C = 0.5 * (lo + hi);
-        }
-        double C_prev = NAN, r_prev = NAN, lam_e;
-        int side = 0;                              /* Illinois: end kept twice in a row */
-        for (it = 1; it <= max_iter; ++it) {
-            double r = tr_res(&k, C, &lam);
-            if (fabs(r) <= tolC) { conv = 1; break; }
-            if (r < 0.0) {
-                lo = C; r_lo = r;
-                if (side == -1) r_hi *= 0.5;
-                side = -1;
-            } else {
-                hi = C; r_hi = r;
-                if (side == 1) r_lo *= 0.5;
-                side = 1;
-            }
-            if (hi - lo <= 1e-3 * tolC) {
-                C = 0.5 * (lo + hi);
-                lam = tr_induced(&k, C);
-                conv = 1;
-                break;
-            }
-            if (it == max_iter) break;             /* keep the last evaluated iterate */
-            /* secant on the last two iterates where it stays in the bracket, else
-             * Illinois regula falsi on the bracket, and a bisection every 8th */
-            double cand;
-            if (isnan(r_prev))      /* first step: Newton with dlambda/dC ~ 0.75 lambda/C
-                                     * (0.5 in hover, 1 in fast flow) */
-                cand = C - r / (1.0 + k.c * t1 * 0.75 * lam / C);
-            else
-                cand = (r != r_prev) ? C - r * (C - C_prev) / (r - r_prev) : NAN;
-            if (!(cand > lo && cand < hi) || it % 8 == 0) {
-                if (isnan(r_lo)) r_lo = tr_res(&k, lo, &lam_e);
-                if (isnan(r_hi)) r_hi = tr_res(&k, hi, &lam_e);
-                cand = lo - r_lo * (hi - lo) / (r_hi - r_lo);
-                if (!(cand > lo && cand < hi) || it % 8 == 0) cand = 0.5 * (lo + hi);
-            }
-            C_prev = C;
-            r_prev = r;
-            C = cand;
-        }
+    /* ---- inflow solve: root of r(C) = C - C_BE(lambda_i(C)) (see tail_rotor.h),
+     * one lambda_i evaluation per hs_tail_rotor_advance */
+    s->C = 0.0;
+    s->lam = 0.0;
+    s->it = 0;
+    s->conv = 0;
+    s->side = 0;                                  /* Illinois: end kept twice in a row */
+    s->C_prev = s->r_prev = s->r = NAN;
+    if (s->N == 0.0) {
+        s->conv = 1;               /* r(0) = 0: no thrust, no induced flow */
+        return s->status = HS_OK;
     }
+    const double cN = s->c * s->N;
+    /* bracket r(lo) <= 0 <= r(hi) (r increasing): the end at 0 has r = -c N
+     * exactly (lambda_i(0) = 0); the end at c N is evaluated only when a
+     * regula-falsi step needs it (NAN until then) */
+    s->lo = 0.0; s->hi = cN; s->r_lo = -cN; s->r_hi = NAN;
+    if (s->hi < s->lo) { s->lo = cN; s->hi = 0.0; s->r_lo = NAN; s->r_hi = -cN; }
+    /* start: the exact hover root of 2 lam|lam| = c (N - lam t1), as C */
+    {
+        const double cn = s->c * t1;
+        const double l0 = (-cn + sqrt(cn * cn + 8.0 * s->c * fabs(s->N))) / 4.0;
+        s->C = (s->N > 0.0) ? 2.0 * l0 * l0 : -2.0 * l0 * l0;
+        if (!(s->C > s->lo && s->C < s->hi)) s->C = 0.5 * (s->lo + s->hi);
+    }
+    s->it = 1;
+    tr_request(s, TR_ITER, s->C);
+    return s->status = HS_OK;
+}
+
+int hs_tail_rotor_end(const hs_params_t *p, const hs_tr_solve_t *s, hs_tail_rotor_out_t *out)
+{
+    if (s->final) return s->status;   /* out was filled by hs_tail_rotor_begin */
+    const double a = s->a, sigma = s->sigma, B = s->B, A = s->A, R = s->R, G = s->G;
+    const double lam = s->lam;
+    const double r[3] = {p->x_TR, p->y_TR, p->z_TR};
+    const double tax[3] = {0.0, G * s->cc, -s->sc};
 
     /* ---- loads at lam */
-    const double lamTR = lam - mu_z;                               /* Eq. 77 */
-    const double CT = k.c * (k.N - lam * t1);                      /* blade element */
+    const double lamTR = lam - s->mu_z;                            /* Eq. 77 */
+    const double CT = s->c * (s->N - lam * s->t1);                 /* blade element */
     const double T = CT * A;
-    const double theta_eff = theta_p - k_cpl * T;                 /* Eq. 74 */
+    const double theta_eff = s->theta_p - s->k_cpl * T;            /* Eq. 74 */
     const double CQi = lamTR * 0.5 * a * sigma
                        * (theta_eff * B * B * B / 3.0 - 0.5 * lamTR * B * B);
-    const double CQ0 = sigma * p->CD_TR / 8.0 * (1.0 + 4.6 * mu2); /* Eq. 80 */
+    const double CQ0 = sigma * p->CD_TR / 8.0 * (1.0 + 4.6 * s->mu2); /* Eq. 80 */
     const double Q = (CQi + CQ0) * A * R;
 
     out->F_b[0] = 0.0;
@@ -224,22 +289,37 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     out->F_b[2] = tax[2] * T;
     /* r_TR x F_b + Q G t  (Eq. 80: (0, Q, 0) without cant) */
     out->M_b[0] = r[1] * out->F_b[2] - r[2] * out->F_b[1];
-    out->M_b[1] = r[2] * out->F_b[0] - r[0] * out->F_b[2] + Q * cc;
-    out->M_b[2] = r[0] * out->F_b[1] - r[1] * out->F_b[0] - G * sc * Q;
+    out->M_b[1] = r[2] * out->F_b[0] - r[0] * out->F_b[2] + Q * s->cc;
+    out->M_b[2] = r[0] * out->F_b[1] - r[1] * out->F_b[0] - G * s->sc * Q;
     out->thrust = T;
     out->torque = Q;
-    out->power = Q * Om;
+    out->power = Q * s->Om;
     out->lambda_dw = lam;
     out->lambda_TR = lamTR;
     out->theta_eff = theta_eff;
-    out->iterations = it;
-    out->converged = conv;
+    out->iterations = s->it;
+    out->converged = s->conv;
 
     if (!(isfinite(T) && isfinite(Q))) {
         zero_out(out);
         return HS_ENONFINITE;
     }
-    return conv ? HS_OK : HS_ENOCONV;
+    return s->conv ? HS_OK : HS_ENOCONV;
+}
+
+int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
+                     const double omega_b[3], double theta_TR, int max_iter, double tol,
+                     hs_tail_rotor_out_t *out)
+{
+    hs_tr_solve_t s;
+    const int st = hs_tail_rotor_begin(p, Omega_MR, V_air_b, omega_b, theta_TR, max_iter, tol,
+                                       &s, out);
+    if (s.final) return st;
+    /* induced inflow of thrust coefficient C: Johnson's empirical model (inflow.h),
+     * whose "climb" velocity is the hub's motion along the thrust, -mu_z */
+    while (s.pending != TR_DONE)
+        hs_tail_rotor_advance(&s, hs_inflow_lambda_emp(s.mu_xy, -s.mu_z, s.C_req));
+    return hs_tail_rotor_end(p, &s, out);
 }
 
 int hs_tail_rotor(const hs_params_t *p, double Omega_MR, const double V_air_b[3],

@@ -156,6 +156,35 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
                      const double omega_b[3], double theta_TR, int max_iter, double tol,
                      hs_tail_rotor_out_t *out);
 
+/* The same computation in three steps, so that a caller can evaluate the
+ * induced inflow of many tail rotors together (the batch's vector path):
+ *   st = hs_tail_rotor_begin(..., &s, out);       checks and set-up
+ *   while (s.pending)                              one lambda_i a step:
+ *       hs_tail_rotor_advance(&s, hs_inflow_lambda_emp(s.mu_xy, -s.mu_z, s.C_req));
+ *   st = hs_tail_rotor_end(p, &s, out);            the loads
+ * (when s.final is set after begin, out is already the result and st its
+ * status; end then returns that status and leaves out alone).  This is
+ * hs_tail_rotor_ex: the same arithmetic, the same bits. */
+typedef struct hs_tr_solve {
+    int pending;       /* nonzero while the solve waits for lambda_i at C_req */
+    double C_req;      /* thrust coefficient of the requested evaluation */
+    double mu_xy, mu_z;   /* its arguments: hs_inflow_lambda_emp(mu_xy, -mu_z, C_req) */
+    int final;         /* 1: out already holds the result (error, stopped rotor) */
+    int status;
+    /* residual constants and iteration state (tail_rotor.c) */
+    double c, t1, N, tolC;
+    double C, lo, hi, r_lo, r_hi, C_prev, r_prev, r, lam;
+    int side, it, conv, max_iter;
+    /* for the loads */
+    double a, sigma, B, R, A, k_cpl, theta_p, mu2, cc, sc, G, Om;
+} hs_tr_solve_t;
+
+int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
+                        const double omega_b[3], double theta_TR, int max_iter, double tol,
+                        hs_tr_solve_t *s, hs_tail_rotor_out_t *out);
+void hs_tail_rotor_advance(hs_tr_solve_t *s, double lambda_i);
+int hs_tail_rotor_end(const hs_params_t *p, const hs_tr_solve_t *s, hs_tail_rotor_out_t *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -442,21 +442,26 @@ def c_batch_exe(tmp_path_factory):
     return _c_batch_program(tmp_path_factory.mktemp("cbatch"), "test_batch")
 
 
-def test_the_vector_kernels_pieces_from_c(tmp_path):
+# -O3 as the package is built (meson's release buildtype): GCC vectorises the lane
+# loops only there, so the bit-for-bit checks run on that code as well
+@pytest.mark.parametrize("opt", ["-O2", "-O3"])
+def test_the_vector_kernels_pieces_from_c(tmp_path, opt):
     """tests/c/test_lanes.c: the vector kernels' own atan2 and log, the only arithmetic
     in which they differ from the scalar path, within a few ulp of libm's; their
-    linear solve equal to hs_dense_solve bit for bit on systems that pivot."""
+    linear solve equal to hs_dense_solve bit for bit on systems that pivot; their
+    induced inflow (the tail rotors') equal to hs_inflow_lambda_emp bit for bit."""
     import re
     import subprocess
 
     from cbuild import ROOT, build, core_sources
 
     _need_compiler()
-    exe = build(tmp_path / "test_lanes", core_sources() + [ROOT / "tests" / "c" / "test_lanes.c"])
+    exe = build(tmp_path / "test_lanes", core_sources() + [ROOT / "tests" / "c" / "test_lanes.c"],
+                extra_cflags=[opt])
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
-    assert m is not None and int(m.group(1)) == 8 and int(m.group(2)) == 0, proc.stdout
+    assert m is not None and int(m.group(1)) == 10 and int(m.group(2)) == 0, proc.stdout
 
 
 def test_c_batch_program(c_batch_exe):

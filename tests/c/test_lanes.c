@@ -7,7 +7,12 @@
  *   log of (and beyond);
  * - the lanes' linear solve (dense_solve_lanes.inc), every kernel this CPU
  *   runs, against hs_dense_solve bit for bit on random systems that need
- *   pivoting, with a singular lane flagged among regular ones.
+ *   pivoting, with a singular lane flagged among regular ones;
+ * - the lanes' induced inflow (inflow_lanes.inc), every kernel, against
+ *   hs_inflow_lambda_emp bit for bit: hover, climb, forward flight (the
+ *   lanes' own arithmetic), the vortex-ring state, windmill brake, zero
+ *   in-plane speed, zero and negative thrust and the far field (handed to
+ *   hs_inflow_lambda_emp), mixed in one call.
  * Built and run by tests/test_batch.py; prints the worst errors in ulp of the
  * libm value and "N passed, N failed"; exits non-zero on any failure.
  */
@@ -18,6 +23,7 @@
 
 #include "lanes.h"
 #include "dense_solve.h"
+#include "inflow.h"
 
 #include "check.h"
 
@@ -137,6 +143,42 @@ int main(void)
                 }
             }
     }
+    /* the lanes' induced inflow: mu, mu_z, C drawn so that Johnson's normalised
+     * speeds Vx = mu / lambda_h, Vz = mu_z / lambda_h cover every regime */
+    int inflow_same = 1, n_fast = 0, n_other = 0;
+    for (int kk = 0; kk < 3; ++kk) {
+        if (!hs_kernel_available(kernels[kk])) continue;
+        for (int rep = 0; rep < 4000; ++rep) {
+            double mu[HS_LANE_VEHICLES], mz[HS_LANE_VEHICLES], C[HS_LANE_VEHICLES];
+            double lam[HS_LANE_VEHICLES];
+            const int n = 1 + rep % HS_LANE_VEHICLES;
+            for (int l = 0; l < n; ++l) {
+                const double ct = 1e-4 + 0.02 * uniform();
+                const double lh = sqrt(0.5 * ct);
+                const int kind = (int)(uniform() * 8.0);
+                double vx = 3.0 * uniform(), vz = 6.0 * uniform() - 4.0;
+                if (kind == 0) vx = 0.0;                       /* axial flow */
+                if (kind == 1) vx *= 1e-4;                      /* hover */
+                if (kind == 2) { vx *= 3e4; vz *= 3e4; }        /* far field */
+                if (kind == 3) vz = -0.2 + 0.4 * uniform();     /* around VzD */
+                mu[l] = (uniform() < 0.5 ? -1.0 : 1.0) * vx * lh;
+                mz[l] = vz * lh;
+                C[l] = kind == 4 ? 0.0 : (kind == 5 ? -ct : ct);
+                const double Vz = (C[l] < 0.0 ? -mz[l] : mz[l]) / lh;
+                if (C[l] != 0.0 && vx != 0.0 && vx < 1e4 && (Vz >= 0.0 || vx >= 0.95 || Vz >= -0.2))
+                    ++n_fast;
+                else
+                    ++n_other;
+            }
+            hs_lambda_emp_lanes(kernels[kk], n, mu, mz, C, lam);
+            for (int l = 0; l < n; ++l) {
+                const double ref = hs_inflow_lambda_emp(mu[l], mz[l], C[l]);
+                inflow_same &= memcmp(&ref, &lam[l], sizeof ref) == 0;
+            }
+        }
+    }
+    CHECK(n_fast > 10000 && n_other > 10000, "the inflow cases cover the lanes' and the other regimes");
+    CHECK(inflow_same, "lanes' inflow == hs_inflow_lambda_emp bit for bit, every kernel");
     CHECK(swaps > 100, "the random systems pivot");
     CHECK(same, "lanes' solve == hs_dense_solve bit for bit, every kernel");
     CHECK(singular_ok, "a singular lane flagged, its neighbours solved");

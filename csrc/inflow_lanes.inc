@@ -1,0 +1,146 @@
+/* inflow_lanes.inc - hs_inflow_lambda_emp for many arguments at once, the
+ * body included by lanes.c once per instruction set with
+ *   HS_KATTR  the function attribute (a target() attribute, or empty)
+ *   HS_KSUF   the suffix of this variant's function names
+ *
+ * In the regime where Johnson's model is momentum theory's normal-state
+ * root (hover, climb, forward flight: Vz >= 0, Vx >= VxM or Vz >= VzD, away
+ * from the far field and from Vx = 0) every lane runs the arithmetic of
+ * hs_inflow_vt_eff, hs_inflow_johnson, jb_baseline and mt_root (inflow.c)
+ * operation for operation, the Newton iterations of all lanes together
+ * (their divisions overlap instead of waiting on one another), so the
+ * result is that function's, bit for bit.  Any other lane (vortex-ring
+ * state, windmill branch, Vx = 0, far field, zero thrust) is evaluated by
+ * hs_inflow_lambda_emp itself.  Keep the two in step: tests/c/test_lanes.c
+ * compares them bit for bit. */
+
+#define HS_KCAT2(a, b) a##b
+#define HS_KCAT(a, b) HS_KCAT2(a, b)
+#define HS_KFN(f) HS_KCAT(f, HS_KSUF)
+
+static HS_KATTR void HS_KFN(lambda_emp_lanes)(int n, const double *mu, const double *mu_z,
+                                              const double *C, double *lam)
+{
+    /* flags combined with & and |, values chosen with selects: the loops have
+     * no branch and vectorise */
+    _Alignas(64) double Vx[HS_LANE_VEHICLES], Vz[HS_LANE_VEHICLES], lh[HS_LANE_VEHICLES];
+    _Alignas(64) double x[HS_LANE_VEHICLES], lo[HS_LANE_VEHICLES], hi[HS_LANE_VEHICLES];
+    _Alignas(64) double sp[HS_LANE_VEHICLES], v[HS_LANE_VEHICLES];
+    _Alignas(64) double act[HS_LANE_VEHICLES], pol[HS_LANE_VEHICLES];
+    _Alignas(64) int64_t fast[HS_LANE_VEHICLES];
+    const double VXM = HS_J05_VXM, VZD = HS_J05_VZD;
+    if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;   /* the caller's batches are that size */
+    int64_t any = 0;
+    for (int l = 0; l < n; ++l) {
+        /* hs_inflow_vt_eff's arguments */
+        const double m = fabs(mu[l]);
+        const double lhl = sqrt(0.5 * fabs(C[l]));
+        const double mz = (C[l] < 0.0) ? -mu_z[l] : mu_z[l];
+        const double L = 1.0e4 * lhl, az = fabs(mz);
+        const int64_t far = (m > L) | (az > L) | (m * m + az * az > L * L);
+        const double ilh = lhl > 0.0 ? lhl : 1.0;
+        const double vx = m / ilh, vz = mz / ilh;   /* hs_inflow_johnson(m / lh, mz / lh) */
+        /* mt_root's own exits: Vx = 0 (closed form), |(Vx, Vz)| > 1e4 on the
+         * small-root side, > 1e50 */
+        const double avz = fabs(vz);
+        const int64_t S4 = (vx > 1.0e4) | (avz > 1.0e4) | (vx * vx + avz * avz > 1.0e8);
+        const int64_t small = (vz >= 0.0) | (8.0 * vx * vx >= vz * vz);
+        const int64_t S50 = (vx > 1.0e50) | (avz > 1.0e50) | (vx * vx + avz * avz > 1.0e100);
+        const int64_t normal = (vz >= 0.0) | (vx >= VXM) | (vz >= VZD);   /* no bridge, no VRS */
+        const int64_t f = (lhl > 0.0) & (far == 0) & (vx != 0.0) & ((S4 & small) == 0)
+                          & (S50 == 0) & normal & (m == m) & (mz == mz);
+        fast[l] = f;
+        any |= f;
+        Vx[l] = vx;
+        Vz[l] = vz;
+        lh[l] = lhl;
+    }
+    if (any) {
+        /* mt_root(Vx, Vz, largest = 1): the bracket and the start */
+        for (int l = 0; l < n; ++l) {
+            const double vx = Vx[l], vz = Vz[l];
+            double lol = 0.0;
+            double hil = fmax(1.0, 1.0 - vz);
+            const double disc = vz * vz - 8.0 * vx * vx;
+            const int64_t three = (vz < 0.0) & (disc > 0.0);
+            const double sq = sqrt(three ? disc : 0.0);
+            const double v1 = 0.25 * (-3.0 * vz - sq);
+            const double v2 = 0.25 * (-3.0 * vz + sq);
+            const double u2 = vz + v2;
+            const int64_t low_ok = v2 * v2 * (vx * vx + u2 * u2) <= 1.0;   /* mt_h(v2) <= 1 */
+            lol = (three & low_ok) ? v2 : lol;
+            hil = (three & (low_ok == 0)) ? v1 : hil;
+            const double w = 1.0 / (vx > 0.0 ? vx : 1.0);
+            hil = ((w > lol) & (w < hil)) ? w : hil;
+            const double hz = 0.5 * vz, rt = sqrt(1.0 + hz * hz);
+            const double v_ax = (vz >= 0.0) ? 1.0 / (hz + rt) : -hz + rt;
+            x[l] = ((v_ax > lol) & (v_ax < hil)) ? v_ax : hil;
+            lo[l] = lol;
+            hi[l] = hil;
+            sp[l] = HUGE_VAL;
+            pol[l] = 0.0;
+            act[l] = fast[l] ? 1.0 : 0.0;
+            v[l] = 1.0;
+        }
+        /* the safeguarded Newton iterations, every lane to its own exit (the
+         * flags act and pol as doubles 0 or 1, the test for lanes left in a
+         * loop of its own: otherwise GCC does not vectorise the loop) */
+        for (int it = 0; it < 200; ++it) {
+            for (int l = 0; l < n; ++l) {
+                const double vx = Vx[l], vz = Vz[l], xl = x[l];
+                const double u = vz + xl;
+                const double f = xl * xl * (vx * vx + u * u) - 1.0;
+                const int a0 = act[l] != 0.0;
+                const int exit0 = f == 0.0;                       /* return x */
+                const double lol = f < 0.0 ? xl : lo[l];
+                const double hil = f < 0.0 ? hi[l] : xl;
+                const double df = 2.0 * xl * (vx * vx + 2.0 * xl * xl + 3.0 * vz * xl + vz * vz);
+                const double q = f / (df > 0.0 ? df : 1.0);
+                const double xq = xl - q;
+                /* mt_root's xn = df > 0 ? x - f/df : NAN enters only through
+                 * `newton`, and a NAN is never inside the bracket; nor is 1e300
+                 * (hi <= max(1, 1 - Vz) < 1e5 on these lanes), which stands in
+                 * for it here: GCC vectorises the loop with neither a NAN nor
+                 * an infinity in this select */
+                const double xd = (df > 0.0) ? xq : 1e300;
+                const int newton = (xd > lol) & (xd < hil);
+                const int exit1 = pol[l] != 0.0;                  /* return newton ? xn : x */
+                const double r1 = newton ? xq : xl;
+                const double mid = 0.5 * (lol + hil);
+                const double xn = newton ? xq : mid;
+                const double step = fabs(xn - xl);
+                const int exit2 = (step <= 1.0e-15 * xn) | (hil - lol <= 1.0e-15 * hil);
+                const int polish = newton & (step <= 1.0e-6 * xn) & (step <= 1.0e-2 * sp[l]);
+                /* the first exit that applies, as in mt_root's loop */
+                double res = exit2 ? xn : 1.0;
+                res = exit1 ? r1 : res;
+                res = exit0 ? xl : res;
+                const int done = exit0 | exit1 | exit2;
+                const int fin = a0 & done, cont = a0 & !done;
+                v[l] = fin ? res : v[l];
+                lo[l] = cont ? lol : lo[l];
+                hi[l] = cont ? hil : hi[l];
+                pol[l] = cont ? (polish ? 1.0 : 0.0) : pol[l];
+                sp[l] = cont ? (newton ? step : HUGE_VAL) : sp[l];
+                x[l] = cont ? xn : xl;
+                act[l] = cont ? 1.0 : 0.0;
+            }
+            int left = 0;
+            for (int l = 0; l < n; ++l) left |= act[l] != 0.0;
+            if (!left) break;
+        }
+        /* lanes still iterating after 200 steps: mt_root returns x */
+        for (int l = 0; l < n; ++l) v[l] = act[l] != 0.0 ? x[l] : v[l];
+    }
+    for (int l = 0; l < n; ++l) {
+        /* hs_inflow_vt_eff: lh / J floored; hs_inflow_lambda_emp: C / (2 V_T,eff) */
+        const double vt = fmax(lh[l] / v[l], HS_INFLOW_V_MIN);
+        lam[l] = C[l] / (2.0 * vt);
+    }
+    for (int l = 0; l < n; ++l)
+        if (!fast[l]) lam[l] = hs_inflow_lambda_emp(mu[l], mu_z[l], C[l]);
+}
+
+#undef HS_KFN
+#undef HS_KCAT
+#undef HS_KCAT2
