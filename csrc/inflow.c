@@ -46,6 +46,14 @@ static const double J_VXM = HS_J05_VXM;
  * once Vx > 0.62 (checked numerically), so it is unambiguous on the blend. */
 static const double J_BLEND0 = 0.9;
 
+/* |(a, b)|: sqrt(a^2 + b^2) where neither square can overflow or underflow
+ * (within an ulp of hypot, and several times cheaper), hypot elsewhere. */
+static inline double norm2(double a, double b)
+{
+    const double x = fabs(a), y = fabs(b), big = x > y ? x : y;
+    return (big < 1.0e150 && big > 1.0e-150) ? sqrt(x * x + y * y) : hypot(a, b);
+}
+
 static double mt_h(double v, double Vx, double Vz)
 {
     double u = Vz + v;
@@ -374,7 +382,7 @@ double hs_inflow_johnson(double Vx, double Vz)
 double hs_inflow_wake_skew(double mu, double lambda)
 {
     double m = fabs(mu), l = fabs(lambda);
-    double V = hypot(m, l);
+    double V = norm2(m, l);
     double den = l + fmax(V, HS_INFLOW_V_MIN);
     return m / den;
 }
@@ -413,7 +421,7 @@ void hs_inflow_M(double M[3])
 
 double hs_inflow_vt(double mu, double lambda)
 {
-    return fmax(hypot(mu, lambda), HS_INFLOW_V_MIN);
+    return fmax(norm2(mu, lambda), HS_INFLOW_V_MIN);
 }
 
 /* [PH88]: V_M = (mu^2 + lambda (lambda + lambda_m)) / V_T, lambda_m = lambda_0. */
@@ -458,7 +466,7 @@ double hs_inflow_vm(double mu, double lambda, double lambda_0, double V_T)
  */
 double hs_inflow_vm_harmonic(double V_M, double lambda_s, double lambda_c)
 {
-    return hypot(V_M, HS_INFLOW_K_CYC * hypot(lambda_s, lambda_c));
+    return norm2(V_M, HS_INFLOW_K_CYC * norm2(lambda_s, lambda_c));
 }
 
 /* Johnson embedding (MODEL_NOTES, "Use in Pitt-Peters", an inference): the
@@ -574,7 +582,7 @@ int hs_inflow_pp_rhs(const double lambda[3], double mu, double mu_z,
 static void psi0_cs(double mu_x, double mu_y, int Gamma, double *c, double *s)
 {
     double g = (Gamma >= 0) ? 1.0 : -1.0;
-    double m = hypot(mu_x, mu_y);
+    double m = norm2(mu_x, mu_y);
     if (!(m > 0.0) || !isfinite(m)) {
         *c = 1.0;
         *s = 0.0;
