@@ -822,10 +822,14 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
      * every element.  The matrix is the vehicle's mass matrix, symmetric up to the
      * rows replaced below by known accelerations. */
     const int n = 7 + 2 * nb;
-    double A[HS_NZ_MAX * HS_NZ_MAX], z[HS_NZ_MAX];
-    memset(A, 0, (size_t)(n * n) * sizeof *A);
+    double A_own[HS_NZ_MAX * HS_NZ_MAX], z[HS_NZ_MAX];
+    /* the matrix goes straight into the caller's (zeroed, strided) storage
+     * when it solves, else into A_own */
+    double *const A = defer != NULL ? defer->A : A_own;
+    const size_t sA = defer != NULL ? defer->stride : 1;
+    if (defer == NULL) memset(A_own, 0, (size_t)(n * n) * sizeof *A_own);
     memset(z, 0, (size_t)n * sizeof *z);
-#define AA(i, j) A[(i) * n + (j)]
+#define AA(i, j) A[(size_t)((i) * n + (j)) * sA]
     const double mB = d->mass_body;
     double wV[3], wc[3], wwc[3], IBw[3], wIBw[3], cwV[3];
     hs_cross(om, V, wV);
@@ -931,7 +935,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     /* the rotor row before it is replaced: the drive torque it takes, for the loads */
     double rot_row[HS_NZ_MAX];
     const double rot_rhs = z[Z_OMEGA] - Q_drive;
-    for (int j = 0; j < n; ++j) rot_row[j] = A[Z_OMEGA * n + j];
+    for (int j = 0; j < n; ++j) rot_row[j] = AA(Z_OMEGA, j);
     /* rows replaced by known accelerations */
     if (!omega_free) {   /* governed: the relative rotor speed is held */
         for (int j = 0; j < n; ++j) AA(Z_OMEGA, j) = 0.0;
@@ -955,11 +959,10 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 #undef AA
     if (defer != NULL) {   /* the caller solves (the vector path) and calls hs_main_rotor_apply */
         defer->n = n;
-        for (int i = 0; i < n * n; ++i) defer->A[(size_t)i * defer->stride] = A[i];
         for (int i = 0; i < n; ++i) defer->z[(size_t)i * defer->stride] = z[i];
         return HS_OK;
     }
-    st = hs_dense_solve(n, A, z);
+    st = hs_dense_solve(n, A_own, z);
     if (st != HS_OK) return st;
     hs_main_rotor_apply(m, w, z, xdot);
 

@@ -111,7 +111,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 
 /* The vector path's split of hs_main_rotor_eval: with defer != NULL (and
  * loads NULL) it stops before the solve and leaves the system A z = b in
- * defer; the caller solves it (z receives the accelerations) and
+ * defer (A assembled in place: its n x n entries at stride `stride` must be
+ * zero on entry); the caller solves it (z receives the accelerations) and
  * hs_main_rotor_apply writes them into xdot, as hs_main_rotor_eval would. */
 void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot);
 

@@ -482,8 +482,11 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     const int tr_on = (m->opt.components & HS_COMP_TAIL_ROTOR) != 0;
     int tr_status[HS_LANE_VEHICLES];
     if (tr_on) block_tail_rotors(m, kernel, bwp, nv, x, in, status, done, tr_status);
-    /* the rest up to the coupled solve; the systems gathered into the solver's lanes */
+    /* the rest up to the coupled solve; the systems assembled in the solver's
+     * lanes, which start zeroed (hs_main_rotor_eval adds into them) */
     S->nl = 0;
+    const int nz = 7 + 2 * nb;
+    memset(S->A, 0, (size_t)(nz * nz) * HS_LANE_VEHICLES * sizeof *S->A);
     for (int v = 0; v < nv; ++v) {
         if (status[v] != HS_OK || done[v]) continue;
         if (aero_on)
@@ -496,7 +499,10 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
                              tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK);
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
         status[v] = st;
-        if (st != HS_OK) continue;
+        if (st != HS_OK) {   /* lane l is the next vehicle's: zero what may have been added */
+            for (int i = 0; i < nz * nz; ++i) S->A[(size_t)i * HS_LANE_VEHICLES + l] = 0.0;
+            continue;
+        }
         S->n = sy.n;   /* one model: the same size for every vehicle */
         slot[v] = S->nl++;
     }
