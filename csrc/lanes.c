@@ -32,6 +32,7 @@
 #include "blade_element_lanes.inc"
 #include "dense_solve_lanes.inc"
 #include "inflow_lanes.inc"
+#include "trig_lanes.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 
@@ -41,6 +42,7 @@
 #include "blade_element_lanes.inc"
 #include "dense_solve_lanes.inc"
 #include "inflow_lanes.inc"
+#include "trig_lanes.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 
@@ -49,6 +51,7 @@
 #include "blade_element_lanes.inc"
 #include "dense_solve_lanes.inc"
 #include "inflow_lanes.inc"
+#include "trig_lanes.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 #endif
@@ -164,6 +167,23 @@ void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z
 #endif
     default:
         lambda_emp_lanes_generic(n, mu, mu_z, C, lam);
+        return;
+    }
+}
+
+void hs_sincos_lanes(int kernel, int n, const double *x, double *s, double *c)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        sincos_lanes_avx512(n, x, s, c);
+        return;
+    case HS_KERNEL_AVX2:
+        sincos_lanes_avx2(n, x, s, c);
+        return;
+#endif
+    default:
+        sincos_lanes_generic(n, x, s, c);
         return;
     }
 }

@@ -13,7 +13,9 @@
  *   (dense_solve_lanes.inc), bit for bit hs_dense_solve's;
  * - Johnson's induced inflow, hs_inflow_lambda_emp, of the tail rotors of the
  *   block, one evaluation of each vehicle's inflow solve at a time
- *   (inflow_lanes.inc), bit for bit hs_inflow_lambda_emp's.
+ *   (inflow_lanes.inc), bit for bit hs_inflow_lambda_emp's;
+ * - the sines and cosines of the blades' angles (trig_lanes.inc), within 2
+ *   ulp of libm's.
  *
  * Each kernel is compiled for several instruction sets and one is picked at
  * run time (enum hs_kernel in helisim.h).  Every variant gives the same
@@ -76,6 +78,11 @@ void hs_be_lanes_eval(const hs_model_t *m, int kernel, hs_be_lanes_t *L);
  * HS_LANE_VEHICLES, bit for bit, with kernel (resolved, not SCALAR). */
 void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z,
                          const double *C, double *lam);
+
+/* s[l], c[l] = sin x[l], cos x[l] for l < n (any n), within 2 ulp of libm
+ * (measured; trig_lanes.inc), the same bits with every kernel (resolved, not
+ * SCALAR). */
+void hs_sincos_lanes(int kernel, int n, const double *x, double *s, double *c);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);

@@ -167,21 +167,38 @@ static double blade_pitch(const hs_params_t *p, const double *u, double psi, dou
          - p->K_theta_beta * beta - p->K_theta_zeta * zeta;
 }
 
+double hs_blade_azimuth(const hs_model_t *m, const double *x, int k)
+{
+    return x[HS_PSI_ROTOR] + 2.0 * PI * (double)k / (double)m->p.N_b;
+}
+
+void hs_blade_angles(const hs_model_t *m, const double *x, const double controls[HS_NU], int k,
+                     double psi, double s_psi, double c_psi, double ang[3])
+{
+    const hs_params_t *p = &m->p;
+    const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
+    const double beta_s = x[o + HS_BL_BETA], zeta = x[o + HS_BL_ZETA];
+    ang[0] = blade_pitch(p, controls, psi, s_psi, c_psi, beta_s, zeta);
+    /* precone: the flap state is the deflection from the preconed position, on which
+     * the hinge spring acts (and the pitch-flap coupling); the geometry (Eq. 9) sees
+     * the geometric flap angle beta_P + beta */
+    ang[1] = beta_s + p->beta_P;
+    ang[2] = zeta;
+}
+
 void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
                       int k, hs_blade_kin_t *kin, hs_fl_trig_t *sc)
 {
     const hs_params_t *p = &m->p;
     const double G = (double)p->Gamma;
     const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
-    const double beta_s = x[o + HS_BL_BETA], zeta = x[o + HS_BL_ZETA];
-    /* precone: the flap state is the deflection from the preconed position, on which
-     * the hinge spring acts (and the pitch-flap coupling); the geometry (Eq. 9) sees
-     * the geometric flap angle beta_P + beta */
-    const double beta = beta_s + p->beta_P;
     const double bd = x[o + HS_BL_BETA_DOT], zd = x[o + HS_BL_ZETA_DOT];
-    const double psi = x[HS_PSI_ROTOR] + 2.0 * PI * (double)k / (double)p->N_b;
-    const double sp = sin(psi), cp = cos(psi);
-    const double theta = blade_pitch(p, env->controls, psi, sp, cp, beta_s, zeta);
+    const double psi = hs_blade_azimuth(m, x, k);
+    const hs_fl_trig_t *pre = env->trig_pre != NULL ? &env->trig_pre[k] : NULL;
+    const double sp = pre ? pre->s_psi : sin(psi), cp = pre ? pre->c_psi : cos(psi);
+    double ang[3];
+    hs_blade_angles(m, x, env->controls, k, psi, sp, cp, ang);
+    const double theta = ang[0], beta = ang[1], zeta = ang[2];
     kin->psi = psi;
     kin->theta = theta;
     kin->beta = beta;
@@ -189,8 +206,16 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
     kin->beta_dot = bd;
     kin->zeta_dot = zd;
 
-    const double st = sin(theta), ct = cos(theta);
-    const double sz = sin(zeta), cz = cos(zeta), sb = sin(beta), cb = cos(beta);
+    double st, ct, sz, cz, sb, cb;
+    if (pre != NULL) {
+        st = pre->s_theta; ct = pre->c_theta;
+        sz = pre->s_zeta; cz = pre->c_zeta;
+        sb = pre->s_beta; cb = pre->c_beta;
+    } else {
+        st = sin(theta); ct = cos(theta);
+        sz = sin(zeta); cz = cos(zeta);
+        sb = sin(beta); cb = cos(beta);
+    }
     /* the same angles as the generated flap-lag code's input (fill_flaplag_in) */
     sc->s_psi = sp;
     sc->c_psi = cp;
@@ -566,7 +591,8 @@ void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_inp
 }
 
 int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
-                        const double controls[HS_NU], hs_rotor_work_t *w)
+                        const double controls[HS_NU], const hs_fl_trig_t *trig_pre,
+                        hs_rotor_work_t *w)
 {
     const hs_params_t *p = &m->p;
     const unsigned comp = m->opt.components;
@@ -576,6 +602,7 @@ int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *
     hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
     rotor_env(m, x, in, w->att.T, envp);
     envp->controls = controls;
+    envp->trig_pre = trig_pre;
 #define env (*envp)
     hs_blade_kin_t *kin = w->kin;
     for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &kin[k], &w->trig[k]);
@@ -637,7 +664,7 @@ void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w)
 int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
                        const double controls[HS_NU], hs_rotor_work_t *w)
 {
-    const int st = hs_main_rotor_begin(m, x, in, controls, w);
+    const int st = hs_main_rotor_begin(m, x, in, controls, NULL, w);
     if (st != HS_OK) return st;
     hs_main_rotor_blades(m, w);
     hs_main_rotor_end(m, w);

@@ -19,6 +19,9 @@ typedef struct hs_rotor_env {
     double lambda[3];           /* inflow (lambda_0, lambda_s, lambda_c) in hub axes [-] */
     const double *controls;     /* theta_0, theta_1c, theta_1s (theta_TR unused) [rad] */
     double r_H[3];              /* hub position wrt the CG in F_HB [m] */
+    const hs_fl_trig_t *trig_pre;   /* sines and cosines of the blades' angles (of
+                                       hs_blade_angles), given by the vector path;
+                                       NULL: computed with libm */
 } hs_rotor_env_t;
 
 /* Aerodynamic loads of one blade (Eqs. 51-59, 66). */
@@ -73,7 +76,17 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
  * aerodynamics is switched off: hs_main_rotor_aero_on);
  * end: the rotor's aerodynamic sums, gravity forces, torque and power. */
 int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
-                        const double controls[HS_NU], hs_rotor_work_t *w);
+                        const double controls[HS_NU], const hs_fl_trig_t *trig_pre,
+                        hs_rotor_work_t *w);
+
+/* The angles of blade k that hs_blade_kin_env takes the sines and cosines of:
+ * hs_blade_azimuth its azimuth psi; hs_blade_angles, given psi and its sine
+ * and cosine, ang = (theta, beta, zeta): pitch (Eq. 23 with the swashplate
+ * phase and the pitch-flap and pitch-lag couplings), geometric flap angle
+ * and lag angle [rad]. */
+double hs_blade_azimuth(const hs_model_t *m, const double *x, int k);
+void hs_blade_angles(const hs_model_t *m, const double *x, const double controls[HS_NU], int k,
+                     double psi, double s_psi, double c_psi, double ang[3]);
 int hs_main_rotor_aero_on(const hs_model_t *m);
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);

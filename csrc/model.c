@@ -233,10 +233,11 @@ typedef struct eval_work {
     hs_rotor_work_t w;     /* the main rotor's phase 1 */
 } eval_work_t;
 
-/* evaluate() in two parts around the main rotor's blade aerodynamics, which
- * the vector path evaluates for many vehicles at once (hs_derivative_block).
- * eval_begin: actuators and the main rotor up to its blades' aerodynamics;
- * *done = 1 when the derivative is already complete (the rigid body alone). */
+/* evaluate() in parts around the main rotor's blade aerodynamics, which the
+ * vector path evaluates for many vehicles at once (hs_derivative_block).
+ * eval_begin: the actuators; *done = 1 when the derivative is already
+ * complete (the rigid body alone).  Then hs_main_rotor_begin (the main rotor
+ * up to its blades' aerodynamics), the blades, and eval_finish. */
 static int eval_begin(const hs_model_t *m, const double *x, const hs_input_t *in, double *xdot,
                       const hs_loads_t *loads, eval_work_t *e, int *done)
 {
@@ -267,8 +268,7 @@ static int eval_begin(const hs_model_t *m, const double *x, const hs_input_t *in
         return st;
     }
 
-    /* main rotor, phase 1 (loads that do not depend on accelerations): up to the blades */
-    return hs_main_rotor_begin(m, x, in, pos, &e->w);
+    return HS_OK;   /* the caller goes on with hs_main_rotor_begin */
 }
 
 /* The vehicle's velocity relative to the air in body axes (Eqs. 51, 81),
@@ -387,8 +387,11 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
     (void)t;   /* the model is autonomous: time enters through the inputs */
     eval_work_t e;
     int done;
-    const int st = eval_begin(m, x, in, xdot, loads, &e, &done);
+    int st = eval_begin(m, x, in, xdot, loads, &e, &done);
     if (st != HS_OK || done) return st;
+    /* main rotor, phase 1 (loads that do not depend on accelerations): up to the blades */
+    st = hs_main_rotor_begin(m, x, in, e.pos, NULL, &e.w);
+    if (st != HS_OK) return st;
     hs_main_rotor_blades(m, &e.w);
     return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK);
 }
@@ -401,7 +404,48 @@ struct hs_block_work {
     hs_lu_lanes_t S;
     hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
+    hs_fl_trig_t trig[HS_LANE_VEHICLES][HS_MAX_BLADES];   /* the blades' sines, cosines */
+    double ang[3 * HS_LANES_MAX], sa[3 * HS_LANES_MAX], ca[3 * HS_LANES_MAX];
 };
+
+/* The sines and cosines of the blade angles of the vehicles [0, nv) that go
+ * on (status HS_OK, not done) into bw->trig, by the lanes' sincos: first the
+ * azimuths, then the pitch (which depends on them), flap and lag angles. */
+static void block_blade_trig(const hs_model_t *m, int kernel, hs_block_work_t *bw, int nv,
+                             const double *const *x, const int *status, const int *done)
+{
+    const int nb = m->p.N_b;
+    int na = 0;
+    for (int v = 0; v < nv; ++v)
+        if (status[v] == HS_OK && !done[v])
+            for (int k = 0; k < nb; ++k) bw->ang[na++] = hs_blade_azimuth(m, x[v], k);
+    if (na == 0) return;
+    hs_sincos_lanes(kernel, na, bw->ang, bw->sa, bw->ca);
+    double psi[HS_LANES_MAX], sp[HS_LANES_MAX], cp[HS_LANES_MAX];
+    memcpy(psi, bw->ang, (size_t)na * sizeof *psi);
+    memcpy(sp, bw->sa, (size_t)na * sizeof *sp);
+    memcpy(cp, bw->ca, (size_t)na * sizeof *cp);
+    int j = 0;
+    for (int v = 0; v < nv; ++v)
+        if (status[v] == HS_OK && !done[v])
+            for (int k = 0; k < nb; ++k, ++j)
+                hs_blade_angles(m, x[v], bw->e[v].pos, k, psi[j], sp[j], cp[j], bw->ang + 3 * j);
+    hs_sincos_lanes(kernel, 3 * na, bw->ang, bw->sa, bw->ca);
+    j = 0;
+    for (int v = 0; v < nv; ++v)
+        if (status[v] == HS_OK && !done[v])
+            for (int k = 0; k < nb; ++k, ++j) {
+                hs_fl_trig_t *t = &bw->trig[v][k];
+                t->s_psi = sp[j];
+                t->c_psi = cp[j];
+                t->s_theta = bw->sa[3 * j];
+                t->c_theta = bw->ca[3 * j];
+                t->s_beta = bw->sa[3 * j + 1];
+                t->c_beta = bw->ca[3 * j + 1];
+                t->s_zeta = bw->sa[3 * j + 2];
+                t->c_zeta = bw->ca[3 * j + 2];
+            }
+}
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
  * done, as hs_tail_rotor computes them (bit for bit): each vehicle's inflow
@@ -469,7 +513,16 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         else if ((st = eval_begin(m, x[v], in[v], xdot[v], NULL, &e[v], &done[v])) == HS_ENONFINITE)
             st = HS_EDIVERGED;   /* computed, not an input: as hs_model_evaluate */
         status[v] = st;
-        if (st != HS_OK || done[v]) continue;
+    }
+    /* the main rotor's phase 1, with the sines and cosines of the blade angles
+     * of the whole block from the lanes */
+    block_blade_trig(m, kernel, bwp, nv, x, status, done);
+    for (int v = 0; v < nv; ++v) {
+        if (status[v] != HS_OK || done[v]) continue;
+        int st = hs_main_rotor_begin(m, x[v], in[v], e[v].pos, bw.trig[v], &e[v].w);
+        if (st == HS_ENONFINITE) st = HS_EDIVERGED;
+        status[v] = st;
+        if (st != HS_OK) continue;
         if (aero_on) {
             lane0[v] = L->n;
             for (int k = 0; k < nb; ++k, ++L->n)
