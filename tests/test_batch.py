@@ -109,10 +109,11 @@ def test_vector_kernels_match_single_vehicle_steps_over_a_revolution(heli):
             b.step(u, 24 * revs, wind=wind, force=force, moment=moment, engine_failed=failed)
             assert np.all(b.status == 0)
             err = np.max(np.abs(b.state - ref) / scale)
-            # measured: 2e-14 after one revolution, 1.4e-13 after ten.  The kernel's atan2
-            # and log are within a few ulp (1e-15 relative) of libm's; the flight amplifies
-            # that difference (its states grow on the unstable hover modes), so the bound
-            # grows with time: 1e-11 per revolution leaves a factor of 500 or more.
+            # measured: 1.9e-14 after one revolution, 2.8e-13 after ten.  The kernel's
+            # atan2, log, sin and cos are within a few ulp (1e-15 relative) of libm's; the
+            # flight amplifies that difference (its states grow on the unstable hover
+            # modes), so the bound grows with time: 1e-11 per revolution leaves a factor
+            # of 360 or more.
             assert err < VECTOR_TOL * revs, (kernel, revs, err)
             assert err > 0.0 or kernel == "scalar"   # it is a different computation
             if first is None:
@@ -558,7 +559,7 @@ def test_periodic_averages_on_the_vector_path(heli):
         xdot, power, st = b._b.periodic_average(u, 2, True)
         assert np.all(st == 0)
         err = np.max(np.abs(xdot - ref) / (1.0 + np.abs(ref)))
-        # measured 1.2e-11: three revolutions of the held RK4 (states within 1e-13, see
+        # measured 6.6e-13: three revolutions of the held RK4 (states within 1e-13, see
         # test_vector_kernels_match_single_vehicle_steps_over_a_revolution), whose averaged
         # derivatives amplify the state differences by the blades' stiffness (Omega^2 ~ 2e4);
         # 1e-9 leaves a factor of about 100
