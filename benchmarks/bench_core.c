@@ -127,6 +127,35 @@ static int count_only(const hs_params_t *p, long n, int steps)
     return 0;
 }
 
+/* n RK4 steps of a batch of 64 vehicles at the hover trim on one thread with
+ * the widest vector kernel this CPU (or valgrind's emulation of it) runs:
+ * for callgrind, per vehicle-step the vector path's instructions. */
+static int count_batch(const hs_params_t *p, long n)
+{
+    enum { NV = 64 };
+    hs_model_t *m = NULL;
+    if (hs_model_create(p, NULL, &m, NULL, 0) != HS_OK) return 1;
+    double x[HS_NX_MAX];
+    hs_input_t in;
+    hover_trim(m, x, &in);
+    hs_batch_t *b = NULL;
+    if (hs_batch_create(m, NV, 1, &b) != HS_OK) return 1;
+    if (hs_batch_set_kernel(b, HS_KERNEL_AUTO) != HS_OK) return 1;
+    double U[NV * HS_NU];
+    for (int i = 0; i < NV; ++i) {
+        hs_batch_reset(b, i, x, 0.0);
+        for (int j = 0; j < HS_NU; ++j) U[i * HS_NU + j] = in.controls[j];
+    }
+    int failed = 0;
+    for (long i = 0; i < n; ++i)
+        hs_batch_step(b, U, NULL, NULL, NULL, NULL, NULL, 0.0, 1, &failed);
+    printf("{\"n\": %ld, \"kernel\": \"%s\", \"failed\": %d}\n", n,
+           hs_kernel_name(hs_batch_kernel(b)), failed);
+    hs_batch_free(b);
+    hs_model_free(m);
+    return failed != 0;
+}
+
 int main(int argc, char **argv)
 {
     long n = argc > 1 ? atol(argv[1]) : 40000;
@@ -135,6 +164,7 @@ int main(int argc, char **argv)
     if (argc > 2 && strcmp(argv[2], "count-derivative") == 0) return count_only(&p, n, 0);
     if (argc > 2 && strcmp(argv[2], "count-step") == 0) return count_only(&p, n, 1);
     if (argc > 2 && strcmp(argv[2], "count-step-hover") == 0) return count_only(&p, n, 2);
+    if (argc > 2 && strcmp(argv[2], "count-batch") == 0) return count_batch(&p, n);
 
     const unsigned D = HS_COMP_DEFAULT;
     const int DYN = HS_INFLOW_DYNAMIC;

@@ -70,6 +70,10 @@ def bench_c(quick: bool, runs: int) -> dict:
             res["instructions_per_step"] = _instructions(exe, "count-step", n1 // 4, n2 // 4)
             res["instructions_per_step_hover"] = _instructions(exe, "count-step-hover", n1 // 4,
                                                                n2 // 4)
+            # the batch's vector path, 64 vehicles: per vehicle-step (valgrind runs no
+            # AVX-512, so the kernel is the widest below it that it emulates: avx2)
+            res["instructions_per_vehicle_step_vector"] = _instructions(
+                exe, "count-batch", n1 // 40, n2 // 40) / 64.0
     return res
 
 
@@ -130,7 +134,9 @@ def main() -> int:
     if "instructions_per_derivative" in c:
         print(f"instructions (callgrind): {c['instructions_per_derivative']:.0f} per derivative, "
               f"{c['instructions_per_step_hover']:.0f} per RK4 step from the hover trim, "
-              f"{c['instructions_per_step']:.0f} per RK4 step from rest")
+              f"{c['instructions_per_step']:.0f} per RK4 step from rest, "
+              f"{c['instructions_per_vehicle_step_vector']:.0f} per vehicle-step of a batch "
+              "of 64 at the hover trim on the vector path (avx2 under valgrind)")
     result = {
         "benchmark": "bench_core",
         "quick": args.quick,
