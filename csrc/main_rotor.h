@@ -74,7 +74,9 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
  * begin: attitude, the rotor's environment, blade kinematics, the inflow;
  * blades: each blade's aerodynamics, hs_blade_aero (zero when the rotor
  * aerodynamics is switched off: hs_main_rotor_aero_on);
- * end: the rotor's aerodynamic sums, gravity forces, torque and power. */
+ * end: the rotor's aerodynamic sums, gravity forces, torque and power.
+ * trig_pre (NULL, or one entry a blade): the sines and cosines of the blade
+ * angles, from the caller (see hs_rotor_env_t.trig_pre). */
 int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
                         const double controls[HS_NU], const hs_fl_trig_t *trig_pre,
                         hs_rotor_work_t *w);

@@ -405,7 +405,8 @@ struct hs_block_work {
     hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
     hs_fl_trig_t trig[HS_LANE_VEHICLES][HS_MAX_BLADES];   /* the blades' sines, cosines */
-    double ang[3 * HS_LANES_MAX], sa[3 * HS_LANES_MAX], ca[3 * HS_LANES_MAX];
+    double psi[HS_LANES_MAX], sp[HS_LANES_MAX], cp[HS_LANES_MAX];   /* the azimuths' */
+    double ang[3 * HS_LANES_MAX], sa[3 * HS_LANES_MAX], ca[3 * HS_LANES_MAX];   /* the rest */
 };
 
 /* The sines and cosines of the blade angles of the vehicles [0, nv) that go
@@ -418,13 +419,10 @@ static void block_blade_trig(const hs_model_t *m, int kernel, hs_block_work_t *b
     int na = 0;
     for (int v = 0; v < nv; ++v)
         if (status[v] == HS_OK && !done[v])
-            for (int k = 0; k < nb; ++k) bw->ang[na++] = hs_blade_azimuth(m, x[v], k);
+            for (int k = 0; k < nb; ++k) bw->psi[na++] = hs_blade_azimuth(m, x[v], k);
     if (na == 0) return;
-    hs_sincos_lanes(kernel, na, bw->ang, bw->sa, bw->ca);
-    double psi[HS_LANES_MAX], sp[HS_LANES_MAX], cp[HS_LANES_MAX];
-    memcpy(psi, bw->ang, (size_t)na * sizeof *psi);
-    memcpy(sp, bw->sa, (size_t)na * sizeof *sp);
-    memcpy(cp, bw->ca, (size_t)na * sizeof *cp);
+    const double *psi = bw->psi, *sp = bw->sp, *cp = bw->cp;
+    hs_sincos_lanes(kernel, na, bw->psi, bw->sp, bw->cp);
     int j = 0;
     for (int v = 0; v < nv; ++v)
         if (status[v] == HS_OK && !done[v])
