@@ -6,10 +6,24 @@
  * between values computed unconditionally (a conditional division or
  * subtraction could trap, and GCC then keeps the branch), so that the
  * compiler vectorises it for the variant's instruction set.
- * The arithmetic is that of section_force() and hs_blade_aero() in
- * main_rotor.c and hs_airfoil_eval() in airfoil.c, with reciprocals where
- * those divide (1/V, 1/dalpha, rho c / mu) and the kernel's own atan2 and
- * log; see lanes.h. */
+ * This is the model's blade-element code (lanes.h), for one vehicle's blades
+ * and for a block of vehicles'.  At each Gauss station (r, and xr = r/R from
+ * the rotor axis) of the lift and the drag quadratures, per lane:
+ *  - Eq. 65: the induced velocity v_i = Omega R (lambda_0 + xr lambda_1),
+ *    along +z_HB (down);
+ *  - Eq. 51: the air velocity in the blade frame, U0 + r U1 - v_i Uz (x and
+ *    z; the spanwise flow is ignored, Section 3.1), turned into the section
+ *    frame by the twist (Eq. 24) about the span axis;
+ *  - the angle of attack by atan2 (all four quadrants), the Reynolds number
+ *    rho V c / mu, the coefficient from the 360-degree table with
+ *    hs_airfoil_eval's interpolation (airfoil.c: linear in alpha, linear in
+ *    log Re between the bracketing rows, clamped at the table's ends);
+ *  - Eqs. 52-55: lift q c c_l normal to the relative velocity (cos a, 0,
+ *    sin a), drag q c c_d along it, one expression for every quadrant and
+ *    either rotation direction, back in the blade frame;
+ * One lane is one station of one blade (lanes.h); the caller forms the
+ * blade's sums over its stations.  Reciprocals where a division by the same
+ * number repeats (1/V, 1/dalpha, rho c / mu, 1/(log Re_{j+1} - log Re_j)). */
 
 #define HS_KCAT2(a, b) a##b
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
@@ -50,20 +64,29 @@ static inline HS_KATTR double HS_KFN(v_log)(double x)
 }
 
 /* atan2(y, x), all four quadrants, signed zeros as C's atan2 (x = y = 0
- * gives +-0 or +-pi; the caller masks that lane).  The ratio of the smaller
- * to the larger magnitude, in [0, 1], is halved in angle twice,
- * tan(t/2) = a / (1 + sqrt(1 + a^2)), to |a| <= tan(pi/16), where the Taylor
- * series of atan to a^25 leaves less than 1e-18 relative. */
+ * gives +-0 or +-pi; the caller masks that lane).  t, the ratio of the
+ * smaller to the larger magnitude, is in [0, 1]; beyond tan(pi/8),
+ * atan t = pi/4 + atan((t - 1)/(t + 1)), formed as one division of the
+ * magnitudes' difference by their sum, leaves |a| <= tan(pi/8), where the
+ * Taylor series of atan to a^39 leaves less than 2e-17 relative (the next
+ * term).  One division and no square root. */
 static inline HS_KATTR double HS_KFN(v_atan2)(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y);
     const int swap = ay > ax;
-    const double num = swap ? ax : ay, den = swap ? ay : ax;
-    double a = num / (den > 0.0 ? den : 1.0);   /* den = 0: num = 0 */
-    a = a / (1.0 + sqrt(1.0 + a * a));
-    a = a / (1.0 + sqrt(1.0 + a * a));
+    const double num = swap ? ax : ay, den = swap ? ay : ax;   /* 0 <= num <= den */
+    const int big = num > 0.41421356237309503 * den;             /* tan(pi/8) */
+    const double nn = big ? num - den : num, dd = big ? num + den : den;
+    const double a = nn / (dd > 0.0 ? dd : 1.0);   /* dd = 0: nn = 0 */
     const double a2 = a * a;
-    double p = 1.0 / 25.0;
+    double p = 1.0 / 39.0;
+    p = p * -a2 + 1.0 / 37.0;
+    p = p * -a2 + 1.0 / 35.0;
+    p = p * -a2 + 1.0 / 33.0;
+    p = p * -a2 + 1.0 / 31.0;
+    p = p * -a2 + 1.0 / 29.0;
+    p = p * -a2 + 1.0 / 27.0;
+    p = p * -a2 + 1.0 / 25.0;
     p = p * -a2 + 1.0 / 23.0;
     p = p * -a2 + 1.0 / 21.0;
     p = p * -a2 + 1.0 / 19.0;
@@ -75,7 +98,11 @@ static inline HS_KATTR double HS_KFN(v_atan2)(double y, double x)
     p = p * -a2 + 1.0 / 7.0;
     p = p * -a2 + 1.0 / 5.0;
     p = p * -a2 + 1.0 / 3.0;
-    double r = 4.0 * (a - a * (a2 * p));
+    double r = a - a * (a2 * p);
+    /* pi/4 in two parts, the small one added first */
+    const double PIO4_HI = 7.85398163397448278999e-01, PIO4_LO = 3.06161699786838301793e-17;
+    const double r_big = PIO4_HI + (r + PIO4_LO);
+    r = big ? r_big : r;
     const double PIO2 = 1.57079632679489661923, PI_ = 3.14159265358979323846;
     const double r_swapped = PIO2 - r;
     r = swap ? r_swapped : r;
@@ -84,109 +111,117 @@ static inline HS_KATTR double HS_KFN(v_atan2)(double y, double x)
     return copysign(r, y);
 }
 
+/* The lanes in chunks of BE_CHUNK (a multiple of 8): the per-station
+ * scratch stays in L1 and on the stack */
+#ifndef HS_BE_CHUNK
+#define HS_BE_CHUNK 64
+#endif
+
 static HS_KATTR void HS_KFN(be_lanes)(const hs_model_t *m, hs_be_lanes_t *L)
 {
     const hs_params_t *p = &m->p;
     const hs_airfoil_t *af = &m->af;
-    const int n = L->n;
-    if (n % 8 != 0) __builtin_unreachable();   /* padded by hs_be_lanes_eval: no remainder loop */
-    const double *restrict U0x = L->U0x, *restrict U0z = L->U0z;
-    const double *restrict U1x = L->U1x, *restrict U1z = L->U1z;
-    const double *restrict Uzx = L->Uzx, *restrict Uzz = L->Uzz;
-    const double *restrict ORv = L->ORv, *restrict lam0 = L->lam0, *restrict lam1 = L->lam1;
-    const double *restrict re_tab = af->re, *restrict lre_tab = af->log_re;
     const int n_alpha = af->n_alpha, n_re = af->n_re;
     const double tmax = (double)(n_alpha - 1), alpha0 = af->alpha0, dalpha = af->dalpha;
+    const double *restrict re_tab = af->re, *restrict lre_tab = af->log_re;
+    const double *restrict idl_tab = m->af_inv_dlog_re;
     const double re_lo = re_tab[0], re_hi = re_tab[n_re - 1];
     const int32_t jn = n_re > 1 ? 1 : 0;   /* offset of the second Re row */
     const double idalpha = 1.0 / dalpha, re_per_V = p->rho * p->c_bl / p->mu_air;
+    const double half_rho_c = 0.5 * p->rho * p->c_bl;
     const double PI_ = 3.14159265358979323846, TWO_PI = 6.28318530717958647693;
-    /* per-station scratch, one entry a lane */
-    _Alignas(64) double V2s[HS_LANES_MAX], cas[HS_LANES_MAX], sas[HS_LANES_MAX];
-    _Alignas(64) double fs[HS_LANES_MAX], res[HS_LANES_MAX], lres[HS_LANES_MAX];
-    _Alignas(64) int32_t ia[HS_LANES_MAX], jr[HS_LANES_MAX];
-    /* the sums, local until the end: stores the compiler can prove do not
-     * touch the tables it gathers from */
-    _Alignas(64) double B0x[HS_LANES_MAX], B0z[HS_LANES_MAX], B1x[HS_LANES_MAX];
-    _Alignas(64) double B1z[HS_LANES_MAX], Bxx[HS_LANES_MAX], Bxz[HS_LANES_MAX];
-
-    for (int l = 0; l < n; ++l) B0x[l] = B0z[l] = B1x[l] = B1z[l] = Bxx[l] = Bxz[l] = 0.0;
-    const hs_quadrature_t *qs[2] = {&m->q_lift, &m->q_drag};
-    for (int i = 0; i < 5; ++i)
-        for (int jq = 0; jq < 2; ++jq) {
-            const hs_quadrature_t *q = qs[jq];
-            const int lift = jq == 0;
-            const double *restrict tab = lift ? af->cl : af->cd;
-            const double r = q->r[i], xr = q->xr[i], c_t = q->cos_tw[i], s_t = q->sin_tw[i];
-            /* velocities, angle of attack, Reynolds number, the alpha index */
+    /* the coefficient tables: cl and cd lie in one array (hs_model_t.af_data),
+     * a lane's table at offset be_off from cl */
+    const double *restrict tab = af->cl;
+    for (int c0 = 0; c0 < L->n; c0 += HS_BE_CHUNK) {
+        const int n = L->n - c0 < HS_BE_CHUNK ? L->n - c0 : HS_BE_CHUNK;
+        if (n % 8 != 0) __builtin_unreachable();   /* padded by hs_be_lanes_eval */
+        const double *restrict U0x = L->U0x + c0, *restrict U0z = L->U0z + c0;
+        const double *restrict U1x = L->U1x + c0, *restrict U1z = L->U1z + c0;
+        const double *restrict Uzx = L->Uzx + c0, *restrict Uzz = L->Uzz + c0;
+        const double *restrict ORv = L->ORv + c0, *restrict lam0 = L->lam0 + c0;
+        const double *restrict lam1 = L->lam1 + c0;
+        const double *restrict rs = m->be_r + c0, *restrict xrs = m->be_xr + c0;
+        const double *restrict cts = m->be_ct + c0, *restrict sts = m->be_st + c0;
+        const double *restrict lifts = m->be_lift + c0;
+        const int32_t *restrict offs = m->be_off + c0;
+        double *restrict fx = L->fx + c0, *restrict fz = L->fz + c0;
+        _Alignas(64) double V2s[HS_BE_CHUNK], cas[HS_BE_CHUNK], sas[HS_BE_CHUNK];
+        _Alignas(64) double fs[HS_BE_CHUNK], res[HS_BE_CHUNK], lres[HS_BE_CHUNK];
+        _Alignas(64) double l0s[HS_BE_CHUNK], idls[HS_BE_CHUNK];
+        _Alignas(64) int32_t ia[HS_BE_CHUNK], jr[HS_BE_CHUNK];
+        /* the forces, local until the end of the chunk: stores the compiler can
+         * prove do not touch the tables it gathers from (else it keeps the
+         * loop scalar) */
+        _Alignas(64) double fxs[HS_BE_CHUNK], fzs[HS_BE_CHUNK];
+        /* Eqs. 65 and 51, twist; angle of attack, Reynolds number, the alpha index */
+        for (int l = 0; l < n; ++l) {
+            const double r = rs[l], c_t = cts[l], s_t = sts[l];
+            const double vi = ORv[l] * (lam0[l] + xrs[l] * lam1[l]);
+            const double Vx = U0x[l] + r * U1x[l] - vi * Uzx[l];
+            const double Vz = U0z[l] + r * U1z[l] - vi * Uzz[l];
+            const double vx = c_t * Vx - s_t * Vz, vz = s_t * Vx + c_t * Vz;
+            const double V2 = vx * vx + vz * vz;
+            const double V = sqrt(V2 > 0.0 ? V2 : 1.0), iV = 1.0 / V;
+            cas[l] = vx * iV;
+            sas[l] = vz * iV;
+            V2s[l] = V2;
+            double alpha = HS_KFN(v_atan2)(vz, vx);
+            const double alpha_wrapped = alpha - TWO_PI;
+            alpha = alpha >= PI_ ? alpha_wrapped : alpha;   /* wrap_pi of atan2's range */
+            double t = (alpha - alpha0) * idalpha;
+            t = t > 0.0 ? t : 0.0;   /* NaN too */
+            t = t > tmax ? tmax : t;
+            int32_t ii = (int32_t)t;
+            ii = ii > n_alpha - 2 ? n_alpha - 2 : ii;
+            ia[l] = ii;
+            fs[l] = t - (double)ii;
+            const double re = V * re_per_V;
+            res[l] = re;
+            lres[l] = HS_KFN(v_log)(re > 0.0 ? re : 1.0);
+            jr[l] = 0;
+            l0s[l] = lre_tab[0];
+            idls[l] = idl_tab[0];   /* 0 with one Re row */
+        }
+        /* the Re row j = #{k in 1..n_re-2 : re[k] < Re} (rows ascending), its
+         * log(Re) and 1/(log Re_{j+1} - log Re_j), by selects */
+        for (int k = 1; k < n_re - 1; ++k) {
+            const double rk = re_tab[k], lk = lre_tab[k], ik = idl_tab[k];
             for (int l = 0; l < n; ++l) {
-                const double vi = ORv[l] * (lam0[l] + xr * lam1[l]);
-                const double Vx = U0x[l] + r * U1x[l] - vi * Uzx[l];
-                const double Vz = U0z[l] + r * U1z[l] - vi * Uzz[l];
-                const double vx = c_t * Vx - s_t * Vz, vz = s_t * Vx + c_t * Vz;
-                const double V2 = vx * vx + vz * vz;
-                const double V = sqrt(V2 > 0.0 ? V2 : 1.0), iV = 1.0 / V;
-                cas[l] = vx * iV;
-                sas[l] = vz * iV;
-                V2s[l] = V2;
-                double alpha = HS_KFN(v_atan2)(vz, vx);
-                const double alpha_wrapped = alpha - TWO_PI;
-                alpha = alpha >= PI_ ? alpha_wrapped : alpha;   /* wrap_pi of atan2's range */
-                double t = (alpha - alpha0) * idalpha;
-                t = t > 0.0 ? t : 0.0;   /* NaN too */
-                t = t > tmax ? tmax : t;
-                int32_t ii = (int32_t)t;
-                ii = ii > n_alpha - 2 ? n_alpha - 2 : ii;
-                ia[l] = ii;
-                fs[l] = t - (double)ii;
-                const double re = V * re_per_V;
-                res[l] = re;
-                lres[l] = HS_KFN(v_log)(re > 0.0 ? re : 1.0);
-                jr[l] = 0;
-            }
-            /* Re row: j = #{k in 1..n_re-2 : re[k] < Re} (the scalar linear search) */
-            for (int k = 1; k < n_re - 1; ++k) {
-                const double rk = re_tab[k];
-                for (int l = 0; l < n; ++l) jr[l] += rk < res[l] ? 1 : 0;
-            }
-            const double w = q->w[i], wr = w * r, wx = w * xr;
-            for (int l = 0; l < n; ++l) {
-                /* one Re row (jn = 0): j = 0 and the weight 0, as in the scalar code */
-                const int32_t j = jr[l];
-                const double l0 = lre_tab[j], l1 = lre_tab[j + jn];
-                double wre = (lres[l] - l0) / (jn ? l1 - l0 : 1.0);
-                wre = res[l] <= re_lo ? 0.0 : wre;
-                wre = res[l] >= re_hi ? 1.0 : wre;
-                wre = jn ? wre : 0.0;
-                const int32_t o0 = j * n_alpha + ia[l];
-                const int32_t o1 = o0 + jn * n_alpha;
-                const double f = fs[l];
-                const double c = (1.0 - wre) * ((1.0 - f) * tab[o0] + f * tab[o0 + 1])
-                               + wre * ((1.0 - f) * tab[o1] + f * tab[o1 + 1]);
-                const double V2 = V2s[l];
-                const double qc = 0.5 * p->rho * V2 * p->c_bl * c;
-                const double ca = cas[l], sa = sas[l];
-                const double qsa = qc * sa, qca = -qc * ca, mqsa = -qc * sa;
-                const double fs_x = lift ? qsa : qca;
-                const double fs_z = lift ? qca : mqsa;
-                const int ok = V2 > 0.0;
-                const double g0 = c_t * fs_x + s_t * fs_z, g1 = -s_t * fs_x + c_t * fs_z;
-                const double f0 = ok ? g0 : 0.0;
-                const double f1 = ok ? g1 : 0.0;
-                B0x[l] += w * f0;
-                B0z[l] += w * f1;
-                B1x[l] += wr * f0;
-                B1z[l] += wr * f1;
-                Bxx[l] += wx * f0;
-                Bxz[l] += wx * f1;
+                const int above = rk < res[l];
+                jr[l] = above ? k : jr[l];
+                l0s[l] = above ? lk : l0s[l];
+                idls[l] = above ? ik : idls[l];
             }
         }
-    memcpy(L->B0x, B0x, (size_t)n * sizeof *B0x);
-    memcpy(L->B0z, B0z, (size_t)n * sizeof *B0z);
-    memcpy(L->B1x, B1x, (size_t)n * sizeof *B1x);
-    memcpy(L->B1z, B1z, (size_t)n * sizeof *B1z);
-    memcpy(L->Bxx, Bxx, (size_t)n * sizeof *Bxx);
-    memcpy(L->Bxz, Bxz, (size_t)n * sizeof *Bxz);
+        /* the coefficient (linear in alpha, in log Re), Eqs. 52-55 */
+        for (int l = 0; l < n; ++l) {
+            double wre = (lres[l] - l0s[l]) * idls[l];   /* one Re row: idls = 0 */
+            wre = res[l] <= re_lo ? 0.0 : wre;
+            wre = res[l] >= re_hi ? 1.0 : wre;
+            wre = jn ? wre : 0.0;
+            const int32_t o0 = offs[l] + jr[l] * n_alpha + ia[l];
+            const int32_t o1 = o0 + jn * n_alpha;
+            const double f = fs[l];
+            const double c = (1.0 - wre) * ((1.0 - f) * tab[o0] + f * tab[o0 + 1])
+                           + wre * ((1.0 - f) * tab[o1] + f * tab[o1 + 1]);
+            const double V2 = V2s[l];
+            const double qc = half_rho_c * V2 * c;
+            const double ca = cas[l], sa = sas[l];
+            /* lift normal to the relative velocity (cos a, 0, sin a), drag along it */
+            const int lift = lifts[l] != 0.0;
+            const double qsa = qc * sa, qca = -qc * ca, mqsa = -qc * sa;
+            const double fs_x = lift ? qsa : qca;
+            const double fs_z = lift ? qca : mqsa;
+            const int ok = V2 > 0.0;
+            const double c_t = cts[l], s_t = sts[l];
+            const double g0 = c_t * fs_x + s_t * fs_z, g1 = -s_t * fs_x + c_t * fs_z;
+            fxs[l] = ok ? g0 : 0.0;
+            fzs[l] = ok ? g1 : 0.0;
+        }
+        memcpy(fx, fxs, (size_t)n * sizeof *fx);
+        memcpy(fz, fzs, (size_t)n * sizeof *fz);
+    }
 }
 
 #undef HS_KFN

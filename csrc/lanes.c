@@ -97,11 +97,19 @@ const char *hs_kernel_name(int kernel)
     }
 }
 
+void hs_be_lanes_bind(hs_be_lanes_t *L, double *store, int cap)
+{
+    double **arr[HS_BE_NARRAYS] = {&L->U0x, &L->U0z, &L->U1x, &L->U1z, &L->Uzx, &L->Uzz,
+                                   &L->ORv, &L->lam0, &L->lam1, &L->fx, &L->fz};
+    for (int i = 0; i < HS_BE_NARRAYS; ++i) *arr[i] = store + (size_t)i * (size_t)cap;
+    L->n = 0;
+}
+
 void hs_be_lanes_eval(const hs_model_t *m, int kernel, hs_be_lanes_t *L)
 {
     /* whole vectors only (8 doubles: an AVX-512 register): the padding lanes
      * get no air velocity, so the kernel gives them no force, and a short
-     * block runs one vector iteration instead of a scalar remainder loop */
+     * run ends in a vector iteration instead of a scalar remainder loop */
     const int n = L->n, np = (n + 7) / 8 * 8;
     for (int l = n; l < np; ++l)
         L->U0x[l] = L->U0z[l] = L->U1x[l] = L->U1z[l] = L->Uzx[l] = L->Uzz[l] = L->ORv[l] =
@@ -111,10 +119,10 @@ void hs_be_lanes_eval(const hs_model_t *m, int kernel, hs_be_lanes_t *L)
 #if HS_X86_DISPATCH
     case HS_KERNEL_AVX512:
         be_lanes_avx512(m, L);
-        return;
+        break;
     case HS_KERNEL_AVX2:
         be_lanes_avx2(m, L);
-        return;
+        break;
 #endif
     default:
         be_lanes_generic(m, L);
@@ -133,7 +141,7 @@ void hs_lu_lanes_solve(int kernel, hs_lu_lanes_t *S)
             double A[HS_DENSE_MAXN * HS_DENSE_MAXN], b[HS_DENSE_MAXN];
             for (int i = 0; i < n * n; ++i) A[i] = S->A[(size_t)i * HS_LANE_VEHICLES + l];
             for (int i = 0; i < n; ++i) b[i] = S->b[(size_t)i * HS_LANE_VEHICLES + l];
-            S->status[l] = hs_dense_solve(n, A, b);
+            S->status[l] = hs_bordered_solve(S->n0, (n - S->n0) / 2, A, b);
             for (int i = 0; i < n; ++i) S->b[(size_t)i * HS_LANE_VEHICLES + l] = b[i];
         }
         return;

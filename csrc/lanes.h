@@ -1,16 +1,18 @@
-/* lanes.h - internal: the vector kernels of the batch's vector path, which
- * evaluate a block of vehicles together in structure-of-arrays form, one
- * lane a blade or a vehicle, vectorised across the lanes (lanes.c):
+/* lanes.h - internal: the vector kernels, which evaluate many blades or
+ * vehicles together in structure-of-arrays form, one lane a blade or a
+ * vehicle, vectorised across the lanes (lanes.c):
  *
  * - the main rotor's blade-element stations (paper Eqs. 51-55, 5-point
- *   Gauss-Legendre, the 360-degree airfoil table) of every blade of the
- *   block (blade_element_lanes.inc).  They compute what section_force() and
- *   the station loop of hs_blade_aero() compute for one blade (main_rotor.c),
- *   up to rounding: a multiplication by a reciprocal where those divide, and
- *   the kernel's own branch-free polynomial atan2 and log (a few units in
- *   the last place from libm's), which the compiler can vectorise;
+ *   Gauss-Legendre, the 360-degree airfoil table, hs_airfoil_eval's
+ *   interpolation) of every blade: those of one vehicle (the single-vehicle
+ *   derivative, main_rotor.c) or of a block of vehicles (the batch's vector
+ *   path), the model's only blade-element code (blade_element_lanes.inc).
+ *   With its own branch-free polynomial atan2 and log (a few units in the
+ *   last place from libm's), which the compiler can vectorise;
+ *   tests/c/test_lanes.c checks it against the sections evaluated with
+ *   libm and hs_airfoil_eval;
  * - the coupled linear solve of every vehicle of the block
- *   (dense_solve_lanes.inc), bit for bit hs_dense_solve's;
+ *   (dense_solve_lanes.inc), bit for bit hs_bordered_solve's;
  * - Johnson's induced inflow, hs_inflow_lambda_emp, of the tail rotors of the
  *   block, one evaluation of each vehicle's inflow solve at a time
  *   (inflow_lanes.inc), bit for bit hs_inflow_lambda_emp's;
@@ -28,41 +30,40 @@
 #include "model.h"
 #include "dense_solve.h"
 
-/* Vehicles evaluated together by the vector path (integrate.c, model.c). */
-#define HS_LANE_VEHICLES 16
-#define HS_LANES_MAX (HS_LANE_VEHICLES * HS_MAX_BLADES)   /* a multiple of 8 */
+#define HS_LANES_MAX (HS_LANE_VEHICLES * HS_MAX_BLADES)   /* blades of a block, a multiple of 8 */
+_Static_assert(HS_BE_LANES_MAX % 8 == 0 && (HS_MAX_BLADES * HS_BE_STATIONS) % 8 == 0,
+               "blade-element lanes come in whole vectors of 8");
 
-/* One lane per blade.  Inputs: the blade's air velocity in its own frame at
- * span r, U0 + r U1 - v_i Uz (x and z components), and the induced velocity
- * v_i = ORv (lam0 + (r/R) lam1) (Eq. 65; lam1 = lambda_s sin psi + lambda_c
- * cos psi).  Outputs, blade frame (x, z): sum w f, sum w r f, sum w (r/R) f
- * over the lift and drag stations. */
+/* The blade-element lanes: one lane a station of a blade, HS_BE_STATIONS
+ * lanes a blade (hs_model_t.be_*: the station of lane l is l mod
+ * HS_BE_STATIONS, lift stations and drag stations alternating, station i of
+ * each quadrature at 2 i and 2 i + 1).  Inputs, the lane's blade's: its air
+ * velocity in its own frame at span r, U0 + r U1 - v_i Uz (x and z
+ * components), and the induced velocity v_i = ORv (lam0 + (r/R) lam1)
+ * (Eq. 65; lam1 = lambda_s sin psi + lambda_c cos psi).  Outputs: the
+ * station's aerodynamic force per unit span [N/m], blade frame (x, z).
+ * The arrays are the caller's (hs_be_lanes_bind), 64-byte aligned, room for
+ * n rounded up to a multiple of 8 lanes. */
 typedef struct hs_be_lanes {
-    int n;   /* lanes in use, <= HS_LANES_MAX (hs_be_lanes_eval pads to a multiple of 8) */
-    _Alignas(64) double U0x[HS_LANES_MAX];
-    _Alignas(64) double U0z[HS_LANES_MAX];
-    _Alignas(64) double U1x[HS_LANES_MAX];
-    _Alignas(64) double U1z[HS_LANES_MAX];
-    _Alignas(64) double Uzx[HS_LANES_MAX];
-    _Alignas(64) double Uzz[HS_LANES_MAX];
-    _Alignas(64) double ORv[HS_LANES_MAX];
-    _Alignas(64) double lam0[HS_LANES_MAX];
-    _Alignas(64) double lam1[HS_LANES_MAX];
-    _Alignas(64) double B0x[HS_LANES_MAX];
-    _Alignas(64) double B0z[HS_LANES_MAX];
-    _Alignas(64) double B1x[HS_LANES_MAX];
-    _Alignas(64) double B1z[HS_LANES_MAX];
-    _Alignas(64) double Bxx[HS_LANES_MAX];
-    _Alignas(64) double Bxz[HS_LANES_MAX];
+    int n;   /* lanes in use, <= HS_BE_LANES_MAX */
+    double *U0x, *U0z, *U1x, *U1z, *Uzx, *Uzz, *ORv, *lam0, *lam1;
+    double *fx, *fz;
 } hs_be_lanes_t;
 
-/* HS_LANE_VEHICLES dense systems A x = b of one size n <= HS_DENSE_MAXN,
- * structure of arrays: entry (i, j) of system l at A[(i n + j) HS_LANE_VEHICLES
- * + l], b[i] at b[i HS_LANE_VEHICLES + l].  hs_lu_lanes_solve solves systems
- * [0, nl) in place (b receives x) exactly as hs_dense_solve would, bit for
- * bit; status[l] is HS_OK or HS_ESINGULAR. */
+#define HS_BE_NARRAYS 11
+/* Point the arrays of L into store, HS_BE_NARRAYS * cap doubles, 64-byte
+ * aligned, cap a multiple of 8; sets n = 0. */
+void hs_be_lanes_bind(hs_be_lanes_t *L, double *store, int cap);
+
+/* HS_LANE_VEHICLES bordered block-diagonal systems A x = b of one size
+ * n <= HS_DENSE_MAXN with a border of n0 rows (dense_solve.h; n0 = n: dense
+ * systems), structure of arrays: entry (i, j) of system l at
+ * A[(i n + j) HS_LANE_VEHICLES + l], b[i] at b[i HS_LANE_VEHICLES + l].
+ * hs_lu_lanes_solve solves systems [0, nl) in place (b receives x) exactly
+ * as hs_bordered_solve(n0, (n - n0) / 2, .) would, bit for bit; status[l] is
+ * HS_OK or HS_ESINGULAR. */
 typedef struct hs_lu_lanes {
-    int n, nl;
+    int n, n0, nl;
     _Alignas(64) double A[HS_DENSE_MAXN * HS_DENSE_MAXN * HS_LANE_VEHICLES];
     _Alignas(64) double b[HS_DENSE_MAXN * HS_LANE_VEHICLES];
     int status[HS_LANE_VEHICLES];
@@ -71,7 +72,8 @@ typedef struct hs_lu_lanes {
 void hs_lu_lanes_solve(int kernel, hs_lu_lanes_t *S);
 
 /* Evaluate lanes [0, L->n) with kernel (a resolved enum hs_kernel other than
- * HS_KERNEL_SCALAR, available on this CPU: see hs_kernel_resolve). */
+ * HS_KERNEL_SCALAR, available on this CPU: see hs_kernel_resolve).  The lanes
+ * up to the next multiple of 8 are padding (no force). */
 void hs_be_lanes_eval(const hs_model_t *m, int kernel, hs_be_lanes_t *L);
 
 /* lam[l] = hs_inflow_lambda_emp(mu[l], mu_z[l], C[l]) for l < n <=

@@ -72,6 +72,7 @@
 #include "flaplag_gen.h"
 #include "frames.h"
 #include "inflow.h"
+#include "lanes.h"
 #include "rigid_body.h"
 
 #define PI 3.14159265358979323846
@@ -186,45 +187,54 @@ void hs_blade_angles(const hs_model_t *m, const double *x, const double controls
     ang[2] = zeta;
 }
 
+void hs_blade_trig(const hs_model_t *m, int kernel, int nv, const double *const *x,
+                   const double *const *controls, hs_fl_trig_t (*trig)[HS_MAX_BLADES])
+{
+    const int nb = m->p.N_b;
+    double psi[HS_LANES_MAX], sp[HS_LANES_MAX], cp[HS_LANES_MAX];
+    double ang[3 * HS_LANES_MAX], sa[3 * HS_LANES_MAX], ca[3 * HS_LANES_MAX];
+    const int na = nv * nb;
+    if (na <= 0 || nv > HS_LANE_VEHICLES) return;
+    psi[0] = hs_blade_azimuth(m, x[0], 0);   /* (one store before the loop: no
+                                               * maybe-uninitialized warning) */
+    for (int j = 1; j < na; ++j) psi[j] = hs_blade_azimuth(m, x[j / nb], j % nb);
+    hs_sincos_lanes(kernel, na, psi, sp, cp);
+    for (int j = 0; j < na; ++j)
+        hs_blade_angles(m, x[j / nb], controls[j / nb], j % nb, psi[j], sp[j], cp[j], ang + 3 * j);
+    hs_sincos_lanes(kernel, 3 * na, ang, sa, ca);
+    for (int v = 0, j = 0; v < nv; ++v)
+        for (int k = 0; k < nb; ++k, ++j) {
+            hs_fl_trig_t *t = &trig[v][k];
+            t->s_psi = sp[j];
+            t->c_psi = cp[j];
+            t->s_theta = sa[3 * j];
+            t->c_theta = ca[3 * j];
+            t->s_beta = sa[3 * j + 1];
+            t->c_beta = ca[3 * j + 1];
+            t->s_zeta = sa[3 * j + 2];
+            t->c_zeta = ca[3 * j + 2];
+        }
+}
+
 void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
-                      int k, hs_blade_kin_t *kin, hs_fl_trig_t *sc)
+                      int k, const hs_fl_trig_t *sc, hs_blade_kin_t *kin)
 {
     const hs_params_t *p = &m->p;
     const double G = (double)p->Gamma;
     const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
     const double bd = x[o + HS_BL_BETA_DOT], zd = x[o + HS_BL_ZETA_DOT];
     const double psi = hs_blade_azimuth(m, x, k);
-    const hs_fl_trig_t *pre = env->trig_pre != NULL ? &env->trig_pre[k] : NULL;
-    const double sp = pre ? pre->s_psi : sin(psi), cp = pre ? pre->c_psi : cos(psi);
+    const double sp = sc->s_psi, cp = sc->c_psi;
     double ang[3];
     hs_blade_angles(m, x, env->controls, k, psi, sp, cp, ang);
-    const double theta = ang[0], beta = ang[1], zeta = ang[2];
     kin->psi = psi;
-    kin->theta = theta;
-    kin->beta = beta;
-    kin->zeta = zeta;
+    kin->theta = ang[0];
+    kin->beta = ang[1];
+    kin->zeta = ang[2];
     kin->beta_dot = bd;
     kin->zeta_dot = zd;
-
-    double st, ct, sz, cz, sb, cb;
-    if (pre != NULL) {
-        st = pre->s_theta; ct = pre->c_theta;
-        sz = pre->s_zeta; cz = pre->c_zeta;
-        sb = pre->s_beta; cb = pre->c_beta;
-    } else {
-        st = sin(theta); ct = cos(theta);
-        sz = sin(zeta); cz = cos(zeta);
-        sb = sin(beta); cb = cos(beta);
-    }
-    /* the same angles as the generated flap-lag code's input (fill_flaplag_in) */
-    sc->s_psi = sp;
-    sc->c_psi = cp;
-    sc->s_theta = st;
-    sc->c_theta = ct;
-    sc->s_beta = sb;
-    sc->c_beta = cb;
-    sc->s_zeta = sz;
-    sc->c_zeta = cz;
+    const double st = sc->s_theta, ct = sc->c_theta, sz = sc->s_zeta, cz = sc->c_zeta;
+    const double sb = sc->s_beta, cb = sc->c_beta;
     /* frames (DESIGN.md Section 4; reproduces the paper's Eqs. 20-22) */
     const double T6[9] = {sp, -cp, 0.0, G * cp, G * sp, 0.0, 0.0, 0.0, 1.0};
     const double dT6[9] = {cp, sp, 0.0, -G * sp, G * cp, 0.0, 0.0, 0.0, 0.0};
@@ -275,6 +285,7 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
 
 void hs_main_rotor_init(hs_model_t *m)
 {
+    m->be_kernel = hs_kernel_resolve(HS_KERNEL_AUTO);
     const double c = cos(m->p.gamma_s), s = sin(m->p.gamma_s);
     const double C[9] = {c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c};
     memcpy(m->C_shaft, C, sizeof C);
@@ -300,6 +311,20 @@ void hs_main_rotor_init(hs_model_t *m)
             q[j]->sin_tw[i] = sin(twist);
             q[j]->xr[i] = (m->d.Delta_e + r) / m->p.R_rot;
         }
+    /* the blade-element lanes' stations (lanes.h): station s = 2 i + j, station i
+     * of the lift (j = 0) or drag (j = 1) quadrature, repeated every
+     * HS_BE_STATIONS lanes */
+    const int32_t off_cd = (int32_t)(m->af.cd - m->af.cl);   /* one array: model.c */
+    for (int l = 0; l < HS_BE_LANES_MAX; ++l) {
+        const int st = l % HS_BE_STATIONS, i = st / 2, j = st % 2;
+        m->be_r[l] = q[j]->r[i];
+        m->be_xr[l] = q[j]->xr[i];
+        m->be_ct[l] = q[j]->cos_tw[i];
+        m->be_st[l] = q[j]->sin_tw[i];
+        m->be_lift[l] = j == 0 ? 1.0 : 0.0;
+        m->be_off[l] = j == 0 ? 0 : off_cd;
+        if (l < HS_BE_STATIONS) m->be_w[l] = q[j]->w[i];
+    }
 }
 
 /* The blade's air velocity in its own frame, affine in r along the span:
@@ -308,43 +333,6 @@ void hs_main_rotor_init(hs_model_t *m)
 typedef struct blade_air {
     double U0[3], U1[3], Uz[3];
 } blade_air_t;
-
-/* Aerodynamic force per unit span at station i of quadrature qd, blade frame
- * (x and z components; the spanwise one is zero): lift (lift != 0) or drag. */
-static void section_force(const hs_model_t *m, const hs_rotor_env_t *env, const blade_air_t *ba,
-                          const hs_quadrature_t *qd, int i, int lift, double sin_psi,
-                          double cos_psi, double fbl[2])
-{
-    const hs_params_t *p = &m->p;
-    const double r = qd->r[i];
-    /* Eq. 65: induced velocity along +z_HB (down) */
-    const double vi = env->Omega * p->R_rot
-                    * (env->lambda[0] + qd->xr[i] * (env->lambda[1] * sin_psi + env->lambda[2] * cos_psi));
-    /* Eq. 51 in the blade frame */
-    const double Vx = ba->U0[0] + r * ba->U1[0] - vi * ba->Uz[0];
-    const double Vz = ba->U0[2] + r * ba->U1[2] - vi * ba->Uz[2];
-    /* section frame: the blade frame turned by the twist about the span axis */
-    const double c_t = qd->cos_tw[i], s_t = qd->sin_tw[i];
-    const double vx = c_t * Vx - s_t * Vz, vz = s_t * Vx + c_t * Vz;
-    const double V2 = vx * vx + vz * vz;   /* spanwise flow ignored (Section 3.1) */
-    fbl[0] = fbl[1] = 0.0;
-    if (!(V2 > 0.0)) return;
-    const double V = sqrt(V2);
-    const double ca = vx / V, sa = vz / V;   /* cos, sin of the angle of attack */
-    const double alpha = atan2(vz, vx);      /* all four quadrants */
-    const double re = p->rho * V * p->c_bl / p->mu_air;
-    double c;
-    if (lift) hs_airfoil_eval(&m->af, alpha, re, &c, NULL, NULL);
-    else hs_airfoil_eval(&m->af, alpha, re, NULL, &c, NULL);
-    const double qc = 0.5 * p->rho * V2 * p->c_bl * c;
-    /* Eqs. 54-55 in the section frame: lift normal to the relative velocity
-     * (cos a, 0, sin a), drag along it */
-    const double fs_x = lift ? qc * sa : -qc * ca;
-    const double fs_z = lift ? -qc * ca : -qc * sa;
-    /* back to the blade frame */
-    fbl[0] = c_t * fs_x + s_t * fs_z;
-    fbl[1] = -s_t * fs_x + c_t * fs_z;
-}
 
 /* The blade's air velocity in its frame: U0, U1 and Uz of blade_air_t. */
 static inline void blade_air(const hs_rotor_env_t *env, const hs_blade_kin_t *kin, blade_air_t *ba)
@@ -383,74 +371,78 @@ static inline void blade_loads(const hs_blade_kin_t *kin, const hs_fl_trig_t *sc
     a->T_c = Tx * cp;
 }
 
-void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
-                   const hs_fl_trig_t *sc, hs_blade_aero_t *a)
-{
-    memset(a, 0, sizeof *a);
-    const double sp = sc->s_psi, cp = sc->c_psi;
-    blade_air_t ba;
-    blade_air(env, kin, &ba);
-    /* lift from r_c to B R_bl (tip loss), drag from r_c to R_bl (Eqs. 56-59).  The
-     * loads are linear in the section force and in r (P = P0 + r P1, dP/dzeta =
-     * dzeta0 + r dzeta1, dP/dbeta = r dbeta1): three sums in the blade frame,
-     * sum w f, sum w r f and sum w (r/R) f (the inflow forcing), serve them all.
-     * (blade_element_lanes.inc computes these sums for many blades at once.) */
-    double B0[3] = {0.0, 0.0, 0.0}, B1[3] = {0.0, 0.0, 0.0}, Bx[3] = {0.0, 0.0, 0.0};
-    const hs_quadrature_t *qs[2] = {&m->q_lift, &m->q_drag};
-    for (int i = 0; i < 5; ++i)
-        for (int j = 0; j < 2; ++j) {
-            const hs_quadrature_t *q = qs[j];
-            double fbl[2];
-            section_force(m, env, &ba, q, i, j == 0, sp, cp, fbl);
-            const double w = q->w[i], wr = w * q->r[i], wx = w * q->xr[i];
-            B0[0] += w * fbl[0];
-            B0[2] += w * fbl[1];
-            B1[0] += wr * fbl[0];
-            B1[2] += wr * fbl[1];
-            Bx[0] += wx * fbl[0];
-            Bx[2] += wx * fbl[1];
-        }
-    blade_loads(kin, sc, B0, B1, Bx, a);
-}
-
 void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_env_t *env,
                            const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, hs_be_lanes_t *L,
-                           int l)
+                           int b)
 {
     blade_air_t ba;
     blade_air(env, kin, &ba);
-    L->U0x[l] = ba.U0[0];
-    L->U0z[l] = ba.U0[2];
-    L->U1x[l] = ba.U1[0];
-    L->U1z[l] = ba.U1[2];
-    L->Uzx[l] = ba.Uz[0];
-    L->Uzz[l] = ba.Uz[2];
-    /* Eq. 65 as section_force() groups it */
-    L->ORv[l] = env->Omega * m->p.R_rot;
-    L->lam0[l] = env->lambda[0];
-    L->lam1[l] = env->lambda[1] * sc->s_psi + env->lambda[2] * sc->c_psi;
+    /* Eq. 65: v_i = Omega R (lambda_0 + (r/R) (lambda_s sin psi + lambda_c cos psi)),
+     * induced velocity along +z_HB (down) */
+    const double ORv = env->Omega * m->p.R_rot, lam0 = env->lambda[0];
+    const double lam1 = env->lambda[1] * sc->s_psi + env->lambda[2] * sc->c_psi;
+    for (int l = HS_BE_STATIONS * b; l < HS_BE_STATIONS * (b + 1); ++l) {
+        L->U0x[l] = ba.U0[0];
+        L->U0z[l] = ba.U0[2];
+        L->U1x[l] = ba.U1[0];
+        L->U1z[l] = ba.U1[2];
+        L->Uzx[l] = ba.Uz[0];
+        L->Uzz[l] = ba.Uz[2];
+        L->ORv[l] = ORv;
+        L->lam0[l] = lam0;
+        L->lam1[l] = lam1;
+    }
 }
 
-void hs_blade_aero_lane_out(const hs_blade_kin_t *kin, const hs_fl_trig_t *sc,
-                            const hs_be_lanes_t *L, int l, hs_blade_aero_t *a)
+void hs_blade_aero_lane_out(const hs_model_t *m, const hs_blade_kin_t *kin,
+                            const hs_fl_trig_t *sc, const hs_be_lanes_t *L, int b,
+                            hs_blade_aero_t *a)
 {
     memset(a, 0, sizeof *a);
-    const double B0[3] = {L->B0x[l], 0.0, L->B0z[l]};
-    const double B1[3] = {L->B1x[l], 0.0, L->B1z[l]};
-    const double Bx[3] = {L->Bxx[l], 0.0, L->Bxz[l]};
+    /* the station sums: sum w f, sum w r f, sum w (r/R) f (blade frame, x and z) */
+    double B0[3] = {0.0, 0.0, 0.0}, B1[3] = {0.0, 0.0, 0.0}, Bx[3] = {0.0, 0.0, 0.0};
+    const double *fx = L->fx + HS_BE_STATIONS * b, *fz = L->fz + HS_BE_STATIONS * b;
+    for (int s = 0; s < HS_BE_STATIONS; ++s) {
+        const double w = m->be_w[s], wr = w * m->be_r[s], wx = w * m->be_xr[s];
+        B0[0] += w * fx[s];
+        B0[2] += w * fz[s];
+        B1[0] += wr * fx[s];
+        B1[2] += wr * fz[s];
+        Bx[0] += wx * fx[s];
+        Bx[2] += wx * fz[s];
+    }
     blade_loads(kin, sc, B0, B1, Bx, a);
+}
+
+/* The aerodynamic loads of the nb blades of one vehicle (Eqs. 51-59): lift
+ * from r_c to B R_bl (tip loss), drag from r_c to R_bl, 5-point Gauss-Legendre
+ * each, by the blade-element lanes (lanes.h, one lane a station of a blade;
+ * the same kernel evaluates the blades of many vehicles on the batch's vector
+ * path).
+ * The loads are linear in the section force and in r (P = P0 + r P1,
+ * dP/dzeta = dzeta0 + r dzeta1, dP/dbeta = r dbeta1): the lanes' three sums in
+ * the blade frame, sum w f, sum w r f and sum w (r/R) f, serve them all. */
+static void blades_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
+                        const hs_fl_trig_t *sc, int nb, hs_blade_aero_t *a)
+{
+    enum { CAP = HS_MAX_BLADES * HS_BE_STATIONS };   /* a multiple of 8 */
+    _Alignas(64) double store[HS_BE_NARRAYS * CAP];
+    hs_be_lanes_t L;
+    hs_be_lanes_bind(&L, store, CAP);
+    for (int k = 0; k < nb; ++k) hs_blade_aero_lane_in(m, env, &kin[k], &sc[k], &L, k);
+    L.n = HS_BE_STATIONS * nb;
+    hs_be_lanes_eval(m, m->be_kernel, &L);
+    for (int k = 0; k < nb; ++k) hs_blade_aero_lane_out(m, &kin[k], &sc[k], &L, k, &a[k]);
 }
 
 /* Total aerodynamic thrust (up, N) of all blades for the given inflow. */
 static double rotor_thrust(const hs_model_t *m, const hs_rotor_env_t *env,
                            const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, int nb)
 {
+    hs_blade_aero_t a[HS_MAX_BLADES];
+    blades_aero(m, env, kin, sc, nb, a);
     double T = 0.0;
-    hs_blade_aero_t a;
-    for (int k = 0; k < nb; ++k) {
-        hs_blade_aero(m, env, &kin[k], &sc[k], &a);
-        T -= a.F[2];
-    }
+    for (int k = 0; k < nb; ++k) T -= a[k].F[2];
     return T;
 }
 
@@ -583,15 +575,16 @@ void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_inp
 {
     hs_rotor_env_t env;
     hs_attitude_t att;
-    hs_fl_trig_t sc;
+    hs_fl_trig_t sc[1][HS_MAX_BLADES];
     hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &att);
     rotor_env(m, x, in, att.T, &env);
     env.controls = controls;
-    hs_blade_kin_env(m, &env, x, k, out, &sc);
+    hs_blade_trig(m, m->be_kernel, 1, &x, &controls, sc);
+    hs_blade_kin_env(m, &env, x, k, &sc[0][k], out);
 }
 
 int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
-                        const double controls[HS_NU], const hs_fl_trig_t *trig_pre,
+                        const double controls[HS_NU], const hs_fl_trig_t *trig,
                         hs_rotor_work_t *w)
 {
     const hs_params_t *p = &m->p;
@@ -602,10 +595,11 @@ int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *
     hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
     rotor_env(m, x, in, w->att.T, envp);
     envp->controls = controls;
-    envp->trig_pre = trig_pre;
 #define env (*envp)
     hs_blade_kin_t *kin = w->kin;
-    for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &kin[k], &w->trig[k]);
+    if (trig != NULL) memcpy(w->trig, trig, (size_t)nb * sizeof w->trig[0]);
+    else hs_blade_trig(m, m->be_kernel, 1, &x, &controls, &w->trig);
+    for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &w->trig[k], &kin[k]);
 
     /* hub velocity relative to the air, advance ratio and axial inflow ratio */
     double wxr[3];
@@ -637,11 +631,8 @@ int hs_main_rotor_aero_on(const hs_model_t *m)
 
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w)
 {
-    const int aero_on = hs_main_rotor_aero_on(m);
-    for (int k = 0; k < m->p.N_b; ++k) {
-        if (aero_on) hs_blade_aero(m, &w->env, &w->kin[k], &w->trig[k], &w->aero[k]);
-        else memset(&w->aero[k], 0, sizeof w->aero[k]);
-    }
+    if (hs_main_rotor_aero_on(m)) blades_aero(m, &w->env, w->kin, w->trig, m->p.N_b, w->aero);
+    else memset(w->aero, 0, (size_t)m->p.N_b * sizeof w->aero[0]);
 }
 
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w)
@@ -676,7 +667,7 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
  * (beta_ddot, zeta_ddot) of each blade. */
 #define Z_OMEGA 6
 #define Z_BLADE(k) (7 + 2 * (k))
-_Static_assert(HS_NZ_MAX <= HS_DENSE_MAXN, "the coupled solve must fit hs_dense_solve");
+_Static_assert(HS_NZ_MAX <= HS_DENSE_MAXN, "the coupled solve must fit hs_bordered_solve");
 
 /* rH x L[0..2] + L[3..5]: a blade load (force, moment about the hub) as a moment
  * about the reference point O */
@@ -986,10 +977,11 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 #undef AA
     if (defer != NULL) {   /* the caller solves (the vector path) and calls hs_main_rotor_apply */
         defer->n = n;
+        defer->n0 = 7;
         for (int i = 0; i < n; ++i) defer->z[(size_t)i * defer->stride] = z[i];
         return HS_OK;
     }
-    st = hs_dense_solve(n, A_own, z);
+    st = hs_bordered_solve(7, nb, A_own, z);   /* the blades' rows: 2 x 2 blocks */
     if (st != HS_OK) return st;
     hs_main_rotor_apply(m, w, z, xdot);
 

@@ -19,9 +19,6 @@ typedef struct hs_rotor_env {
     double lambda[3];           /* inflow (lambda_0, lambda_s, lambda_c) in hub axes [-] */
     const double *controls;     /* theta_0, theta_1c, theta_1s (theta_TR unused) [rad] */
     double r_H[3];              /* hub position wrt the CG in F_HB [m] */
-    const hs_fl_trig_t *trig_pre;   /* sines and cosines of the blades' angles (of
-                                       hs_blade_angles), given by the vector path;
-                                       NULL: computed with libm */
 } hs_rotor_env_t;
 
 /* Aerodynamic loads of one blade (Eqs. 51-59, 66). */
@@ -39,13 +36,20 @@ void hs_main_rotor_init(hs_model_t *m);
 void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_input_t *in,
                               const double controls[HS_NU], int k, hs_blade_kin_t *out);
 
-/* Kinematics of blade k; sc receives the sines and cosines of its azimuth,
- * pitch, flap and lag angles, computed here once for the whole derivative. */
-void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
-                      int k, hs_blade_kin_t *kin, hs_fl_trig_t *sc);
+/* The sines and cosines of the blade angles (azimuth, pitch, flap, lag; those
+ * of hs_blade_azimuth and hs_blade_angles) of nv <= HS_LANE_VEHICLES vehicles,
+ * states x[v] and blade-pitch controls controls[v], into trig[v][k], by the
+ * lanes' sin and cos with kernel (lanes.h; within 2 ulp of libm's, the same
+ * bits with every kernel): the same numbers for
+ * one vehicle (the single-vehicle derivative) and for a block (the vector
+ * path), once per derivative. */
+void hs_blade_trig(const hs_model_t *m, int kernel, int nv, const double *const *x,
+                   const double *const *controls, hs_fl_trig_t (*trig)[HS_MAX_BLADES]);
 
-void hs_blade_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
-                   const hs_fl_trig_t *sc, hs_blade_aero_t *aero);
+/* Kinematics of blade k, with sc the sines and cosines of its angles
+ * (hs_blade_trig). */
+void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
+                      int k, const hs_fl_trig_t *sc, hs_blade_kin_t *kin);
 
 /* Phase 1 of the main rotor, everything that does not depend on
  * accelerations: kinematics, inflow (quasi-steady uniform inflow solved here,
@@ -72,13 +76,15 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
 /* hs_main_rotor_aero in three parts, so that the vector path (model.c) can
  * evaluate the blades of many vehicles together between them:
  * begin: attitude, the rotor's environment, blade kinematics, the inflow;
- * blades: each blade's aerodynamics, hs_blade_aero (zero when the rotor
- * aerodynamics is switched off: hs_main_rotor_aero_on);
+ * blades: each blade's aerodynamics, lane_in, hs_be_lanes_eval and lane_out
+ * below for the vehicle's blades (zero when the rotor aerodynamics is switched
+ * off: hs_main_rotor_aero_on);
  * end: the rotor's aerodynamic sums, gravity forces, torque and power.
- * trig_pre (NULL, or one entry a blade): the sines and cosines of the blade
- * angles, from the caller (see hs_rotor_env_t.trig_pre). */
+ * trig (one entry a blade): the sines and cosines of the blade angles from
+ * the caller's hs_blade_trig (the vector path's, for its whole block), or
+ * NULL: computed here. */
 int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
-                        const double controls[HS_NU], const hs_fl_trig_t *trig_pre,
+                        const double controls[HS_NU], const hs_fl_trig_t *trig,
                         hs_rotor_work_t *w);
 
 /* The angles of blade k that hs_blade_kin_env takes the sines and cosines of:
@@ -93,21 +99,24 @@ int hs_main_rotor_aero_on(const hs_model_t *m);
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);
 
-/* The lane inputs of one blade (lane l of L) and its loads from lane l's sums:
- * hs_blade_aero = lane_in, hs_be_lanes_eval, lane_out (up to the kernel's
- * atan2 and log). */
+/* The lane inputs of one blade, the HS_BE_STATIONS lanes of blade b of L, and
+ * its loads from their forces (hs_blade_aero_t): a blade's aerodynamics is
+ * lane_in, hs_be_lanes_eval, lane_out, for one vehicle's blades
+ * (hs_main_rotor_blades) or for those of a block of vehicles (the vector
+ * path, model.c). */
 void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_env_t *env,
                            const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, hs_be_lanes_t *L,
-                           int l);
-void hs_blade_aero_lane_out(const hs_blade_kin_t *kin, const hs_fl_trig_t *sc,
-                            const hs_be_lanes_t *L, int l, hs_blade_aero_t *a);
+                           int b);
+void hs_blade_aero_lane_out(const hs_model_t *m, const hs_blade_kin_t *kin,
+                            const hs_fl_trig_t *sc, const hs_be_lanes_t *L, int b,
+                            hs_blade_aero_t *a);
 
 /* Where the vector path wants one vehicle's coupled system (7 + 2 N_b
  * unknowns): entry k of the row-major A at A[k stride], of the right-hand side
- * at z[k stride]; hs_main_rotor_eval sets n. */
+ * at z[k stride]; hs_main_rotor_eval sets n and n0. */
 #define HS_NZ_MAX (7 + 2 * HS_MAX_BLADES)
 typedef struct hs_rotor_system {
-    int n;
+    int n, n0;   /* size, border (hs_bordered_solve: the blades' 2 x 2 blocks follow) */
     double *A, *z;
     size_t stride;
 } hs_rotor_system_t;

@@ -25,6 +25,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 
 void hs_options_default(hs_options_t *opt)
@@ -48,11 +49,18 @@ static int set_msg(char *msg, size_t n, const char *text)
 static int copy_airfoil(hs_model_t *m, const hs_airfoil_t *src)
 {
     const size_t na = (size_t)src->n_alpha, nr = (size_t)src->n_re;
-    m->af_data = malloc((2 * nr + 3 * nr * na) * sizeof(double));
+    /* (the blade-element lanes index cl and cd from cl with 32-bit offsets:
+     * hs_model_create checks the size) */
+    const size_t nidl = nr > 1 ? nr - 1 : 1;
+    m->af_data = malloc((2 * nr + 3 * nr * na + nidl) * sizeof(double));
     if (m->af_data == NULL) return HS_ENOMEM;
     double *re = m->af_data, *cl = re + nr, *cd = cl + nr * na, *cm = cd + nr * na;
     double *log_re = cm + nr * na;   /* one log per airfoil lookup */
+    double *idl = log_re + nr;
     for (size_t r = 0; r < nr; ++r) log_re[r] = log(src->re[r]);
+    idl[0] = 0.0;
+    for (size_t r = 0; r + 1 < nr; ++r) idl[r] = 1.0 / (log_re[r + 1] - log_re[r]);
+    m->af_inv_dlog_re = idl;
     memcpy(re, src->re, nr * sizeof(double));
     memcpy(cl, src->cl, nr * na * sizeof(double));
     memcpy(cd, src->cd, nr * na * sizeof(double));
@@ -132,6 +140,8 @@ int hs_model_create(const hs_params_t *p, const hs_options_t *opt, hs_model_t **
     const hs_airfoil_t *af = o.airfoil != NULL ? o.airfoil : hs_airfoil_naca0015();
     if (hs_airfoil_check(af) != HS_OK)
         return set_msg(msg, msglen, "option 'airfoil': the table is inconsistent (see hs_airfoil_check)");
+    if (2 * (size_t)af->n_re * (size_t)af->n_alpha >= (size_t)INT32_MAX)
+        return set_msg(msg, msglen, "option 'airfoil': n_re * n_alpha must be below 2^30");
     const hs_fuselage_table_t *ft = o.fuselage != NULL ? o.fuselage : hs_fuselage_bo105();
     if (hs_fuselage_check(ft) != 0)
         return set_msg(msg, msglen, "option 'fuselage': the table is inconsistent (see hs_fuselage_check)");
@@ -400,49 +410,31 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
  * caller-provided (per-thread) buffer rather than on the stack. */
 struct hs_block_work {
     eval_work_t e[HS_LANE_VEHICLES];
-    hs_be_lanes_t L;
+    hs_be_lanes_t L;                          /* the blade elements' lanes, in be_store */
+    _Alignas(64) double be_store[HS_BE_NARRAYS * HS_BE_LANES_MAX];
     hs_lu_lanes_t S;
     hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
     hs_fl_trig_t trig[HS_LANE_VEHICLES][HS_MAX_BLADES];   /* the blades' sines, cosines */
-    double psi[HS_LANES_MAX], sp[HS_LANES_MAX], cp[HS_LANES_MAX];   /* the azimuths' */
-    double ang[3 * HS_LANES_MAX], sa[3 * HS_LANES_MAX], ca[3 * HS_LANES_MAX];   /* the rest */
 };
 
 /* The sines and cosines of the blade angles of the vehicles [0, nv) that go
- * on (status HS_OK, not done) into bw->trig, by the lanes' sincos: first the
- * azimuths, then the pitch (which depends on them), flap and lag angles. */
+ * on (status HS_OK, not done) into bw->trig, all of them in one call. */
 static void block_blade_trig(const hs_model_t *m, int kernel, hs_block_work_t *bw, int nv,
                              const double *const *x, const int *status, const int *done)
 {
-    const int nb = m->p.N_b;
-    int na = 0;
+    const double *xs[HS_LANE_VEHICLES], *us[HS_LANE_VEHICLES];
+    hs_fl_trig_t tr[HS_LANE_VEHICLES][HS_MAX_BLADES];
+    int who[HS_LANE_VEHICLES], na = 0;
     for (int v = 0; v < nv; ++v)
-        if (status[v] == HS_OK && !done[v])
-            for (int k = 0; k < nb; ++k) bw->psi[na++] = hs_blade_azimuth(m, x[v], k);
+        if (status[v] == HS_OK && !done[v]) {
+            xs[na] = x[v];
+            us[na] = bw->e[v].pos;
+            who[na++] = v;
+        }
     if (na == 0) return;
-    const double *psi = bw->psi, *sp = bw->sp, *cp = bw->cp;
-    hs_sincos_lanes(kernel, na, bw->psi, bw->sp, bw->cp);
-    int j = 0;
-    for (int v = 0; v < nv; ++v)
-        if (status[v] == HS_OK && !done[v])
-            for (int k = 0; k < nb; ++k, ++j)
-                hs_blade_angles(m, x[v], bw->e[v].pos, k, psi[j], sp[j], cp[j], bw->ang + 3 * j);
-    hs_sincos_lanes(kernel, 3 * na, bw->ang, bw->sa, bw->ca);
-    j = 0;
-    for (int v = 0; v < nv; ++v)
-        if (status[v] == HS_OK && !done[v])
-            for (int k = 0; k < nb; ++k, ++j) {
-                hs_fl_trig_t *t = &bw->trig[v][k];
-                t->s_psi = sp[j];
-                t->c_psi = cp[j];
-                t->s_theta = bw->sa[3 * j];
-                t->c_theta = bw->ca[3 * j];
-                t->s_beta = bw->sa[3 * j + 1];
-                t->c_beta = bw->ca[3 * j + 1];
-                t->s_zeta = bw->sa[3 * j + 2];
-                t->c_zeta = bw->ca[3 * j + 2];
-            }
+    hs_blade_trig(m, kernel, na, xs, us, tr);
+    for (int j = 0; j < na; ++j) memcpy(bw->trig[who[j]], tr[j], sizeof tr[j]);
 }
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
@@ -498,8 +490,9 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
 #define bw (*bwp)
     eval_work_t *e = bw.e;
     hs_be_lanes_t *L = &bw.L;
+    hs_be_lanes_bind(L, bw.be_store, HS_BE_LANES_MAX);
     hs_lu_lanes_t *S = &bw.S;
-    int lane0[HS_LANE_VEHICLES], done[HS_LANE_VEHICLES], slot[HS_LANE_VEHICLES];
+    int blade0[HS_LANE_VEHICLES], done[HS_LANE_VEHICLES] = {0}, slot[HS_LANE_VEHICLES];
     const int aero_on = hs_main_rotor_aero_on(m), nb = m->p.N_b;
     L->n = 0;
     for (int v = 0; v < nv; ++v) {
@@ -522,9 +515,10 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         status[v] = st;
         if (st != HS_OK) continue;
         if (aero_on) {
-            lane0[v] = L->n;
-            for (int k = 0; k < nb; ++k, ++L->n)
-                hs_blade_aero_lane_in(m, &e[v].w.env, &e[v].w.kin[k], &e[v].w.trig[k], L, L->n);
+            blade0[v] = L->n / HS_BE_STATIONS;
+            for (int k = 0; k < nb; ++k, L->n += HS_BE_STATIONS)
+                hs_blade_aero_lane_in(m, &e[v].w.env, &e[v].w.kin[k], &e[v].w.trig[k], L,
+                                      L->n / HS_BE_STATIONS);
         } else {
             hs_main_rotor_blades(m, &e[v].w);
         }
@@ -542,10 +536,10 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         if (status[v] != HS_OK || done[v]) continue;
         if (aero_on)
             for (int k = 0; k < nb; ++k)
-                hs_blade_aero_lane_out(&e[v].w.kin[k], &e[v].w.trig[k], L, lane0[v] + k,
+                hs_blade_aero_lane_out(m, &e[v].w.kin[k], &e[v].w.trig[k], L, blade0[v] + k,
                                        &e[v].w.aero[k]);
         const int l = S->nl;   /* the system goes straight into lane l of the solver */
-        hs_rotor_system_t sy = {0, S->A + l, S->b + l, HS_LANE_VEHICLES};
+        hs_rotor_system_t sy = {0, 0, S->A + l, S->b + l, HS_LANE_VEHICLES};
         int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
                              tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK);
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
@@ -554,7 +548,8 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
             for (int i = 0; i < nz * nz; ++i) S->A[(size_t)i * HS_LANE_VEHICLES + l] = 0.0;
             continue;
         }
-        S->n = sy.n;   /* one model: the same size for every vehicle */
+        S->n = sy.n;   /* one model: the same size and border for every vehicle */
+        S->n0 = sy.n0;
         slot[v] = S->nl++;
     }
     if (S->nl == 0) return;

@@ -3,6 +3,8 @@
 #define HS_MODEL_H
 
 #include "helisim.h"
+
+#include <stdint.h>
 #include "empennage.h"
 #include "ground.h"
 
@@ -12,6 +14,13 @@ typedef struct hs_quadrature {
     double cos_tw[5], sin_tw[5];/* twist at the station (Eq. 24) */
     double xr[5];               /* (Delta_e + r) / R_rot: radial station for Eq. 65 */
 } hs_quadrature_t;
+
+/* Vehicles evaluated together by the vector path (integrate.c, model.c). */
+#define HS_LANE_VEHICLES 16
+/* Blade-element stations of a blade: 5 lift and 5 drag (Gauss-Legendre) */
+#define HS_BE_STATIONS 10
+/* Blade-element lanes of a block of vehicles (lanes.h), a multiple of 8 */
+#define HS_BE_LANES_MAX (HS_LANE_VEHICLES * HS_MAX_BLADES * HS_BE_STATIONS)
 
 struct hs_model {
     hs_params_t p;      /* validated parameters, read-only after creation */
@@ -24,6 +33,19 @@ struct hs_model {
     double C_shaft[9];       /* body axes -> F_HB, Ry(gamma_s) (main_rotor.c) */
     double c_body_HB[3];     /* d.c_body in F_HB: C_shaft c_body (main_rotor.c) */
     double I_body_HB[9];     /* d.inertia_body in F_HB: C_shaft I C_shaft^T */
+    int be_kernel;           /* the lanes kernel of one vehicle's blade elements:
+                              * hs_kernel_resolve(HS_KERNEL_AUTO); every kernel
+                              * gives the same bits (lanes.h) */
+    /* the blade-element lanes' station constants (lanes.h), lane l's station
+     * l mod HS_BE_STATIONS: span r [m], r/R, cos and sin of the twist, lift
+     * (1) or drag (0), the offset of its table (af.cl or af.cd) from af.cl;
+     * and the quadrature weight [m] (main_rotor.c) */
+    double be_r[HS_BE_LANES_MAX], be_xr[HS_BE_LANES_MAX];
+    double be_ct[HS_BE_LANES_MAX], be_st[HS_BE_LANES_MAX], be_lift[HS_BE_LANES_MAX];
+    int32_t be_off[HS_BE_LANES_MAX];
+    double be_w[HS_BE_STATIONS];
+    const double *af_inv_dlog_re;   /* 1 / (log re[j+1] - log re[j]), j < n_re - 1
+                                     * (one entry 0 for a single row), in af_data */
     hs_fuselage_table_t fus; /* fuselage table, arrays owned by the model */
     double *fus_data;
     hs_tail_surface_t ht, vt;    /* horizontal and vertical tails */

@@ -3,10 +3,12 @@
 With the scalar kernel every vehicle of a batch is stepped by hs_step, the
 function behind Helicopter.step, so those comparisons are exact (bit for bit):
 any difference would mean the batch mixes vehicles up, uses another integrator
-or lets threads interfere.  The vector kernels (blade elements of 16 vehicles
-evaluated together) differ from it only through their own atan2 and log, so
-they are compared with a stated tolerance; among themselves, and whatever the
-thread count, the position in the batch or the neighbours, they are exact.
+or lets threads interfere.  The vector kernels evaluate blocks of 16 vehicles
+together with the same lane kernels that the single-vehicle derivative runs on
+its own blades (blade elements, sines and cosines) and lane versions of its
+solves that repeat its operations in its order (the coupled solve, the tail
+rotors' inflow), so they too are compared bit for bit, whatever the instruction
+set, the thread count, the position in the batch or the neighbours.
 """
 from __future__ import annotations
 
@@ -51,19 +53,14 @@ def _scatter(heli, n, seed=0):
     return x, u, wind, force, moment, failed
 
 
-# The vector kernels against Helicopter.step: see
-# test_vector_kernels_match_single_vehicle_steps_over_a_revolution for the bound.
-VECTOR_TOL = 1e-11
-# The mechanics tests (resets, masks, inputs) run on the scalar kernel, compared
-# bit for bit, and on the widest vector kernel, compared within VECTOR_TOL.
+# The mechanics tests (resets, masks, inputs) run on the scalar kernel and on the
+# widest vector kernel, both compared bit for bit.
 TWO_PATHS = ["scalar", VECTOR_KERNELS[-1]]
 
 
 def _agrees(kernel, a, ref):
-    """a equals ref: exactly on the scalar kernel, within VECTOR_TOL on a vector one."""
-    if kernel == "scalar":
-        return np.array_equal(a, ref)
-    return np.allclose(a, ref, rtol=VECTOR_TOL, atol=VECTOR_TOL)
+    """a equals ref bit for bit (the scalar and the vector kernels alike)."""
+    return np.array_equal(a, ref)
 
 
 def _single(heli, x, u, wind, force, moment, failed, nsteps):
@@ -93,33 +90,22 @@ def test_batch_equals_single_vehicle_steps_bit_for_bit(heli):
     assert np.array_equal(b.state, ref2)
 
 
-def test_vector_kernels_match_single_vehicle_steps_over_a_revolution(heli):
+def test_vector_kernels_equal_single_vehicle_steps_bit_for_bit(heli):
     """Every vector kernel against Helicopter.step over one revolution (24 steps), and
-    over ten, in states scattered around hover (wind, external loads, engine failures)."""
+    over ten, in states scattered around hover (wind, external loads, engine failures):
+    the same bits (the same lane kernels and the same operations in the same order, no
+    FMA contraction), for every instruction set."""
     assert VECTOR_KERNELS, "the portable/baseline vector kernel is always available"
     n = BLOCK + 5   # one full block and a partial one
     x, u, wind, force, moment, failed = _scatter(heli, n, seed=11)
     for revs in (1, 10):
         ref = _single(heli, x, u, wind, force, moment, failed, 24 * revs)
-        scale = 1.0 + np.abs(ref)   # relative for large entries, absolute for small ones
-        first = None
         for kernel in VECTOR_KERNELS:
             b = hs.Batch(heli, n, threads=2, kernel=kernel)
             b.state[:] = x
             b.step(u, 24 * revs, wind=wind, force=force, moment=moment, engine_failed=failed)
             assert np.all(b.status == 0)
-            err = np.max(np.abs(b.state - ref) / scale)
-            # measured: 1.9e-14 after one revolution, 2.8e-13 after ten.  The kernel's
-            # atan2, log, sin and cos are within a few ulp (1e-15 relative) of libm's; the
-            # flight amplifies that difference (its states grow on the unstable hover
-            # modes), so the bound grows with time: 1e-11 per revolution leaves a factor
-            # of 360 or more.
-            assert err < VECTOR_TOL * revs, (kernel, revs, err)
-            assert err > 0.0 or kernel == "scalar"   # it is a different computation
-            if first is None:
-                first = b.state.copy()
-            else:   # the instruction sets compute the same bits (no FMA, same order)
-                assert np.array_equal(b.state, first), kernel
+            assert np.array_equal(b.state, ref), (kernel, revs, np.max(np.abs(b.state - ref)))
         np.testing.assert_array_equal(b.time, np.full(n, b.time[0]))
 
 
@@ -252,10 +238,7 @@ def test_absurd_controls(heli, kernel):
     b.step(huge, 2)
     assert np.all(b.status == 0)
     ref = np.array([heli.step(x[i], huge[i], n=2) for i in range(n)])
-    if kernel == "scalar":
-        assert np.array_equal(b.state, ref)
-    else:   # the tolerance of test_vector_kernels_match_single_vehicle_steps_over_a_revolution
-        np.testing.assert_allclose(b.state, ref, rtol=VECTOR_TOL, atol=VECTOR_TOL)
+    assert np.array_equal(b.state, ref)
     good = _run(heli, x, u, 2, kernel=kernel)
     assert np.array_equal(b.state[[0, 2]], good.state[[0, 2]])
 
@@ -449,7 +432,7 @@ def c_batch_exe(tmp_path_factory):
 def test_the_vector_kernels_pieces_from_c(tmp_path, opt):
     """tests/c/test_lanes.c: the vector kernels' own atan2 and log, the only arithmetic
     in which they differ from the scalar path, within a few ulp of libm's; their
-    linear solve equal to hs_dense_solve bit for bit on systems that pivot; their
+    linear solve equal to hs_bordered_solve bit for bit on systems that pivot; their
     induced inflow (the tail rotors') equal to hs_inflow_lambda_emp bit for bit."""
     import re
     import subprocess
@@ -462,7 +445,7 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, opt):
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
-    assert m is not None and int(m.group(1)) == 13 and int(m.group(2)) == 0, proc.stdout
+    assert m is not None and int(m.group(1)) == 18 and int(m.group(2)) == 0, proc.stdout
 
 
 def test_c_batch_program(c_batch_exe):
@@ -547,29 +530,19 @@ def test_periodic_averages_equal_one_by_one(heli):
 
 def test_periodic_averages_on_the_vector_path(heli):
     """From one block of rows up, the averages run on the vector kernels (as linearize()'s
-    26 columns do): within a stated tolerance of the one-by-one averages, the same bits
-    for every vector kernel, the failing row named."""
+    26 columns do): the one-by-one averages bit for bit, for every vector kernel, the
+    failing row named."""
     n = BLOCK + 5
     x, u, *_ = _scatter(heli, n, seed=23)
     ref = np.array([heli._model.periodic_average(x[i], u[i], 2, True)["xdot"] for i in range(n)])
-    first = None
     for kernel in VECTOR_KERNELS:
         b = hs.Batch(heli, n, kernel=kernel)
         b.state[:] = x
         xdot, power, st = b._b.periodic_average(u, 2, True)
         assert np.all(st == 0)
-        err = np.max(np.abs(xdot - ref) / (1.0 + np.abs(ref)))
-        # measured 6.6e-13: three revolutions of the held RK4 (states within 1e-13, see
-        # test_vector_kernels_match_single_vehicle_steps_over_a_revolution), whose averaged
-        # derivatives amplify the state differences by the blades' stiffness (Omega^2 ~ 2e4);
-        # 1e-9 leaves a factor of about 100
-        assert 0.0 < err < 1e-9, (kernel, err)
-        if first is None:
-            first = xdot.copy()
-        else:
-            assert np.array_equal(xdot, first), kernel
+        assert np.array_equal(xdot, ref), (kernel, np.max(np.abs(xdot - ref)))
     from helisim.batch import periodic_averages
-    assert np.allclose(periodic_averages(heli, x, u, 2), ref, rtol=1e-9, atol=1e-9)
+    assert np.array_equal(periodic_averages(heli, x, u, 2), ref)
     bad = x.copy()
     bad[BLOCK + 1, S.Omega] = -1.0
     with pytest.raises(hs.SimulationError, match=f"row {BLOCK + 1}"):

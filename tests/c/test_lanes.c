@@ -1,13 +1,16 @@
 /*
  * test_lanes.c - the vector kernels' pieces (csrc/lanes.c) from C:
+ * - the blade-element lanes (blade_element_lanes.inc), every kernel, against
+ *   the sections evaluated one at a time with libm and hs_airfoil_eval;
  * - their own atan2 and log (blade_element_lanes.inc, generic variant)
  *   against libm's, which are within an ulp of the exact values: every
  *   quadrant, signed zeros, both magnitude orders, near the octant and
  *   half-angle boundaries, and the Reynolds-number range the kernel takes the
  *   log of (and beyond);
  * - the lanes' linear solve (dense_solve_lanes.inc), every kernel this CPU
- *   runs, against hs_dense_solve bit for bit on random systems that need
- *   pivoting, with a singular lane flagged among regular ones;
+ *   runs, against hs_bordered_solve (dense systems: hs_dense_solve) bit for
+ *   bit on random systems that need pivoting, with a singular lane flagged
+ *   among regular ones;
  * - the lanes' induced inflow (inflow_lanes.inc), every kernel, against
  *   hs_inflow_lambda_emp bit for bit: hover, climb, forward flight (the
  *   lanes' own arithmetic), the vortex-ring state, windmill brake, zero
@@ -25,6 +28,7 @@
 #include <string.h>
 
 #include "lanes.h"
+#include "model.h"
 #include "dense_solve.h"
 #include "inflow.h"
 
@@ -71,11 +75,21 @@ int main(void)
         exact_specials &= (ref == 0.0 ? got == 0.0 : ulps(got, ref) <= 1.0)
                           && signbit(got) == signbit(ref);
     }
+    /* either side of the reduction at y/x = tan(pi/8), both magnitude orders */
+    for (int i = -40; i <= 40; ++i) {
+        double t = 0.41421356237309503;
+        for (int j = 0; j < (i < 0 ? -i : i); ++j) t = nextafter(t, i < 0 ? 0.0 : 1.0);
+        const double pts[4][2] = {{t, 1.0}, {1.0, t}, {-t, -1.0}, {1.0, -t}};
+        for (int j = 0; j < 4; ++j) {
+            const double e = ulps(hs_be_atan2(pts[j][0], pts[j][1]), atan2(pts[j][0], pts[j][1]));
+            worst_atan2 = e > worst_atan2 ? e : worst_atan2;
+        }
+    }
     printf("atan2: worst %.2f ulp\n", worst_atan2);
-    /* 6 ulp: the ratio, two half-angle steps (each a square root and a division,
-     * one to two ulp of relative error each) and a polynomial summed in double;
-     * measured 4.0 at worst over these samples */
-    CHECK(worst_atan2 <= 6.0, "atan2 within 6 ulp of libm");
+    /* 4 ulp: the one division (1 ulp), the shift by pi/4 beyond tan(pi/8), the
+     * reflections about pi/2 and pi (half an ulp each) and a polynomial summed in
+     * double; measured 2.0 at worst over these samples */
+    CHECK(worst_atan2 <= 4.0, "atan2 within 4 ulp of libm");
     CHECK(exact_specials, "atan2: axes, diagonals and signed zeros as libm");
 
     /* log: 1e6 random values over 1e-300..1e300, the kernel's range (Re 1e-159..1e9
@@ -104,20 +118,25 @@ int main(void)
     CHECK(worst_log <= 4.0, "log within 4 ulp of libm");
     CHECK(pow2_ok, "log at powers of two and their neighbours");
     CHECK(hs_be_log(INFINITY) > 700.0, "log(inf): above every table Reynolds number");
-    /* the lanes' solve: sizes 1, 11 (two blades) and HS_DENSE_MAXN, random
-     * entries in [-1, 1] (pivoting needed), nl = all lanes and fewer */
+    /* the lanes' solve: dense systems of sizes 1, 11 (two blades) and
+     * HS_DENSE_MAXN, and bordered ones of two, four and eight blades (border 7),
+     * random entries in [-1, 1] (pivoting needed in the blocks and in the
+     * border), nl = all lanes and fewer */
     static hs_lu_lanes_t S;
     const int kernels[3] = {HS_KERNEL_GENERIC, HS_KERNEL_AVX2, HS_KERNEL_AVX512};
-    const int sizes[3] = {1, 11, HS_DENSE_MAXN};
-    int same = 1, swaps = 0, singular_ok = 1;
+    const int sizes[6] = {1, 11, HS_DENSE_MAXN, 11, 15, 23};
+    const int borders[6] = {1, 11, HS_DENSE_MAXN, 7, 7, 7};
+    int same = 1, swaps = 0, block_swaps = 0, singular_ok = 1;
     for (int kk = 0; kk < 3; ++kk) {
         if (!hs_kernel_available(kernels[kk])) continue;
-        for (int si = 0; si < 3; ++si)
+        for (int si = 0; si < 6; ++si)
             for (int rep = 0; rep < 20; ++rep) {
-                const int n = sizes[si], nl = rep % 2 ? HS_LANE_VEHICLES : HS_LANE_VEHICLES - 3;
+                const int n = sizes[si], n0 = borders[si];
+                const int nl = rep % 2 ? HS_LANE_VEHICLES : HS_LANE_VEHICLES - 3;
                 static double A[HS_LANE_VEHICLES][HS_DENSE_MAXN * HS_DENSE_MAXN];
                 static double bb[HS_LANE_VEHICLES][HS_DENSE_MAXN];
                 S.n = n;
+                S.n0 = n0;
                 S.nl = nl;
                 for (int l = 0; l < nl; ++l)
                     for (int i = 0; i < n; ++i) {
@@ -126,15 +145,19 @@ int main(void)
                                 2.0 * uniform() - 1.0;
                         bb[l][i] = S.b[(size_t)i * HS_LANE_VEHICLES + l] = 2.0 * uniform() - 1.0;
                     }
-                const int sing = rep == 4 ? 2 : -1;   /* lane 2: column 0 all zero */
+                /* lane 2 singular: column 0 all zero, or (bordered) its last block's
+                 * first column */
+                const int sing = rep == 4 ? 2 : -1, cs = n0 == n ? 0 : n - 2;
                 if (sing >= 0)
                     for (int i = 0; i < n; ++i)
-                        A[sing][i * n] = S.A[(size_t)i * n * HS_LANE_VEHICLES + sing] = 0.0;
-                for (int l = 0; l < nl; ++l)   /* would the scalar solve swap rows? */
-                    swaps += n > 1 && fabs(A[l][n]) > fabs(A[l][0]);
+                        A[sing][i * n + cs] = S.A[((size_t)i * n + cs) * HS_LANE_VEHICLES + sing] = 0.0;
+                for (int l = 0; l < nl; ++l) {   /* would the scalar solve swap rows? */
+                    swaps += n0 > 1 && fabs(A[l][n0]) > fabs(A[l][0]);
+                    block_swaps += n > n0 && fabs(A[l][(n0 + 1) * n + n0]) > fabs(A[l][n0 * n + n0]);
+                }
                 hs_lu_lanes_solve(kernels[kk], &S);
                 for (int l = 0; l < nl; ++l) {
-                    const int st = hs_dense_solve(n, A[l], bb[l]);
+                    const int st = hs_bordered_solve(n0, (n - n0) / 2, A[l], bb[l]);
                     if (l == sing) {
                         singular_ok &= st == HS_ESINGULAR && S.status[l] == HS_ESINGULAR;
                         continue;
@@ -227,8 +250,79 @@ int main(void)
     CHECK(worst_sc <= 3.0, "lanes' sin and cos within 3 ulp of libm");
     CHECK(sc_same_kernels, "lanes' sin and cos: the same bits with every kernel");
     CHECK(sc_specials, "lanes' sin and cos: signed zero, beyond the range, inf and NaN");
+    /* the blade-element lanes against the sections evaluated one by one with
+     * libm's atan2 and log and hs_airfoil_eval (Eqs. 51-55): 8 blades of random
+     * air velocity (every angle-of-attack quadrant, Reynolds numbers below,
+     * inside and above the table's rows), every kernel */
+    hs_params_t prm;
+    hs_params_trex(&prm);
+    hs_model_t *mod = NULL;
+    char msg[256];
+    CHECK(hs_model_create(&prm, NULL, &mod, msg, sizeof msg) == HS_OK, "model for the blade elements");
+    double worst_be = 0.0;
+    int be_same_kernels = 1, be_quadrants = 0;
+    enum { NBL = 8, NBE = NBL * HS_BE_STATIONS };
+    static _Alignas(64) double store[3][HS_BE_NARRAYS * NBE];
+    for (int rep = 0; rep < 200 && mod != NULL; ++rep) {
+        hs_be_lanes_t Lk[3];
+        for (int kk = 0; kk < 3; ++kk) hs_be_lanes_bind(&Lk[kk], store[kk], NBE);
+        hs_be_lanes_t *L0 = &Lk[0];
+        for (int b = 0; b < NBL; ++b) {
+            /* speeds from a few cm/s (Re below the table) to 300 m/s (above it) */
+            const double sc = pow(10.0, 4.0 * uniform() - 1.5);
+            const double in[9] = {sc * (2 * uniform() - 1), sc * (2 * uniform() - 1),
+                                  sc * (2 * uniform() - 1) / 0.7, sc * (2 * uniform() - 1) / 0.7,
+                                  2 * uniform() - 1, 2 * uniform() - 1,
+                                  sc * uniform(), 0.1 * (2 * uniform() - 1), 0.1 * (2 * uniform() - 1)};
+            for (int kk = 0; kk < 3; ++kk) {
+                double *a[9] = {Lk[kk].U0x, Lk[kk].U0z, Lk[kk].U1x, Lk[kk].U1z, Lk[kk].Uzx,
+                                Lk[kk].Uzz, Lk[kk].ORv, Lk[kk].lam0, Lk[kk].lam1};
+                for (int st = 0; st < HS_BE_STATIONS; ++st)
+                    for (int i = 0; i < 9; ++i) a[i][b * HS_BE_STATIONS + st] = in[i];
+            }
+        }
+        for (int kk = 0; kk < 3; ++kk) {
+            Lk[kk].n = rep % 2 ? NBE : NBE - 2 * HS_BE_STATIONS;   /* and a padded run */
+            if (hs_kernel_available(kernels[kk])) hs_be_lanes_eval(mod, kernels[kk], &Lk[kk]);
+        }
+        const hs_params_t *pp = hs_model_params(mod);
+        for (int l = 0; l < L0->n; ++l) {
+            const double r = mod->be_r[l], ct = mod->be_ct[l], stw = mod->be_st[l];
+            const double vi = L0->ORv[l] * (L0->lam0[l] + mod->be_xr[l] * L0->lam1[l]);
+            const double Vx = L0->U0x[l] + r * L0->U1x[l] - vi * L0->Uzx[l];
+            const double Vz = L0->U0z[l] + r * L0->U1z[l] - vi * L0->Uzz[l];
+            const double vx = ct * Vx - stw * Vz, vz = stw * Vx + ct * Vz;
+            const double V2 = vx * vx + vz * vz, V = sqrt(V2);
+            const double alpha = atan2(vz, vx), re = pp->rho * V * pp->c_bl / pp->mu_air;
+            be_quadrants |= 1 << ((vx < 0) + 2 * (vz < 0));
+            double cl, cd;
+            hs_airfoil_eval(&mod->af, alpha, re, &cl, &cd, NULL);
+            const int lift = mod->be_lift[l] != 0.0;
+            const double q = 0.5 * pp->rho * V2 * pp->c_bl, c = lift ? cl : cd;
+            const double fsx = lift ? q * c * vz / V : -q * c * vx / V;
+            const double fsz = lift ? -q * c * vx / V : -q * c * vz / V;
+            const double rx = ct * fsx + stw * fsz, rz = -stw * fsx + ct * fsz;
+            /* relative to the dynamic pressure times the chord (a coefficient of 1) */
+            const double e = (fabs(L0->fx[l] - rx) + fabs(L0->fz[l] - rz)) / (q > 0.0 ? q : 1.0);
+            worst_be = e > worst_be ? e : worst_be;
+            for (int kk = 1; kk < 3; ++kk)
+                if (hs_kernel_available(kernels[kk]))
+                    be_same_kernels &= memcmp(&Lk[kk].fx[l], &L0->fx[l], sizeof(double)) == 0
+                                       && memcmp(&Lk[kk].fz[l], &L0->fz[l], sizeof(double)) == 0;
+        }
+    }
+    hs_model_free(mod);
+    printf("blade elements: worst %.3g of q c\n", worst_be);
+    /* 1e-13 of q c: the kernel's atan2 (2 ulp of an angle up to pi, 1e-15 rad,
+     * 6e-14 of the table's 1-degree step) moves a coefficient by up to ~1e-14,
+     * its log and reciprocals (1-2 ulp) by less; measured 8e-15.  A wrong station,
+     * table, quadrant or interpolation weight is off by 1e-3 or more */
+    CHECK(worst_be <= 1e-13, "blade-element lanes == the sections by libm and hs_airfoil_eval");
+    CHECK(be_quadrants == 15, "blade elements: all four angle-of-attack quadrants sampled");
+    CHECK(be_same_kernels, "blade-element lanes: the same bits with every kernel");
     CHECK(swaps > 100, "the random systems pivot");
-    CHECK(same, "lanes' solve == hs_dense_solve bit for bit, every kernel");
+    CHECK(block_swaps > 100, "the random blade blocks pivot");
+    CHECK(same, "lanes' solve == hs_bordered_solve (and hs_dense_solve) bit for bit, every kernel");
     CHECK(singular_ok, "a singular lane flagged, its neighbours solved");
     printf("%d passed, %d failed\n", passed, failed);
     return failed != 0;
