@@ -6,8 +6,9 @@
  * scalar kernel each vehicle is advanced by hs_step(), so a batch reproduces
  * single-vehicle stepping bit for bit; with a vector kernel (the default
  * from HS_LANE_VEHICLES vehicles up) groups of HS_LANE_VEHICLES running
- * vehicles go through hs_step_block(), the same RK4 with the blade elements
- * and the coupled solves of the group evaluated together (lanes.h).
+ * vehicles go through hs_step_block(), the same RK4 with the blade elements,
+ * blade-angle sines and cosines, tail-rotor inflows and coupled solves of the
+ * group evaluated together (lanes.h), bit for bit what hs_step() gives.
  * A group is made of the running vehicles in index order within a thread's
  * block, and a vehicle's result does not depend on its group (the lanes are
  * independent), so neither the partition nor the frozen neighbours can

@@ -178,6 +178,15 @@ static double mt_root(double Vx, double Vz, int largest)
         if (fabs(xn - x) <= 1.0e-15 * xn || hi - lo <= 1.0e-15 * hi)
             return xn;
         double step = fabs(xn - x);
+        /* Quadratic convergence, seen in two Newton steps (the second below 1e-2
+         * of the first): the error left after xn is about |h''| step^2 / (2 h'),
+         * and below half an ulp of xn (1.1e-16) xn is the root to rounding: it is
+         * returned without the polishing step (one Newton step fewer near hover) */
+        if (newton && step_prev < 1e300 && step <= 1.0e-2 * step_prev) {
+            const double d2f = 2.0 * (Vx * Vx + 6.0 * x * x + 6.0 * Vz * x + Vz * Vz);
+            if (fabs(d2f) * step * step <= 2.2e-16 * df * xn)
+                return xn;
+        }
         polish = newton && step <= 1.0e-6 * xn && step <= 1.0e-2 * step_prev;
         step_prev = newton ? step : HUGE_VAL;
         x = xn;

@@ -110,12 +110,17 @@ static HS_KATTR void HS_KFN(lambda_emp_lanes)(int n, const double *mu, const dou
                 const double xn = newton ? xq : mid;
                 const double step = fabs(xn - xl);
                 const int exit2 = (step <= 1.0e-15 * xn) | (hil - lol <= 1.0e-15 * hil);
+                /* mt_root's quadratic-convergence exit */
+                const double d2f = 2.0 * (vx * vx + 6.0 * xl * xl + 6.0 * vz * xl + vz * vz);
+                const int exit3 = newton & (sp[l] < 1e300) & (step <= 1.0e-2 * sp[l])
+                                  & (fabs(d2f) * step * step <= 2.2e-16 * df * xn);
                 const int polish = newton & (step <= 1.0e-6 * xn) & (step <= 1.0e-2 * sp[l]);
-                /* the first exit that applies, as in mt_root's loop */
-                double res = exit2 ? xn : 1.0;
+                /* the first exit that applies, as in mt_root's loop (exits 2 and 3
+                 * both return xn) */
+                double res = (exit2 | exit3) ? xn : 1.0;
                 res = exit1 ? r1 : res;
                 res = exit0 ? xl : res;
-                const int done = exit0 | exit1 | exit2;
+                const int done = exit0 | exit1 | exit2 | exit3;
                 const int fin = a0 & done, cont = a0 & !done;
                 v[l] = fin ? res : v[l];
                 lo[l] = cont ? lol : lo[l];

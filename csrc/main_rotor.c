@@ -24,7 +24,9 @@
  * Rotor-body coupling (issue 9).  The body, the rotor azimuth and the blades are
  * one mechanical system.  Its equations of motion, linear in the accelerations
  * z = (udot, vdot, wdot, pdot, qdot, rdot, Omega_dot, beta_ddot_k, zeta_ddot_k), are
- * solved together in every call (one dense solve of size 7 + 2 N_b, dense_solve.c):
+ * solved together in every call (one solve of size 7 + 2 N_b, hs_bordered_solve
+ * in dense_solve.c: a blade's rows couple only to the body, the rotor speed and
+ * itself, so its 2 x 2 block is eliminated first):
  *  - Newton-Euler of the whole vehicle about the reference point O (the vehicle
  *    CG of Table 1, blades at zero flap and lag): the body without the blades
  *    (mass, CG and inertia of hs_derived_t: Table 1 minus the blades' share, see

@@ -104,20 +104,20 @@ class Batch:
     that vehicle ``i`` matches :meth:`helisim.Helicopter.step` bit for bit.
     The vector kernels run the same RK4 and envelope checks on groups of 16
     vehicles in lock step, evaluating together in SIMD registers the main
-    rotor's blade-element stations of all their blades, the sines and cosines
-    of the blades' angles, the Johnson inflow of the tail rotors' inflow
-    solves and the coupled linear solves; they differ from the scalar path
-    only through their own ``atan2``, ``log``, ``sin`` and ``cos`` (a few
-    units in the last place), which stays below 1e-11 relative in the states
-    after a revolution (``tests/test_batch.py`` measures it), and every vector
-    kernel gives the same bits as the others.  On every kernel a vehicle's result is
+    rotor's blade-element stations of all their blades and the sines and
+    cosines of the blades' angles (with the lane kernels that the
+    single-vehicle derivative runs on its own blades), the Johnson inflow of
+    the tail rotors' inflow solves and the coupled linear solves (lane
+    versions of the single-vehicle code, its operations in its order): they
+    give :meth:`helisim.Helicopter.step`'s results bit for bit too
+    (``tests/test_batch.py``), with every instruction set.  On every kernel a vehicle's result is
     independent of the thread count, of its place in the batch and of its
     neighbours.
 
     Every state starts at zero: set them through :attr:`state` (a writable
     view), :meth:`reset` or :meth:`from_trim`.  Memory: ``nx`` doubles of
     state plus a time, a status and a failing-state index per vehicle
-    (:attr:`bytes_per_vehicle`), plus a scratch of about 190 kB per thread for
+    (:attr:`bytes_per_vehicle`), plus a scratch of about 275 kB per thread for
     the vector kernels.  One :meth:`step` at a time per batch: a call
     from a second Python thread while one runs raises ``RuntimeError``.
     """

@@ -733,12 +733,14 @@ int hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
  * Two paths (hs_batch_set_kernel): with HS_KERNEL_SCALAR each vehicle is
  * advanced by hs_step() itself, so a batch of N gives, bit for bit, what N
  * hs_step() calls give.  The vector kernels (the default for 16 vehicles or
- * more, HS_KERNEL_AUTO) run the same RK4 with the same envelope checks on blocks of 8 vehicles in
- * lock step and evaluate the main rotor's blade-element stations of all
- * their blades together, vectorised across the blades; they differ from the
- * scalar path only through their own atan2 and log (a few units in the last
- * place; measured in tests/test_batch.py), and every vector kernel gives the
- * same bits as the others.  On either path a vehicle's result does not
+ * more, HS_KERNEL_AUTO) run the same RK4 with the same envelope checks on
+ * blocks of 16 vehicles in lock step and evaluate together, vectorised
+ * across the vehicles, the main rotor's blade-element stations and the
+ * sines and cosines of the blades' angles (the lane kernels that hs_step
+ * runs on one vehicle's blades), the tail rotors' induced inflow and the
+ * coupled solves (lane versions of the single-vehicle code, the same
+ * operations in the same order): they give the scalar path's results bit
+ * for bit (tests/test_batch.py), whatever the instruction set.  On either path a vehicle's result does not
  * depend on the thread count, on where it sits in the batch or on the other
  * vehicles.  A vehicle whose step fails is frozen at its last good RK4 step with
  * the step's status and is skipped by later calls until hs_batch_reset();
@@ -831,7 +833,7 @@ int hs_batch_map(hs_batch_t *b, int count, void (*fn)(void *ctx, int i), void *c
  * keeps its status).  Vehicle statuses and times are not changed.  With the
  * scalar kernel each vehicle goes through hs_periodic_average itself (bit for
  * bit); with a vector kernel the held-body RK4 of groups of 16 runs on the
- * vector path (the tolerance of the batch's step). */
+ * vector path (the same bits). */
 int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const double *wind_E,
                               const int *engine_failed, int settle_revs, int hold_omega,
                               hs_average_t *avg, int *status);
