@@ -11,7 +11,12 @@
  * CPU has.
  */
 #include "lanes.h"
+#include "flaplag_gen.h"
 #include "inflow.h"
+
+/* the generated flap-lag kernels, named per variant */
+#define HS_FLCAT2(a, b) a##b
+#define HS_FLCAT(a, b) HS_FLCAT2(a, b)
 
 #ifndef HS_LU_LANES_MIN
 #define HS_LU_LANES_MIN 8
@@ -30,6 +35,13 @@
 #define HS_KATTR
 #define HS_KSUF _generic
 #include "blade_element_lanes.inc"
+#define HS_FL_LANES 1
+#define HS_FL_FN(f) HS_FLCAT(f, HS_KSUF)
+#define HS_FL_ATTR HS_KATTR
+#include "flaplag_gen.inc"
+#undef HS_FL_FN
+#undef HS_FL_ATTR
+#undef HS_FL_LANES
 #include "dense_solve_lanes.inc"
 #include "inflow_lanes.inc"
 #include "trig_lanes.inc"
@@ -40,6 +52,13 @@
 #define HS_KATTR __attribute__((target("avx2")))
 #define HS_KSUF _avx2
 #include "blade_element_lanes.inc"
+#define HS_FL_LANES 1
+#define HS_FL_FN(f) HS_FLCAT(f, HS_KSUF)
+#define HS_FL_ATTR HS_KATTR
+#include "flaplag_gen.inc"
+#undef HS_FL_FN
+#undef HS_FL_ATTR
+#undef HS_FL_LANES
 #include "dense_solve_lanes.inc"
 #include "inflow_lanes.inc"
 #include "trig_lanes.inc"
@@ -49,6 +68,13 @@
 #define HS_KATTR __attribute__((target("avx512f,avx512dq,avx512vl,avx2")))
 #define HS_KSUF _avx512
 #include "blade_element_lanes.inc"
+#define HS_FL_LANES 1
+#define HS_FL_FN(f) HS_FLCAT(f, HS_KSUF)
+#define HS_FL_ATTR HS_KATTR
+#include "flaplag_gen.inc"
+#undef HS_FL_FN
+#undef HS_FL_ATTR
+#undef HS_FL_LANES
 #include "dense_solve_lanes.inc"
 #include "inflow_lanes.inc"
 #include "trig_lanes.inc"
@@ -157,6 +183,23 @@ void hs_lu_lanes_solve(int kernel, hs_lu_lanes_t *S)
 #endif
     default:
         lu_lanes_generic(S);
+        return;
+    }
+}
+
+void hs_fl_lanes_eval(int kernel, hs_fl_lanes_t *L)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        hs_fl_lanes_avx512(L);
+        return;
+    case HS_KERNEL_AVX2:
+        hs_fl_lanes_avx2(L);
+        return;
+#endif
+    default:
+        hs_fl_lanes_generic(L);
         return;
     }
 }

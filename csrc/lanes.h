@@ -29,8 +29,10 @@
 #include "helisim.h"
 #include "model.h"
 #include "dense_solve.h"
+#include "flaplag_gen.h"
 
 #define HS_LANES_MAX (HS_LANE_VEHICLES * HS_MAX_BLADES)   /* blades of a block, a multiple of 8 */
+_Static_assert(HS_LANES_MAX <= HS_FL_LANES_CAP, "the flap-lag lanes hold a block's blades");
 _Static_assert(HS_BE_LANES_MAX % 8 == 0 && (HS_MAX_BLADES * HS_BE_STATIONS) % 8 == 0,
                "blade-element lanes come in whole vectors of 8");
 
@@ -85,6 +87,11 @@ void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z
  * (measured; trig_lanes.inc), the same bits with every kernel (resolved, not
  * SCALAR). */
 void hs_sincos_lanes(int kernel, int n, const double *x, double *s, double *c);
+
+/* hs_blade_dynamics_terms (flaplag_gen.h) of the blades in lanes [0, L->n)
+ * of L, with kernel (resolved, not SCALAR): the same bits as the one-blade
+ * function, with every kernel (the generated kernels of flaplag_gen.inc). */
+void hs_fl_lanes_eval(int kernel, hs_fl_lanes_t *L);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);

@@ -535,6 +535,12 @@ static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
     fi->r = env->omega[2];
 }
 
+void hs_main_rotor_flaplag_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
+                              hs_flaplag_in_t *fi)
+{
+    fill_flaplag_in(m, &w->env, &w->kin[k], fi);
+}
+
 /* Add a hub load (force F, moment about the hub M) to the CG totals. */
 static void hub_to_cg(const hs_model_t *m, const double F_HB[3], const double M_HB[3],
                       double Fcg[3], double Mcg[3])
@@ -597,6 +603,8 @@ int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *
     hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
     rotor_env(m, x, in, w->att.T, envp);
     envp->controls = controls;
+    w->fl_lanes = NULL;
+    w->fl_lane0 = 0;
 #define env (*envp)
     hs_blade_kin_t *kin = w->kin;
     if (trig != NULL) memcpy(w->trig, trig, (size_t)nb * sizeof w->trig[0]);
@@ -891,12 +899,16 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     z[4] += om[0] * (-G * p->I_hub * env.Omega);
     hs_blade_inertia_t bis[HS_MAX_BLADES];   /* kept for the loads */
     for (int k = 0; k < nb; ++k) {
-        hs_flaplag_in_t fi;
-        fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: they are the unknowns */
         hs_flaplag_out_t fo;
-        /* the blade's kinematic pieces once for both its Lagrange terms and its
-         * inertial load, with the sines and cosines of hs_blade_kin_env */
-        hs_blade_dynamics_terms(&fi, &w->trig[k], dyn ? &fo : NULL, &bis[k]);
+        if (w->fl_lanes != NULL) {   /* computed with many other blades (the vector path) */
+            hs_fl_lanes_get(w->fl_lanes, w->fl_lane0 + k, &fo, &bis[k]);
+        } else {
+            hs_flaplag_in_t fi;
+            fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: the unknowns */
+            /* the blade's kinematic pieces once for both its Lagrange terms and its
+             * inertial load, with the sines and cosines of hs_blade_trig */
+            hs_blade_dynamics_terms(&fi, &w->trig[k], dyn ? &fo : NULL, &bis[k]);
+        }
         const hs_blade_inertia_t *bi = &bis[k];
         const int cb = Z_BLADE(k), cz = cb + 1;
         /* columns of this blade's load: the 7 accelerations, then its flap and lag */

@@ -410,6 +410,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
  * caller-provided (per-thread) buffer rather than on the stack. */
 struct hs_block_work {
     eval_work_t e[HS_LANE_VEHICLES];
+    hs_fl_lanes_t F;                          /* the blades' flap-lag terms */
     hs_be_lanes_t L;                          /* the blade elements' lanes, in be_store */
     _Alignas(64) double be_store[HS_BE_NARRAYS * HS_BE_LANES_MAX];
     hs_lu_lanes_t S;
@@ -524,6 +525,20 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         }
     }
     if (L->n > 0) hs_be_lanes_eval(m, kernel, L);
+    /* the blades' flap-lag terms (generated code), all of the block's together */
+    hs_fl_lanes_t *F = &bw.F;
+    F->n = 0;
+    for (int v = 0; v < nv; ++v) {
+        if (status[v] != HS_OK || done[v]) continue;
+        e[v].w.fl_lanes = F;
+        e[v].w.fl_lane0 = F->n;
+        for (int k = 0; k < nb; ++k, ++F->n) {
+            hs_flaplag_in_t fi;
+            hs_main_rotor_flaplag_in(m, &e[v].w, k, &fi);
+            hs_fl_lanes_put(F, F->n, &fi, &e[v].w.trig[k]);
+        }
+    }
+    if (F->n > 0) hs_fl_lanes_eval(kernel, F);
     const int tr_on = (m->opt.components & HS_COMP_TAIL_ROTOR) != 0;
     int tr_status[HS_LANE_VEHICLES];
     if (tr_on) block_tail_rotors(m, kernel, bwp, nv, x, in, status, done, tr_status);

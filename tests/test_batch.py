@@ -445,7 +445,7 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, opt):
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
-    assert m is not None and int(m.group(1)) == 18 and int(m.group(2)) == 0, proc.stdout
+    assert m is not None and int(m.group(1)) == 19 and int(m.group(2)) == 0, proc.stdout
 
 
 def test_c_batch_program(c_batch_exe):

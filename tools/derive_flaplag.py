@@ -104,6 +104,14 @@ from sympy.printing.c import C99CodePrinter
 ROOT = Path(__file__).resolve().parent.parent
 OUT_C = ROOT / "csrc" / "flaplag_gen.c"
 OUT_H = ROOT / "csrc" / "flaplag_gen.h"
+OUT_INC = ROOT / "csrc" / "flaplag_gen.inc"
+# outputs, in the order of their C structs
+FL_FIELDS = (["A11", "A12", "A21", "A22", "B12", "B21", "F1", "F2"]
+             + [f"G1[{k}]" for k in range(7)] + [f"G2[{k}]" for k in range(7)])
+INERTIA_FIELDS = ([f"L0[{i}]" for i in range(6)]
+                  + [f"Lacc[{k}][{i}]" for k in range(7) for i in range(6)]
+                  + [f"Lb[{i}]" for i in range(6)] + [f"Lz[{i}]" for i in range(6)])
+FL_LANES_CAP = 128   # blades evaluated together: HS_LANE_VEHICLES x HS_MAX_BLADES (lanes.h)
 
 # ------------------------------------------------------------------ symbols
 # Order of the C struct hs_flaplag_in (and of the symbols everywhere).
@@ -493,12 +501,22 @@ def generate():
              "ops_flaplag_terms": ops_pieces + ops_terms,
              "ops_blade_inertial_terms": ops_pieces + ops_load}
 
-    # --- emit
+    # --- emit: the kernels (flaplag_gen.inc, static inline: included by
+    # flaplag_gen.c for the single-blade entry points and by lanes.c once per
+    # instruction set for many blades at once), then the entry points
     L = []
     w = L.append
-    w(_banner("c"))
-    w('#include "flaplag_gen.h"\n')
-    w("#include <math.h>\n#include <stddef.h>\n\n")
+    w(_banner("c").replace("@STATS@", "@STATS@ *\n"
+      " * The kernels, included by flaplag_gen.c (one blade) and by lanes.c (many\n"
+      " * blades at once, once per instruction set: HS_FL_FN names the variant's\n"
+      " * functions, HS_FL_ATTR gives its target attribute, HS_FL_LANES asks for\n"
+      " * the lane loop).  The same operations in every variant (no FMA contraction:\n"
+      " * ISO C), so every variant gives the same bits.\n"))
+    w("#ifndef HS_FL_FN\n#define HS_FL_FN(f) f\n#endif\n#ifndef HS_FL_ATTR\n#define HS_FL_ATTR\n#endif\n")
+    w("#if defined(__GNUC__) || defined(__clang__)\n"
+      "#define HS_FL_INLINE static inline __attribute__((always_inline)) HS_FL_ATTR\n"
+      "#else\n#define HS_FL_INLINE static inline HS_FL_ATTR\n#endif\n\n")
+    w("#ifndef HS_FL_PIECES_DEFINED\n#define HS_FL_PIECES_DEFINED\n")
     w("/* Structured kinematic pieces of one blade (see tools/derive_flaplag.py):\n"
       " *   HP     = P0 + r P1                      (position wrt hub centre, F_HB)\n"
       " *   dP/dbeta = r dB1,  dP/dzeta = dZ0 + r dZ1\n"
@@ -510,13 +528,9 @@ def generate():
     w("    double P0[3], P1[3], dB1[3], dZ0[3], dZ1[3];\n")
     w("    double " + ", ".join(f"a_{nm}0[3], a_{nm}1[3]" for nm, _ in RATE_MONOMIALS) + ";\n")
     w("    double g0[7][3], g1[7][3];\n")
-    w("} hs_fl_pieces_t;\n\n")
-    w("void hs_flaplag_trig(const hs_flaplag_in_t *in, hs_fl_trig_t *sc)\n{\n")
-    for a in ANGLES:
-        w(f"    sc->s_{a} = sin(in->{a});\n    sc->c_{a} = cos(in->{a});\n")
-    w("}\n\n")
-    w("static void hs_fl_compute_pieces(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
-      "                                 hs_fl_pieces_t *k)\n{\n")
+    w("} hs_fl_pieces_t;\n#endif\n\n")
+    w("HS_FL_INLINE void HS_FL_FN(hs_fl_compute_pieces)(const hs_flaplag_in_t *in,\n"
+      "                                               const hs_fl_trig_t *sc, hs_fl_pieces_t *k)\n{\n")
     w(_unpack([e for _, e in repl] + list(red)))
     for sym, e in repl:
         w(f"    const double {sym.name} = {ccode(e)};\n")
@@ -534,8 +548,8 @@ def generate():
         return "".join(out)
 
     # flap-lag terms from the pieces
-    w("static void hs_fl_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
-      "                        const hs_fl_pieces_t *k, hs_flaplag_out_t *out)\n{\n")
+    w("HS_FL_INLINE void HS_FL_FN(hs_fl_terms)(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
+      "                                      const hs_fl_pieces_t *k, hs_flaplag_out_t *out)\n{\n")
     w(_unpack([e for _, e in wdefs + ar_defs + a_terms + terms]))
     w("    double Wb0[3], Wb1[3], Wz0[3], Wz1[3], ar0[3], ar1[3];\n")
     w("    /* weights: int (d0 + r d1)(1, r) dm for d = dP/dbeta (Wb) and dP/dzeta (Wz) */\n")
@@ -558,8 +572,8 @@ def generate():
     w("}\n\n")
 
     # inertial load from the pieces
-    w("static void hs_fl_inertia(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
-      "                          const hs_fl_pieces_t *k, hs_blade_inertia_t *out)\n{\n")
+    w("HS_FL_INLINE void HS_FL_FN(hs_fl_inertia)(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
+      "                                        const hs_fl_pieces_t *k, hs_blade_inertia_t *out)\n{\n")
     unpack_load = _unpack([e for _, e in load_a + load_out])
     w(unpack_load)
     if "sc->" not in unpack_load:
@@ -573,7 +587,39 @@ def generate():
       "       acceleration (udot, vdot, wdot, pdot, qdot, rdot, Omegadot, beta_ddot, zeta_ddot) */\n")
     w(fmt_stage2(load_out))
     w("}\n\n")
+    # the lane loop (lanes.c)
+    w("#ifdef HS_FL_LANES\n")
+    w("/* hs_blade_dynamics_terms of lanes [0, L->n) of L (flaplag_gen.h), one lane a\n"
+      " * blade, the loop vectorised across the lanes by the compiler. */\n")
+    w("static HS_FL_ATTR void HS_FL_FN(hs_fl_lanes)(hs_fl_lanes_t *restrict L)\n{\n")
+    w("    const int n = L->n;\n    for (int l = 0; l < n; ++l) {\n")
+    w("        hs_flaplag_in_t in;\n        hs_fl_trig_t sc;\n        hs_fl_pieces_t k;\n"
+      "        hs_flaplag_out_t fl;\n        hs_blade_inertia_t bi;\n")
+    for i, nm in enumerate(IN_FIELDS):
+        w(f"        in.{nm} = L->in[{i}][l];\n")
+    for i, nm in enumerate(f"{sc}_{a}" for a in ANGLES for sc in ("s", "c")):
+        w(f"        sc.{nm} = L->sc[{i}][l];\n")
+    w("        HS_FL_FN(hs_fl_compute_pieces)(&in, &sc, &k);\n"
+      "        HS_FL_FN(hs_fl_terms)(&in, &sc, &k, &fl);\n"
+      "        HS_FL_FN(hs_fl_inertia)(&in, &sc, &k, &bi);\n")
+    for i, nm in enumerate(FL_FIELDS):
+        w(f"        L->fl[{i}][l] = fl.{nm};\n")
+    for i, nm in enumerate(INERTIA_FIELDS):
+        w(f"        L->inertia[{i}][l] = bi.{nm};\n")
+    w("    }\n}\n#endif\n\n#undef HS_FL_INLINE\n")
+    inc_text = "".join(L)
+
     # entry points: the pieces (the blade kinematics) computed once per call
+    L = []
+    w = L.append
+    w(_banner("c"))
+    w('#include "flaplag_gen.h"\n')
+    w("#include <math.h>\n#include <stddef.h>\n\n")
+    w('#include "flaplag_gen.inc"\n\n')
+    w("void hs_flaplag_trig(const hs_flaplag_in_t *in, hs_fl_trig_t *sc)\n{\n")
+    for a in ANGLES:
+        w(f"    sc->s_{a} = sin(in->{a});\n    sc->c_{a} = cos(in->{a});\n")
+    w("}\n\n")
     w("void hs_flaplag_terms(const hs_flaplag_in_t *in, hs_flaplag_out_t *out)\n{\n"
       "    hs_fl_trig_t sc;\n    hs_fl_pieces_t k;\n"
       "    hs_flaplag_trig(in, &sc);\n    hs_fl_compute_pieces(in, &sc, &k);\n"
@@ -591,7 +637,8 @@ def generate():
     c_text = "".join(L)
     h_text = _header(stats)
     c_text = c_text.replace("@STATS@", _stats_text(stats))
-    return c_text, h_text, stats
+    inc_text = inc_text.replace("@STATS@", _stats_text(stats))
+    return c_text, h_text, inc_text, stats
 
 
 def _unpack(exprs):
@@ -689,6 +736,33 @@ def _header(stats):
              " * (the inertial load only). */\n")
     t.append("void hs_blade_dynamics_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
              "                             hs_flaplag_out_t *fl, hs_blade_inertia_t *inertia);\n\n")
+    t.append("/* Many blades at once (the batch's vector path, lanes.c): lane l's input\n"
+             " * fields in in[.][l] (those of hs_flaplag_in_t, in order), its sines and\n"
+             " * cosines in sc[.][l] (hs_fl_trig_t's), its outputs in fl[.][l]\n"
+             " * (hs_flaplag_out_t's, G1 and G2 entry by entry) and inertia[.][l]\n"
+             " * (hs_blade_inertia_t's, row by row); n lanes in use. */\n")
+    t.append(f"#define HS_FL_LANES_CAP {FL_LANES_CAP}\n")
+    t.append("typedef struct hs_fl_lanes {\n"
+             f"    double in[{len(IN_FIELDS)}][HS_FL_LANES_CAP];\n"
+             f"    double sc[{2 * len(ANGLES)}][HS_FL_LANES_CAP];\n"
+             f"    double fl[{len(FL_FIELDS)}][HS_FL_LANES_CAP];\n"
+             f"    double inertia[{len(INERTIA_FIELDS)}][HS_FL_LANES_CAP];\n"
+             "    int n;\n} hs_fl_lanes_t;\n\n")
+    t.append("/* Lane l's inputs from one blade's structs, its outputs into them. */\n")
+    t.append("static inline void hs_fl_lanes_put(hs_fl_lanes_t *L, int l, const hs_flaplag_in_t *in,\n"
+             "                                   const hs_fl_trig_t *sc)\n{\n")
+    for i, nm in enumerate(IN_FIELDS):
+        t.append(f"    L->in[{i}][l] = in->{nm};\n")
+    for i, nm in enumerate(f"{c}_{a}" for a in ANGLES for c in ("s", "c")):
+        t.append(f"    L->sc[{i}][l] = sc->{nm};\n")
+    t.append("}\n\n")
+    t.append("static inline void hs_fl_lanes_get(const hs_fl_lanes_t *L, int l, hs_flaplag_out_t *fl,\n"
+             "                                   hs_blade_inertia_t *inertia)\n{\n")
+    for i, nm in enumerate(FL_FIELDS):
+        t.append(f"    fl->{nm} = L->fl[{i}][l];\n")
+    for i, nm in enumerate(INERTIA_FIELDS):
+        t.append(f"    inertia->{nm} = L->inertia[{i}][l];\n")
+    t.append("}\n\n")
     t.append("#ifdef __cplusplus\n}\n#endif\n\n#endif /* HS_FLAPLAG_GEN_H */\n")
     return "".join(t)
 
@@ -696,12 +770,13 @@ def _header(stats):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true",
-                    help="exit 1 if csrc/flaplag_gen.[ch] differ from a fresh generation")
+                    help="exit 1 if csrc/flaplag_gen.{c,h,inc} differ from a fresh generation")
     args = ap.parse_args(argv)
-    c_text, h_text, stats = generate()
+    c_text, h_text, inc_text, stats = generate()
+    outputs = ((OUT_C, c_text), (OUT_H, h_text), (OUT_INC, inc_text))
     if args.check:
         stale = False
-        for path, text in ((OUT_C, c_text), (OUT_H, h_text)):
+        for path, text in outputs:
             old = path.read_text() if path.exists() else ""
             if old != text:
                 stale = True
@@ -713,11 +788,11 @@ def main(argv=None):
             print("generated flap-lag code is stale: run python tools/derive_flaplag.py",
                   file=sys.stderr)
             return 1
-        print("csrc/flaplag_gen.[ch] are current")
+        print("csrc/flaplag_gen.{c,h,inc} are current")
         return 0
-    OUT_C.write_text(c_text)
-    OUT_H.write_text(h_text)
-    print(f"wrote {OUT_C.relative_to(ROOT)}, {OUT_H.relative_to(ROOT)}; ops: {stats}")
+    for path, text in outputs:
+        path.write_text(text)
+    print(f"wrote csrc/flaplag_gen.{{c,h,inc}}; ops: {stats}")
     return 0
 
 

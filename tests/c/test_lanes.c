@@ -7,6 +7,8 @@
  *   quadrant, signed zeros, both magnitude orders, near the octant and
  *   half-angle boundaries, and the Reynolds-number range the kernel takes the
  *   log of (and beyond);
+ * - the generated flap-lag kernels in lanes (flaplag_gen.inc), every kernel,
+ *   against the one-blade hs_blade_dynamics_terms bit for bit;
  * - the lanes' linear solve (dense_solve_lanes.inc), every kernel this CPU
  *   runs, against hs_bordered_solve (dense systems: hs_dense_solve) bit for
  *   bit on random systems that need pivoting, with a singular lane flagged
@@ -28,6 +30,7 @@
 #include <string.h>
 
 #include "lanes.h"
+#include "flaplag_gen.h"
 #include "model.h"
 #include "dense_solve.h"
 #include "inflow.h"
@@ -320,6 +323,36 @@ int main(void)
     CHECK(worst_be <= 1e-13, "blade-element lanes == the sections by libm and hs_airfoil_eval");
     CHECK(be_quadrants == 15, "blade elements: all four angle-of-attack quadrants sampled");
     CHECK(be_same_kernels, "blade-element lanes: the same bits with every kernel");
+    /* the generated flap-lag kernels in lanes against the one-blade function, bit
+     * for bit, every kernel: random inputs (angles over a revolution, rates and
+     * accelerations of both signs), fewer lanes than the capacity */
+    static hs_fl_lanes_t F;
+    int fl_same = 1, fl_cases = 0;
+    for (int kk = 0; kk < 3; ++kk) {
+        if (!hs_kernel_available(kernels[kk])) continue;
+        hs_flaplag_in_t fin[40];
+        hs_fl_trig_t fsc[40];
+        F.n = 40;
+        for (int l = 0; l < F.n; ++l) {
+            double rv[sizeof(hs_flaplag_in_t) / sizeof(double)];   /* all doubles, no padding */
+            for (size_t i = 0; i < sizeof rv / sizeof rv[0]; ++i) rv[i] = 2.0 * uniform() - 1.0;
+            memcpy(&fin[l], rv, sizeof fin[l]);
+            fin[l].Gamma = l % 2 ? 1.0 : -1.0;
+            fin[l].psi = 6.283185307179586 * uniform();
+            hs_flaplag_trig(&fin[l], &fsc[l]);
+            hs_fl_lanes_put(&F, l, &fin[l], &fsc[l]);
+        }
+        hs_fl_lanes_eval(kernels[kk], &F);
+        for (int l = 0; l < F.n; ++l) {
+            hs_flaplag_out_t fo, fo2;
+            hs_blade_inertia_t bi, bi2;
+            hs_blade_dynamics_terms(&fin[l], &fsc[l], &fo, &bi);
+            hs_fl_lanes_get(&F, l, &fo2, &bi2);
+            fl_same &= memcmp(&fo, &fo2, sizeof fo) == 0 && memcmp(&bi, &bi2, sizeof bi) == 0;
+            ++fl_cases;
+        }
+    }
+    CHECK(fl_cases >= 40 && fl_same, "flap-lag lanes == hs_blade_dynamics_terms bit for bit, every kernel");
     CHECK(swaps > 100, "the random systems pivot");
     CHECK(block_swaps > 100, "the random blade blocks pivot");
     CHECK(same, "lanes' solve == hs_bordered_solve (and hs_dense_solve) bit for bit, every kernel");
