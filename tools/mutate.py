@@ -342,7 +342,7 @@ MUTATIONS: tuple[Mutation, ...] = (
              "the kernel's atan2 reflects instead of shifting beyond tan(pi/8)", T_BATCH + T_ROTOR),
     Mutation("vec-be-drag-table", "csrc/main_rotor.c",
              "m->be_off[l] = j == 0 ? 0 : off_cd;",
-             "m->be_off[l] = 0;",
+             "m->be_off[l] = j == 0 ? 0 : 0 * off_cd;",
              "the drag stations read the lift table", T_BATCH + T_ROTOR),
     Mutation("vec-be-station-weight", "csrc/main_rotor.c",
              "if (l < HS_BE_STATIONS) m->be_w[l] = q[j]->w[i];",
