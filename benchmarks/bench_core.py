@@ -55,7 +55,10 @@ def bench_c(quick: bool, runs: int) -> dict:
     from cbuild import build, core_sources
 
     with tempfile.TemporaryDirectory() as tmp:
-        exe = build(Path(tmp) / "bench_core", core_sources() + [HERE / "bench_core.c"])
+        # -O3, the package's level (meson's release build type): GCC vectorises the
+        # lane loops (blade elements, sines and cosines) only there
+        exe = build(Path(tmp) / "bench_core", core_sources() + [HERE / "bench_core.c"],
+                    extra_cflags=["-O3"])
         args = ["500"] if quick else ["40000"]
         outs = [json.loads(subprocess.run([str(exe), *args], capture_output=True, text=True,
                                           check=True).stdout) for _ in range(runs)]

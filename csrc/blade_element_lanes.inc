@@ -46,17 +46,14 @@ static inline HS_KATTR double HS_KFN(v_log)(double x)
     mm *= big ? 0.5 : 1.0;
     e = big ? e + 1 : e;
     const double s = (mm - 1.0) / (mm + 1.0), s2 = s * s;
-    double p = 1.0 / 23.0;
-    p = p * s2 + 1.0 / 21.0;
-    p = p * s2 + 1.0 / 19.0;
-    p = p * s2 + 1.0 / 17.0;
-    p = p * s2 + 1.0 / 15.0;
-    p = p * s2 + 1.0 / 13.0;
-    p = p * s2 + 1.0 / 11.0;
-    p = p * s2 + 1.0 / 9.0;
-    p = p * s2 + 1.0 / 7.0;
-    p = p * s2 + 1.0 / 5.0;
-    p = p * s2 + 1.0 / 3.0;
+    /* p = sum_k s2^k / (2 k + 3), k = 0..10, by Estrin's scheme (a short
+     * dependency chain: the lanes' loop is latency bound for one vehicle) */
+    const double t2 = s2 * s2, t4 = t2 * t2, t8 = t4 * t4;
+    const double q0 = 1.0 / 3.0 + s2 * (1.0 / 5.0), q1 = 1.0 / 7.0 + s2 * (1.0 / 9.0);
+    const double q2 = 1.0 / 11.0 + s2 * (1.0 / 13.0), q3 = 1.0 / 15.0 + s2 * (1.0 / 17.0);
+    const double q4 = 1.0 / 19.0 + s2 * (1.0 / 21.0), q5 = 1.0 / 23.0;
+    const double r0 = q0 + t2 * q1, r1 = q2 + t2 * q3, r2 = q4 + t2 * q5;
+    const double p = (r0 + t4 * r1) + t8 * r2;
     const double de = (double)e;
     /* ln 2 in two parts: de * LN2_HI is exact for |e| < 2^11 */
     const double LN2_HI = 6.93147180369123816490e-01, LN2_LO = 1.90821492927058770002e-10;
@@ -69,7 +66,7 @@ static inline HS_KATTR double HS_KFN(v_log)(double x)
  * atan t = pi/4 + atan((t - 1)/(t + 1)), formed as one division of the
  * magnitudes' difference by their sum, leaves |a| <= tan(pi/8), where the
  * Taylor series of atan to a^39 leaves less than 2e-17 relative (the next
- * term).  One division and no square root. */
+ * term), summed by Estrin's scheme.  One division and no square root. */
 static inline HS_KATTR double HS_KFN(v_atan2)(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y);
@@ -79,25 +76,17 @@ static inline HS_KATTR double HS_KFN(v_atan2)(double y, double x)
     const double nn = big ? num - den : num, dd = big ? num + den : den;
     const double a = nn / (dd > 0.0 ? dd : 1.0);   /* dd = 0: nn = 0 */
     const double a2 = a * a;
-    double p = 1.0 / 39.0;
-    p = p * -a2 + 1.0 / 37.0;
-    p = p * -a2 + 1.0 / 35.0;
-    p = p * -a2 + 1.0 / 33.0;
-    p = p * -a2 + 1.0 / 31.0;
-    p = p * -a2 + 1.0 / 29.0;
-    p = p * -a2 + 1.0 / 27.0;
-    p = p * -a2 + 1.0 / 25.0;
-    p = p * -a2 + 1.0 / 23.0;
-    p = p * -a2 + 1.0 / 21.0;
-    p = p * -a2 + 1.0 / 19.0;
-    p = p * -a2 + 1.0 / 17.0;
-    p = p * -a2 + 1.0 / 15.0;
-    p = p * -a2 + 1.0 / 13.0;
-    p = p * -a2 + 1.0 / 11.0;
-    p = p * -a2 + 1.0 / 9.0;
-    p = p * -a2 + 1.0 / 7.0;
-    p = p * -a2 + 1.0 / 5.0;
-    p = p * -a2 + 1.0 / 3.0;
+    /* p = sum_k (-a2)^k / (2 k + 3), k = 0..18, by Estrin's scheme */
+    const double t = -a2, t2 = t * t, t4 = t2 * t2, t8 = t4 * t4, t16 = t8 * t8;
+    const double q0 = 1.0 / 3.0 + t * (1.0 / 5.0), q1 = 1.0 / 7.0 + t * (1.0 / 9.0);
+    const double q2 = 1.0 / 11.0 + t * (1.0 / 13.0), q3 = 1.0 / 15.0 + t * (1.0 / 17.0);
+    const double q4 = 1.0 / 19.0 + t * (1.0 / 21.0), q5 = 1.0 / 23.0 + t * (1.0 / 25.0);
+    const double q6 = 1.0 / 27.0 + t * (1.0 / 29.0), q7 = 1.0 / 31.0 + t * (1.0 / 33.0);
+    const double q8 = 1.0 / 35.0 + t * (1.0 / 37.0), q9 = 1.0 / 39.0;
+    const double r0 = q0 + t2 * q1, r1 = q2 + t2 * q3, r2 = q4 + t2 * q5, r3 = q6 + t2 * q7;
+    const double r4 = q8 + t2 * q9;
+    const double u0 = r0 + t4 * r1, u1 = r2 + t4 * r3;
+    const double p = (u0 + t8 * u1) + t16 * r4;
     double r = a - a * (a2 * p);
     /* pi/4 in two parts, the small one added first */
     const double PIO4_HI = 7.85398163397448278999e-01, PIO4_LO = 3.06161699786838301793e-17;

@@ -28,6 +28,7 @@
  * coupled solve's border of 7) so that the compiler unrolls it. */
 HS_INLINE int dense_core(int n, double *A, double *b)
 {
+    double inv_d[HS_DENSE_MAXN];   /* the pivots' reciprocals, for the back substitution */
     for (int k = 0; k < n; ++k) {
         int piv = k;
         double amax = fabs(A[k * n + k]);
@@ -50,6 +51,7 @@ HS_INLINE int dense_core(int n, double *A, double *b)
             b[piv] = t;
         }
         const double inv = 1.0 / A[k * n + k];
+        inv_d[k] = inv;
         const double *rk = A + k * n;
         for (int i = k + 1; i < n; ++i) {
             double *ri = A + i * n;
@@ -59,10 +61,12 @@ HS_INLINE int dense_core(int n, double *A, double *b)
             b[i] -= l * b[k];
         }
     }
+    /* back substitution, multiplying by the reciprocals (no division on the
+     * chain from one unknown to the next) */
     for (int i = n - 1; i >= 0; --i) {
         double s = b[i];
         for (int j = i + 1; j < n; ++j) s -= A[i * n + j] * b[j];
-        b[i] = s / A[i * n + i];
+        b[i] = s * inv_d[i];
     }
     return HS_OK;
 }

@@ -22,6 +22,7 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
 #define AL(i, j) (A + ((size_t)(i) * (size_t)n + (size_t)(j)) * NL)
 #define BL(i) (b + (size_t)(i) * NL)
     _Alignas(64) double amax[NL], inv[NL], lf[NL];
+    _Alignas(64) double inv_d[HS_DENSE_MAXN][NL];   /* the pivots' reciprocals */
     _Alignas(64) int32_t piv[NL];
     for (int k = 0; k < n; ++k) {
         double *restrict rk = AL(k, 0), *restrict bk = BL(k);
@@ -64,7 +65,7 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
                 }
             }
         /* a singular lane divides by zero here: it is flagged, and its numbers unused */
-        for (int l = 0; l < NL; ++l) inv[l] = 1.0 / rk[(size_t)k * NL + l];
+        for (int l = 0; l < NL; ++l) inv_d[k][l] = inv[l] = 1.0 / rk[(size_t)k * NL + l];
         for (int i = k + 1; i < n; ++i) {
             double *restrict ri = AL(i, 0), *restrict bi = BL(i);
             for (int l = 0; l < NL; ++l) lf[l] = ri[(size_t)k * NL + l] * inv[l];
@@ -88,7 +89,7 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
             const double *restrict bj = BL(j);
             for (int l = 0; l < NL; ++l) s[l] -= ri[(size_t)j * NL + l] * bj[l];
         }
-        for (int l = 0; l < NL; ++l) bi[l] = s[l] / ri[(size_t)i * NL + l];
+        for (int l = 0; l < NL; ++l) bi[l] = s[l] * inv_d[i][l];
     }
 #undef AL
 #undef BL
