@@ -1,6 +1,6 @@
 /* lanes.h - internal: the vector kernels, which evaluate many blades or
- * vehicles together in structure-of-arrays form, one lane a blade or a
- * vehicle, vectorised across the lanes (lanes.c):
+ * vehicles together in structure-of-arrays form, one lane a blade station,
+ * a blade angle, a blade or a vehicle, vectorised across the lanes (lanes.c):
  *
  * - the main rotor's blade-element stations (paper Eqs. 51-55, 5-point
  *   Gauss-Legendre, the 360-degree airfoil table, hs_airfoil_eval's
@@ -16,6 +16,8 @@
  * - Johnson's induced inflow, hs_inflow_lambda_emp, of the tail rotors of the
  *   block, one evaluation of each vehicle's inflow solve at a time
  *   (inflow_lanes.inc), bit for bit hs_inflow_lambda_emp's;
+ * - the blades' flap-lag terms (the generated flaplag_gen.inc, its lane
+ *   loop), bit for bit hs_blade_dynamics_terms';
  * - the sines and cosines of the blades' angles (trig_lanes.inc), within 2
  *   ulp of libm's.
  *

@@ -106,8 +106,9 @@ class Batch:
     vehicles in lock step, evaluating together in SIMD registers the main
     rotor's blade-element stations of all their blades and the sines and
     cosines of the blades' angles (with the lane kernels that the
-    single-vehicle derivative runs on its own blades), the Johnson inflow of
-    the tail rotors' inflow solves and the coupled linear solves (lane
+    single-vehicle derivative runs on its own blades), the blades' flap-lag
+    terms, the Johnson inflow of the tail rotors' inflow solves and the
+    coupled linear solves (lane
     versions of the single-vehicle code, its operations in its order): they
     give :meth:`helisim.Helicopter.step`'s results bit for bit too
     (``tests/test_batch.py``), with every instruction set.  On every kernel a vehicle's result is
