@@ -34,50 +34,20 @@
 
 #define HS_KATTR
 #define HS_KSUF _generic
-#include "blade_element_lanes.inc"
-#define HS_FL_LANES 1
-#define HS_FL_FN(f) HS_FLCAT(f, HS_KSUF)
-#define HS_FL_ATTR HS_KATTR
-#include "flaplag_gen.inc"
-#undef HS_FL_FN
-#undef HS_FL_ATTR
-#undef HS_FL_LANES
-#include "dense_solve_lanes.inc"
-#include "inflow_lanes.inc"
-#include "trig_lanes.inc"
+#include "lanes_variant.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 
 #if HS_X86_DISPATCH
 #define HS_KATTR __attribute__((target("avx2")))
 #define HS_KSUF _avx2
-#include "blade_element_lanes.inc"
-#define HS_FL_LANES 1
-#define HS_FL_FN(f) HS_FLCAT(f, HS_KSUF)
-#define HS_FL_ATTR HS_KATTR
-#include "flaplag_gen.inc"
-#undef HS_FL_FN
-#undef HS_FL_ATTR
-#undef HS_FL_LANES
-#include "dense_solve_lanes.inc"
-#include "inflow_lanes.inc"
-#include "trig_lanes.inc"
+#include "lanes_variant.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 
 #define HS_KATTR __attribute__((target("avx512f,avx512dq,avx512vl,avx2")))
 #define HS_KSUF _avx512
-#include "blade_element_lanes.inc"
-#define HS_FL_LANES 1
-#define HS_FL_FN(f) HS_FLCAT(f, HS_KSUF)
-#define HS_FL_ATTR HS_KATTR
-#include "flaplag_gen.inc"
-#undef HS_FL_FN
-#undef HS_FL_ATTR
-#undef HS_FL_LANES
-#include "dense_solve_lanes.inc"
-#include "inflow_lanes.inc"
-#include "trig_lanes.inc"
+#include "lanes_variant.inc"
 #undef HS_KATTR
 #undef HS_KSUF
 #endif
