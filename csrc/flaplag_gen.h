@@ -80,7 +80,7 @@ void hs_blade_dynamics_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,
  * cosines in sc[.][l] (hs_fl_trig_t's), its outputs in fl[.][l]
  * (hs_flaplag_out_t's, G1 and G2 entry by entry) and inertia[.][l]
  * (hs_blade_inertia_t's, row by row); n lanes in use. */
-#define HS_FL_LANES_CAP 128
+#define HS_FL_LANES_CAP 136
 typedef struct hs_fl_lanes {
     double in[30][HS_FL_LANES_CAP];
     double sc[8][HS_FL_LANES_CAP];

@@ -18,6 +18,8 @@
  *   (inflow_lanes.inc), bit for bit hs_inflow_lambda_emp's;
  * - the blades' flap-lag terms (the generated flaplag_gen.inc, its lane
  *   loop), bit for bit hs_blade_dynamics_terms';
+ * - the blades' shares of every vehicle's coupled system
+ *   (coupled_blades_lanes.inc; the single vehicle's too, with one lane);
  * - the sines and cosines of the blades' angles (trig_lanes.inc), within 2
  *   ulp of libm's.
  *
@@ -94,6 +96,35 @@ void hs_sincos_lanes(int kernel, int n, const double *x, double *s, double *c);
  * of L, with kernel (resolved, not SCALAR): the same bits as the one-blade
  * function, with every kernel (the generated kernels of flaplag_gen.inc). */
 void hs_fl_lanes_eval(int kernel, hs_fl_lanes_t *L);
+
+/* The blades' shares of the coupled systems A z = b of na vehicles
+ * (main_rotor.c; coupled_blades_lanes.inc), nb blades each, from their
+ * flap-lag terms: row r of blade k of vehicle j at [r ld + k na + j] of fl
+ * (hs_flaplag_out_t's fields, G1 and G2 entry by entry), inertia
+ * (hs_blade_inertia_t's, row by row) and q (the generalized aerodynamic,
+ * gravity, spring and damper loads Q_beta, Q_zeta [N m], then beta_dot,
+ * zeta_dot [rad/s]); rH the hub in F_HB [m] (from O, the CG), G = Gamma;
+ * dyn = 0: blades frozen.  Entry (i, e) of vehicle j's system at
+ * A[(i n + e) sA + j], z[i] at z[i sA + j], n = 7 + 2 nb: added into
+ * (rows 0-6), or written (the blades' rows). */
+typedef struct hs_cb_lanes {
+    int na, nb, dyn;
+    double G, rH[3];
+    const double *fl, *inertia, *q;
+    size_t ld;
+    double *A, *z;
+    size_t sA;
+} hs_cb_lanes_t;
+
+/* The above with kernel (resolved, not SCALAR): the same bits with every
+ * kernel and every na. */
+void hs_cb_lanes_eval(int kernel, const hs_cb_lanes_t *c);
+
+/* The same for one vehicle (na = 1) in its own layout, the same bits; ld and
+ * sA ignored: blade k's fields one after the other, at fl[22 k + r] and
+ * inertia[60 k + r] (arrays of the structs) and q[4 k + r]; A and z
+ * contiguous. */
+void hs_cb_one_eval(int kernel, const hs_cb_lanes_t *c);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);

@@ -14,3 +14,4 @@
 #include "dense_solve_lanes.inc"
 #include "inflow_lanes.inc"
 #include "trig_lanes.inc"
+#include "coupled_blades_lanes.inc"

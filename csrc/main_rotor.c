@@ -535,6 +535,22 @@ static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
     fi->r = env->omega[2];
 }
 
+void hs_main_rotor_blade_q(const hs_model_t *m, const hs_rotor_work_t *w, int k, double *q,
+                           size_t ld)
+{
+    const hs_params_t *p = &m->p;
+    const hs_blade_kin_t *b = &w->kin[k];
+    q[0] = w->aero[k].Q_beta + w->Qg[k][0] - p->K_D_beta * b->beta_dot
+         - p->K_S_beta * (b->beta - p->beta_P);
+    q[ld] = w->aero[k].Q_zeta + w->Qg[k][1] - p->K_D_zeta * b->zeta_dot - p->K_S_zeta * b->zeta;
+    q[2 * ld] = b->beta_dot;
+    q[3 * ld] = b->zeta_dot;
+}
+
+_Static_assert(sizeof(hs_flaplag_out_t) == 22 * sizeof(double)
+               && sizeof(hs_blade_inertia_t) == 60 * sizeof(double),
+               "the flap-lag outputs are rows of doubles (hs_cb_lanes_t)");
+
 void hs_main_rotor_flaplag_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
                               hs_flaplag_in_t *fi)
 {
@@ -603,8 +619,6 @@ int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *
     hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
     rotor_env(m, x, in, w->att.T, envp);
     envp->controls = controls;
-    w->fl_lanes = NULL;
-    w->fl_lane0 = 0;
 #define env (*envp)
     hs_blade_kin_t *kin = w->kin;
     if (trig != NULL) memcpy(w->trig, trig, (size_t)nb * sizeof w->trig[0]);
@@ -681,13 +695,6 @@ _Static_assert(HS_NZ_MAX <= HS_DENSE_MAXN, "the coupled solve must fit hs_border
 
 /* rH x L[0..2] + L[3..5]: a blade load (force, moment about the hub) as a moment
  * about the reference point O */
-static void moment_about_O(const double rH[3], const double L[6], double out[3])
-{
-    double t[3];
-    hs_cross(rH, L, t);
-    for (int i = 0; i < 3; ++i) out[i] = t[i] + L[3 + i];
-}
-
 /* int a_rigid dm and int HP x a_rigid dm of a blade, a_rigid being the
  * acceleration of the element if it were frozen to the body at its place:
  * a_O + omega_dot x rho + omega x (omega x rho), rho = r_H + P0 + r P1. */
@@ -851,128 +858,99 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
      * rows replaced below by known accelerations. */
     const int n = 7 + 2 * nb;
     double A_own[HS_NZ_MAX * HS_NZ_MAX], z[HS_NZ_MAX];
-    /* the matrix goes straight into the caller's (zeroed, strided) storage
-     * when it solves, else into A_own */
+    /* the system goes straight into the caller's strided storage when it
+     * solves (the blades' shares already in it), else into A_own and z */
     double *const A = defer != NULL ? defer->A : A_own;
+    double *const zp = defer != NULL ? defer->z : z;
     const size_t sA = defer != NULL ? defer->stride : 1;
-    if (defer == NULL) memset(A_own, 0, (size_t)(n * n) * sizeof *A_own);
-    memset(z, 0, (size_t)n * sizeof *z);
 #define AA(i, j) A[(size_t)((i) * n + (j)) * sA]
+#define ZZ(i) zp[(size_t)(i) * sA]
+    hs_blade_inertia_t bis[HS_MAX_BLADES];   /* kept for the loads */
+    if (defer == NULL) {
+        memset(A_own, 0, (size_t)(n * n) * sizeof *A_own);
+        memset(z, 0, (size_t)n * sizeof *z);
+        /* the blades' shares first (coupled_blades_lanes.inc, one lane; the
+         * vector path makes them for its whole block), from the blades'
+         * kinematic pieces evaluated once for both their Lagrange terms and
+         * their inertial loads, with the sines and cosines of hs_blade_trig */
+        hs_flaplag_out_t fo[HS_MAX_BLADES];
+        double q[4 * HS_MAX_BLADES];
+        for (int k = 0; k < nb; ++k) {
+            hs_flaplag_in_t fi;
+            fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: the unknowns */
+            hs_blade_dynamics_terms(&fi, &w->trig[k], &fo[k], &bis[k]);
+            hs_main_rotor_blade_q(m, w, k, q + 4 * k, 1);
+        }
+        const hs_cb_lanes_t cl = {1, nb, dyn, G, {rH[0], rH[1], rH[2]}, (const double *)fo,
+                                  (const double *)bis, q, 1, A_own, z, 1};
+        hs_cb_one_eval(m->be_kernel, &cl);
+    }
     const double mB = d->mass_body;
-    double wV[3], wc[3], wwc[3], IBw[3], wIBw[3], cwV[3];
+    double wV[3], wwc[3], wc[3], IBw[3], wIBw[3], cwV[3];
     hs_cross(om, V, wV);
     hs_cross(om, cB, wc);
     hs_cross(om, wc, wwc);
     hs_mat3_vec(IB, om, IBw);
     hs_cross(om, IBw, wIBw);
     hs_cross(cB, wV, cwV);
-    double S[3];   /* first moment of the whole vehicle about O, for the weight's moment */
+    /* the body's own entries, added to the blades' */
     for (int i = 0; i < 3; ++i) {
         const double e[3] = {i == 0, i == 1, i == 2};
         double ec[3];
         hs_cross(e, cB, ec);                  /* column i of omega_dot x c_B */
-        AA(i, i) = mB;
+        AA(i, i) += mB;
         for (int j = 0; j < 3; ++j) {
-            AA(j, 3 + i) = mB * ec[j];
-            AA(3 + j, i) = -mB * ec[j];       /* c_B x e_i = -(e_i x c_B) */
-            AA(3 + i, 3 + j) = IB[3 * i + j];
+            AA(j, 3 + i) += mB * ec[j];
+            AA(3 + j, i) += -mB * ec[j];      /* c_B x e_i = -(e_i x c_B) */
+            AA(3 + i, 3 + j) += IB[3 * i + j];
         }
-        z[i] = Fo[i] + p->mass * g[i] - mB * (wV[i] + wwc[i]);
-        z[3 + i] = Mo[i] - wIBw[i] - mB * cwV[i];
-        S[i] = mB * cB[i];
+        ZZ(i) += Fo[i] + p->mass * g[i] - mB * (wV[i] + wwc[i]);
+        ZZ(3 + i) += Mo[i] - wIBw[i] - mB * cwV[i];
     }
     if (loads_on)
         for (int i = 0; i < 3; ++i) {
             double t[3];
             hs_cross(rH, Fa, t);
-            z[i] += Fa[i];
-            z[3 + i] += Ma_hub[i] + t[i];
+            ZZ(i) += Fa[i];
+            ZZ(3 + i) += Ma_hub[i] + t[i];
         }
     /* rotor azimuth: aerodynamic torque (Q_psi = -torque), drive, weight; the hub's
      * relative angular momentum -Gamma I_hub Omega z_HB (its share at Omega = 0 is in
      * the body's inertia) */
-    z[Z_OMEGA] = -w->torque + Q_drive;
-    AA(Z_OMEGA, Z_OMEGA) = p->I_hub;
-    AA(Z_OMEGA, 5) = -G * p->I_hub;
-    AA(5, Z_OMEGA) = -G * p->I_hub;
-    z[3] -= om[1] * (-G * p->I_hub * env.Omega);
-    z[4] += om[0] * (-G * p->I_hub * env.Omega);
-    hs_blade_inertia_t bis[HS_MAX_BLADES];   /* kept for the loads */
+    ZZ(Z_OMEGA) += -w->torque + Q_drive;
+    AA(Z_OMEGA, Z_OMEGA) += p->I_hub;
+    AA(Z_OMEGA, 5) += -G * p->I_hub;
+    AA(5, Z_OMEGA) += -G * p->I_hub;
+    ZZ(3) -= om[1] * (-G * p->I_hub * env.Omega);
+    ZZ(4) += om[0] * (-G * p->I_hub * env.Omega);
+    /* weight: the first moment of the whole vehicle about O (S), and of each
+     * blade about the hub for the rotor azimuth */
+    double S[3];
+    for (int i = 0; i < 3; ++i) S[i] = mB * cB[i];
     for (int k = 0; k < nb; ++k) {
-        hs_flaplag_out_t fo;
-        if (w->fl_lanes != NULL) {   /* computed with many other blades (the vector path) */
-            hs_fl_lanes_get(w->fl_lanes, w->fl_lane0 + k, &fo, &bis[k]);
-        } else {
-            hs_flaplag_in_t fi;
-            fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: the unknowns */
-            /* the blade's kinematic pieces once for both its Lagrange terms and its
-             * inertial load, with the sines and cosines of hs_blade_trig */
-            hs_blade_dynamics_terms(&fi, &w->trig[k], dyn ? &fo : NULL, &bis[k]);
-        }
-        const hs_blade_inertia_t *bi = &bis[k];
-        const int cb = Z_BLADE(k), cz = cb + 1;
-        /* columns of this blade's load: the 7 accelerations, then its flap and lag */
-        const double *col[9] = {bi->Lacc[0], bi->Lacc[1], bi->Lacc[2], bi->Lacc[3], bi->Lacc[4],
-                                bi->Lacc[5], bi->Lacc[6], bi->Lb, bi->Lz};
-        const int idx[9] = {0, 1, 2, 3, 4, 5, Z_OMEGA, cb, cz};
-        for (int c = 0; c < 9; ++c) {
-            double mo[3];
-            moment_about_O(rH, col[c], mo);
-            for (int i = 0; i < 3; ++i) {
-                AA(i, idx[c]) += col[c][i];
-                AA(3 + i, idx[c]) += mo[i];
-            }
-            AA(Z_OMEGA, idx[c]) += -G * col[c][5];
-        }
-        double mo[3];
-        moment_about_O(rH, bi->L0, mo);
-        for (int i = 0; i < 3; ++i) {
-            z[i] -= bi->L0[i];
-            z[3 + i] -= mo[i];
-        }
-        z[Z_OMEGA] += G * bi->L0[5];
-        /* weight: first moment of the blade about O and about the hub */
         double Sh[3], Sg[3];
         for (int i = 0; i < 3; ++i) {
             Sh[i] = p->M_bl * kin[k].P0[i] + d->C0 * kin[k].P1[i];
             S[i] += Sh[i] + p->M_bl * rH[i];
         }
         hs_cross(Sh, g, Sg);
-        z[Z_OMEGA] += -G * Sg[2];
-        if (dyn) {
-            const double Qb = aero[k].Q_beta + Qg[k][0] - p->K_D_beta * kin[k].beta_dot
-                            - p->K_S_beta * (kin[k].beta - p->beta_P);
-            const double Qz = aero[k].Q_zeta + Qg[k][1] - p->K_D_zeta * kin[k].zeta_dot
-                            - p->K_S_zeta * kin[k].zeta;
-            /* A [bdd, zdd] + G . acc = Q - B rates - F  (Eq. 35) */
-            for (int j = 0; j < 7; ++j) {
-                AA(cb, idx[j]) = fo.G1[j];
-                AA(cz, idx[j]) = fo.G2[j];
-            }
-            AA(cb, cb) = fo.A11;
-            AA(cb, cz) = fo.A12;
-            AA(cz, cb) = fo.A21;
-            AA(cz, cz) = fo.A22;
-            z[cb] = Qb - fo.B12 * kin[k].zeta_dot - fo.F1;
-            z[cz] = Qz - fo.B21 * kin[k].beta_dot - fo.F2;
-        } else {   /* blades frozen at their flap and lag angles */
-            AA(cb, cb) = AA(cz, cz) = 1.0;
-        }
+        ZZ(Z_OMEGA) += -G * Sg[2];
     }
     {
         double Sg[3];
         hs_cross(S, g, Sg);
-        for (int i = 0; i < 3; ++i) z[3 + i] += Sg[i];
+        for (int i = 0; i < 3; ++i) ZZ(3 + i) += Sg[i];
     }
     /* the rotor row before it is replaced: the drive torque it takes, for the loads */
-    double rot_row[HS_NZ_MAX];
-    const double rot_rhs = z[Z_OMEGA] - Q_drive;
-    for (int j = 0; j < n; ++j) rot_row[j] = AA(Z_OMEGA, j);
+    double rot_row[HS_NZ_MAX] = {0.0};
+    const double rot_rhs = ZZ(Z_OMEGA) - Q_drive;
+    if (loads != NULL)
+        for (int j = 0; j < n; ++j) rot_row[j] = AA(Z_OMEGA, j);
     /* rows replaced by known accelerations */
     if (!omega_free) {   /* governed: the relative rotor speed is held */
         for (int j = 0; j < n; ++j) AA(Z_OMEGA, j) = 0.0;
         AA(Z_OMEGA, Z_OMEGA) = 1.0;
-        z[Z_OMEGA] = 0.0;
+        ZZ(Z_OMEGA) = 0.0;
     }
     if (!body_free || !loads_on) {   /* held body, or a body that does not feel the rotor */
         double ab[6] = {0, 0, 0, 0, 0, 0};
@@ -985,14 +963,14 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         for (int i = 0; i < 6; ++i) {
             for (int j = 0; j < n; ++j) AA(i, j) = 0.0;
             AA(i, i) = 1.0;
-            z[i] = ab[i];
+            ZZ(i) = ab[i];
         }
     }
 #undef AA
+#undef ZZ
     if (defer != NULL) {   /* the caller solves (the vector path) and calls hs_main_rotor_apply */
         defer->n = n;
         defer->n0 = 7;
-        for (int i = 0; i < n; ++i) defer->z[(size_t)i * defer->stride] = z[i];
         return HS_OK;
     }
     st = hs_bordered_solve(7, nb, A_own, z);   /* the blades' rows: 2 x 2 blocks */

@@ -68,11 +68,6 @@ typedef struct hs_rotor_work {
     double ORv, mu, mu_z;          /* Omega R, advance ratio, axial inflow ratio */
     double torque, P_req;          /* aerodynamic torque opposing rotation, power (Eq. 72) */
     int iters;                     /* quasi-steady inflow iterations */
-    /* the blades' flap-lag terms computed by the caller for many vehicles
-     * (the vector path): lanes fl_lane0 + k of fl_lanes; NULL (set by
-     * hs_main_rotor_begin): hs_main_rotor_eval computes them */
-    const hs_fl_lanes_t *fl_lanes;
-    int fl_lane0;
 } hs_rotor_work_t;
 
 int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
@@ -140,16 +135,22 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 
 /* The vector path's split of hs_main_rotor_eval: with defer != NULL (and
  * loads NULL) it stops before the solve and leaves the system A z = b in
- * defer (A assembled in place: its n x n entries at stride `stride` must be
- * zero on entry); the caller solves it (z receives the accelerations) and
- * hs_main_rotor_apply writes them into xdot, as hs_main_rotor_eval would. */
+ * defer (A and z at stride `stride`; on entry zero but for the blades'
+ * shares, hs_cb_lanes_eval's, to which it adds the rest); the caller solves
+ * it (z receives the accelerations) and hs_main_rotor_apply writes them into
+ * xdot, as hs_main_rotor_eval would. */
 void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot);
 
 /* The input of the generated flap-lag code for blade k after
  * hs_main_rotor_begin (accelerations zero: they are the coupled solve's
- * unknowns), for a caller that evaluates many blades at once
- * (hs_rotor_work_t.fl_lanes). */
+ * unknowns), for a caller that evaluates many blades at once. */
 void hs_main_rotor_flaplag_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
                               hs_flaplag_in_t *fi);
+
+/* Blade k's generalized loads after its aerodynamics (hs_main_rotor_end):
+ * q[0] = Q_beta, q[ld] = Q_zeta [N m] (aerodynamic, gravity, hinge spring
+ * and damper), q[2 ld], q[3 ld] = beta_dot, zeta_dot [rad/s]: hs_cb_lanes_t's q. */
+void hs_main_rotor_blade_q(const hs_model_t *m, const hs_rotor_work_t *w, int k, double *q,
+                           size_t ld);
 
 #endif

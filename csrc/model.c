@@ -291,7 +291,8 @@ static void air_velocity(const eval_work_t *e, const double *x, const hs_input_t
     for (int i = 0; i < 3; ++i) V_air[i] = x[HS_U + i] - wind_b[i];
 }
 
-/* The rest of evaluate(), once e->w.aero[] holds the blades' aerodynamics.
+/* The rest of evaluate(), once e->w.aero[] holds the blades' aerodynamics
+ * and hs_main_rotor_end has summed them.
  * defer != NULL (loads NULL): stop before the coupled solve, which the caller
  * makes (see hs_main_rotor_apply).  tr_pre != NULL: the tail rotor's loads
  * and status, computed by the caller (the vector path), else computed here. */
@@ -304,7 +305,6 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
     const double *pos = e->pos;
     const int *sat = e->sat;
     hs_rotor_work_t *w = &e->w;
-    hs_main_rotor_end(m, w);
     int st;
 
     xdot[HS_PSI_ROTOR] = x[HS_OMEGA];   /* azimuth of blade 0 */
@@ -403,6 +403,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
     st = hs_main_rotor_begin(m, x, in, e.pos, NULL, &e.w);
     if (st != HS_OK) return st;
     hs_main_rotor_blades(m, &e.w);
+    hs_main_rotor_end(m, &e.w);
     return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK);
 }
 
@@ -411,6 +412,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
 struct hs_block_work {
     eval_work_t e[HS_LANE_VEHICLES];
     hs_fl_lanes_t F;                          /* the blades' flap-lag terms */
+    double q[4][HS_FL_LANES_CAP];             /* the blades' generalized loads (hs_cb_lanes_t) */
     hs_be_lanes_t L;                          /* the blade elements' lanes, in be_store */
     _Alignas(64) double be_store[HS_BE_NARRAYS * HS_BE_LANES_MAX];
     hs_lu_lanes_t S;
@@ -525,52 +527,75 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         }
     }
     if (L->n > 0) hs_be_lanes_eval(m, kernel, L);
-    /* the blades' flap-lag terms (generated code), all of the block's together */
+    /* the blades' flap-lag terms (generated code), all of the block's
+     * together: blade k of the j-th vehicle still going on in lane k na + j */
     hs_fl_lanes_t *F = &bw.F;
-    F->n = 0;
+    int na = 0;
+    for (int v = 0; v < nv; ++v) slot[v] = (status[v] == HS_OK && !done[v]) ? na++ : -1;
     for (int v = 0; v < nv; ++v) {
-        if (status[v] != HS_OK || done[v]) continue;
-        e[v].w.fl_lanes = F;
-        e[v].w.fl_lane0 = F->n;
-        for (int k = 0; k < nb; ++k, ++F->n) {
+        if (slot[v] < 0) continue;
+        for (int k = 0; k < nb; ++k) {
             hs_flaplag_in_t fi;
             hs_main_rotor_flaplag_in(m, &e[v].w, k, &fi);
-            hs_fl_lanes_put(F, F->n, &fi, &e[v].w.trig[k]);
+            hs_fl_lanes_put(F, k * na + slot[v], &fi, &e[v].w.trig[k]);
         }
     }
-    if (F->n > 0) hs_fl_lanes_eval(kernel, F);
-    const int tr_on = (m->opt.components & HS_COMP_TAIL_ROTOR) != 0;
-    int tr_status[HS_LANE_VEHICLES];
-    if (tr_on) block_tail_rotors(m, kernel, bwp, nv, x, in, status, done, tr_status);
-    /* the rest up to the coupled solve; the systems assembled in the solver's
-     * lanes, which start zeroed (hs_main_rotor_eval adds into them) */
-    S->nl = 0;
-    const int nz = 7 + 2 * nb;
-    memset(S->A, 0, (size_t)(nz * nz) * HS_LANE_VEHICLES * sizeof *S->A);
+    F->n = na * nb;
+    if (na == 0) return;
+    hs_fl_lanes_eval(kernel, F);
+    /* the blades' aerodynamics back, their generalized loads */
     for (int v = 0; v < nv; ++v) {
-        if (status[v] != HS_OK || done[v]) continue;
+        if (slot[v] < 0) continue;
         if (aero_on)
             for (int k = 0; k < nb; ++k)
                 hs_blade_aero_lane_out(m, &e[v].w.kin[k], &e[v].w.trig[k], L, blade0[v] + k,
                                        &e[v].w.aero[k]);
-        const int l = S->nl;   /* the system goes straight into lane l of the solver */
+        hs_main_rotor_end(m, &e[v].w);
+        for (int k = 0; k < nb; ++k)
+            hs_main_rotor_blade_q(m, &e[v].w, k, bw.q[0] + k * na + slot[v], HS_FL_LANES_CAP);
+    }
+    /* the blades' shares of the coupled systems, straight into the solver's
+     * lanes (zeroed first: lane j is the j-th vehicle's) */
+    const int nz = 7 + 2 * nb;
+    memset(S->A, 0, (size_t)(nz * nz) * HS_LANE_VEHICLES * sizeof *S->A);
+    memset(S->b, 0, (size_t)nz * HS_LANE_VEHICLES * sizeof *S->b);
+    {
+        const double *rH = e[0].w.env.r_H;   /* C_shaft r_H: the model's, every vehicle's */
+        for (int v = 0; v < nv; ++v)
+            if (slot[v] >= 0) {
+                rH = e[v].w.env.r_H;
+                break;
+            }
+        const hs_cb_lanes_t cl = {na, nb, (m->opt.components & HS_COMP_ROTOR_DYNAMICS) != 0,
+                                  (double)m->p.Gamma, {rH[0], rH[1], rH[2]}, F->fl[0],
+                                  F->inertia[0], bw.q[0], HS_FL_LANES_CAP, S->A, S->b,
+                                  HS_LANE_VEHICLES};
+        hs_cb_lanes_eval(kernel, &cl);
+    }
+    const int tr_on = (m->opt.components & HS_COMP_TAIL_ROTOR) != 0;
+    int tr_status[HS_LANE_VEHICLES];
+    if (tr_on) block_tail_rotors(m, kernel, bwp, nv, x, in, status, done, tr_status);
+    /* the rest of each system */
+    for (int v = 0; v < nv; ++v) {
+        if (slot[v] < 0) continue;
+        const int l = slot[v];
         hs_rotor_system_t sy = {0, 0, S->A + l, S->b + l, HS_LANE_VEHICLES};
         int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
                              tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK);
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
         status[v] = st;
-        if (st != HS_OK) {   /* lane l is the next vehicle's: zero what may have been added */
-            for (int i = 0; i < nz * nz; ++i) S->A[(size_t)i * HS_LANE_VEHICLES + l] = 0.0;
-            continue;
+        if (st != HS_OK) {   /* lane l: the identity, regular and finite, result unused */
+            for (int i = 0; i < nz * nz; ++i)
+                S->A[(size_t)i * HS_LANE_VEHICLES + l] = (i % (nz + 1) == 0) ? 1.0 : 0.0;
+            for (int i = 0; i < nz; ++i) S->b[(size_t)i * HS_LANE_VEHICLES + l] = 0.0;
         }
-        S->n = sy.n;   /* one model: the same size and border for every vehicle */
-        S->n0 = sy.n0;
-        slot[v] = S->nl++;
     }
-    if (S->nl == 0) return;
+    S->n = nz;   /* one model: the same size and border for every vehicle */
+    S->n0 = 7;
+    S->nl = na;
     hs_lu_lanes_solve(kernel, S);
     for (int v = 0; v < nv; ++v) {
-        if (status[v] != HS_OK || done[v]) continue;
+        if (slot[v] < 0 || status[v] != HS_OK) continue;
         const int l = slot[v], n = S->n;
         if (S->status[l] != HS_OK) {
             status[v] = S->status[l];

@@ -1,0 +1,141 @@
+/* coupled_blades_lanes.inc - the blades' shares of the coupled linear system
+ * A z = b of main_rotor.c, for many vehicles at once (lanes.h,
+ * hs_cb_lanes_t), included by lanes.c once per instruction set with
+ *   HS_KATTR  the function attribute (a target() attribute, or empty)
+ *   HS_KSUF   the suffix of this variant's function names
+ *
+ * Blade k of every vehicle contributes, from its generated flap-lag terms
+ * (flaplag_gen.h; Eqs. 25-35 and the blade's inertial load):
+ * - to the Newton-Euler rows of the vehicle about O (rows 0-5) and to the
+ *   rotor-azimuth row (6), the columns of its inertial load, one for each
+ *   unknown acceleration (u, v, w, p, q, r dot, Omega dot, then its own
+ *   flap and lag): the force, its moment about O (r_H x F + M) and -Gamma
+ *   times its moment about the shaft; the load at zero accelerations, L0,
+ *   to the right-hand side with the opposite sign;
+ * - its own two rows, the Lagrange equations of its flap and lag (Eq. 35):
+ *   A [bdd, zdd] + G acc = Q - B rates - F (frozen blades: bdd = zdd = 0).
+ * The body's own entries are added afterwards (hs_main_rotor_eval), in the
+ * same order on both paths: the single vehicle runs this same code with one
+ * lane (main_rotor.c).
+ *
+ * Each entry is its own loop across the vehicles (one output stream, inputs
+ * read-only), so the compiler vectorises every loop; the blades are taken in
+ * order 0, 1, ... as the accumulations of one vehicle require.  cb_one is the
+ * same code for one vehicle, its loops gone (na a constant). */
+#define HS_KCAT2(a, b) a##b
+#define HS_KCAT(a, b) HS_KCAT2(a, b)
+#define HS_KFN(f) HS_KCAT(f, HS_KSUF)
+
+/* A[e][j] += v[j], j < na */
+static inline HS_KATTR __attribute__((always_inline)) void HS_KFN(cb_add)(
+    int na, double *restrict a, const double *restrict v)
+{
+    for (int j = 0; j < na; ++j) a[j] += v[j];
+}
+
+/* the kernel for na lanes, rows ld apart, blade k's rows from fl + k kfl,
+ * inertia + k kin, q + k kq, entries sA apart (constants in cb_one: no loops
+ * and no index arithmetic left) */
+static inline HS_KATTR __attribute__((always_inline)) void HS_KFN(cb_body)(
+    const hs_cb_lanes_t *c, const int na, const size_t ld, const size_t kfl, const size_t kin,
+    const size_t kq, const size_t sA)
+{
+    const int nb = c->nb, n = 7 + 2 * nb;
+    const double G = c->G, r0 = c->rH[0], r1 = c->rH[1], r2 = c->rH[2];
+    double *const A = c->A, *const z = c->z;
+    for (int k = 0; k < nb; ++k) {
+        const int cb = 7 + 2 * k, cz = cb + 1;
+        const int idx[9] = {0, 1, 2, 3, 4, 5, 6, cb, cz};
+        const double *const in = c->inertia + (size_t)k * kin;
+        const double *const fl = c->fl + (size_t)k * kfl;
+        /* the columns of its load: Lacc[0..6], Lb, Lz at inertia rows 6 + 6 c */
+        for (int col = 0; col < 9; ++col) {
+            const double *restrict Lc = in + (size_t)(6 + 6 * col) * ld;   /* component i at Lc + i ld */
+            double *restrict a;
+            for (int i = 0; i < 3; ++i) {   /* the force */
+                a = A + (size_t)(i * n + idx[col]) * sA;
+                HS_KFN(cb_add)(na, a, Lc + (size_t)i * ld);
+            }
+            /* its moment about O: (r_H x F)_i + M_i (hs_cross's products, frames.h) */
+            a = A + (size_t)(3 * n + idx[col]) * sA;
+            for (int j = 0; j < na; ++j)
+                a[j] += (r1 * Lc[2 * ld + j] - r2 * Lc[ld + j]) + Lc[3 * ld + j];
+            a = A + (size_t)(4 * n + idx[col]) * sA;
+            for (int j = 0; j < na; ++j)
+                a[j] += (r2 * Lc[j] - r0 * Lc[2 * ld + j]) + Lc[4 * ld + j];
+            a = A + (size_t)(5 * n + idx[col]) * sA;
+            for (int j = 0; j < na; ++j)
+                a[j] += (r0 * Lc[ld + j] - r1 * Lc[j]) + Lc[5 * ld + j];
+            a = A + (size_t)(6 * n + idx[col]) * sA;   /* the rotor azimuth */
+            for (int j = 0; j < na; ++j) a[j] += -G * Lc[5 * ld + j];
+        }
+        /* L0 (inertia rows 0-5) to the right-hand side */
+        {
+            const double *restrict L0 = in;
+            double *restrict b;
+            for (int i = 0; i < 3; ++i) {
+                b = z + (size_t)i * sA;
+                for (int j = 0; j < na; ++j) b[j] -= L0[(size_t)i * ld + j];
+            }
+            b = z + 3 * sA;
+            for (int j = 0; j < na; ++j) b[j] -= (r1 * L0[2 * ld + j] - r2 * L0[ld + j]) + L0[3 * ld + j];
+            b = z + 4 * sA;
+            for (int j = 0; j < na; ++j) b[j] -= (r2 * L0[j] - r0 * L0[2 * ld + j]) + L0[4 * ld + j];
+            b = z + 5 * sA;
+            for (int j = 0; j < na; ++j) b[j] -= (r0 * L0[ld + j] - r1 * L0[j]) + L0[5 * ld + j];
+            b = z + 6 * sA;
+            for (int j = 0; j < na; ++j) b[j] += G * L0[5 * ld + j];
+        }
+        /* the blade's own rows */
+        double *restrict ab = A + (size_t)(cb * n) * sA, *restrict az = A + (size_t)(cz * n) * sA;
+        if (c->dyn) {
+            for (int col = 0; col < 7; ++col) {   /* G1, G2 at fl rows 8 + col, 15 + col */
+                double *restrict a1 = ab + (size_t)idx[col] * sA, *restrict a2 = az + (size_t)idx[col] * sA;
+                const double *restrict g1 = fl + (size_t)(8 + col) * ld;
+                const double *restrict g2 = fl + (size_t)(15 + col) * ld;
+                for (int j = 0; j < na; ++j) a1[j] = g1[j];
+                for (int j = 0; j < na; ++j) a2[j] = g2[j];
+            }
+            /* A11, A12, A21, A22 at fl rows 0-3 */
+            double *restrict a = ab + (size_t)cb * sA;
+            for (int j = 0; j < na; ++j) a[j] = fl[j];
+            a = ab + (size_t)cz * sA;
+            for (int j = 0; j < na; ++j) a[j] = fl[ld + j];
+            a = az + (size_t)cb * sA;
+            for (int j = 0; j < na; ++j) a[j] = fl[2 * ld + j];
+            a = az + (size_t)cz * sA;
+            for (int j = 0; j < na; ++j) a[j] = fl[3 * ld + j];
+            /* Q - B rates - F: q rows Qb, Qz, beta_dot, zeta_dot; fl B12, B21, F1, F2 at 4-7 */
+            const double *restrict q = c->q + (size_t)k * kq;
+            double *restrict b = z + (size_t)cb * sA;
+            for (int j = 0; j < na; ++j)
+                b[j] = q[j] - fl[4 * ld + j] * q[3 * ld + j] - fl[6 * ld + j];
+            b = z + (size_t)cz * sA;
+            for (int j = 0; j < na; ++j)
+                b[j] = q[ld + j] - fl[5 * ld + j] * q[2 * ld + j] - fl[7 * ld + j];
+        } else {   /* blades frozen at their flap and lag angles */
+            double *restrict a = ab + (size_t)cb * sA;
+            for (int j = 0; j < na; ++j) a[j] = 1.0;
+            a = az + (size_t)cz * sA;
+            for (int j = 0; j < na; ++j) a[j] = 1.0;
+        }
+    }
+}
+
+static HS_KATTR void HS_KFN(cb_lanes)(const hs_cb_lanes_t *c)
+{
+    const size_t na = (size_t)c->na;
+    HS_KFN(cb_body)(c, c->na, c->ld, na, na, na, c->sA);
+}
+
+/* one vehicle (the single-vehicle derivative), the same expressions: blade
+ * k's hs_flaplag_out_t, hs_blade_inertia_t and q rows one after the other */
+static HS_KATTR void HS_KFN(cb_one)(const hs_cb_lanes_t *c)
+{
+    HS_KFN(cb_body)(c, 1, 1, sizeof(hs_flaplag_out_t) / sizeof(double),
+                    sizeof(hs_blade_inertia_t) / sizeof(double), 4, 1);
+}
+
+#undef HS_KFN
+#undef HS_KCAT
+#undef HS_KCAT2
