@@ -128,12 +128,11 @@ static HS_KATTR void HS_KFN(cb_lanes)(const hs_cb_lanes_t *c)
     HS_KFN(cb_body)(c, c->na, c->ld, na, na, na, c->sA);
 }
 
-/* one vehicle (the single-vehicle derivative), the same expressions: blade
- * k's hs_flaplag_out_t, hs_blade_inertia_t and q rows one after the other */
+/* one vehicle (the single-vehicle derivative), the same expressions: rows
+ * of HS_MAX_BLADES lanes, one a blade */
 static HS_KATTR void HS_KFN(cb_one)(const hs_cb_lanes_t *c)
 {
-    HS_KFN(cb_body)(c, 1, 1, sizeof(hs_flaplag_out_t) / sizeof(double),
-                    sizeof(hs_blade_inertia_t) / sizeof(double), 4, 1);
+    HS_KFN(cb_body)(c, 1, HS_MAX_BLADES, 1, 1, 1, 1);
 }
 
 #undef HS_KFN

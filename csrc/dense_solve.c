@@ -144,7 +144,15 @@ int hs_bordered_solve(int n0, int nblk, double *A, double *b)
     if (A == NULL || b == NULL || n0 < 1 || nblk < 0 || n0 + 2 * nblk > HS_DENSE_MAXN)
         return HS_EINVAL;
     if (nblk == 0) return dense_core(n0, A, b);
-    /* the coupled solve's border (main_rotor.c), a constant for the compiler */
-    if (n0 == 7) return bordered_core(7, nblk, A, b);
+    /* the coupled solve's border (main_rotor.c) and the usual blade counts,
+     * constants for the compiler (it unrolls the loops: the same operations) */
+    if (n0 == 7) {
+        switch (nblk) {
+        case 2: return bordered_core(7, 2, A, b);
+        case 3: return bordered_core(7, 3, A, b);
+        case 4: return bordered_core(7, 4, A, b);
+        default: return bordered_core(7, nblk, A, b);
+        }
+    }
     return bordered_core(n0, nblk, A, b);
 }

@@ -8,6 +8,8 @@
 #ifndef HS_FLAPLAG_GEN_H
 #define HS_FLAPLAG_GEN_H
 
+#include <stddef.h>
+
 /* Operation count of the generated code (SymPy count_ops after CSE, incl. 8 sin/cos):
  *   hs_flaplag_terms 448, hs_blade_inertial_terms 732. */
 
@@ -75,149 +77,168 @@ void hs_flaplag_trig(const hs_flaplag_in_t *in, hs_fl_trig_t *sc);
 void hs_blade_dynamics_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,
                              hs_flaplag_out_t *fl, hs_blade_inertia_t *inertia);
 
-/* Many blades at once (the batch's vector path, lanes.c): lane l's input
- * fields in in[.][l] (those of hs_flaplag_in_t, in order), its sines and
- * cosines in sc[.][l] (hs_fl_trig_t's), its outputs in fl[.][l]
- * (hs_flaplag_out_t's, G1 and G2 entry by entry) and inertia[.][l]
- * (hs_blade_inertia_t's, row by row); n lanes in use. */
-#define HS_FL_LANES_CAP 136
+/* Many blades at once (lanes.c): lane l's input fields at in[r ld + l]
+ * (those of hs_flaplag_in_t, in order), its sines and cosines at
+ * sc[r ld + l] (hs_fl_trig_t's), its outputs at fl[r ld + l]
+ * (hs_flaplag_out_t's, G1 and G2 entry by entry) and inertia[r ld + l]
+ * (hs_blade_inertia_t's, row by row); n <= ld lanes in use.  The rows
+ * lie in one store of HS_FL_LANES_NROWS rows (hs_fl_lanes_bind). */
 typedef struct hs_fl_lanes {
-    double in[30][HS_FL_LANES_CAP];
-    double sc[8][HS_FL_LANES_CAP];
-    double fl[22][HS_FL_LANES_CAP];
-    double inertia[60][HS_FL_LANES_CAP];
+    double *in, *sc, *fl, *inertia;
+    size_t ld;
     int n;
 } hs_fl_lanes_t;
+
+#define HS_FL_LANES_NROWS 120
+/* The row stride of the batch's blocks: HS_LANE_VEHICLES x HS_MAX_BLADES (lanes.h)
+ * blades, padded by one cache line so that a lane's entries of consecutive
+ * rows spread over the L1 cache's sets */
+#define HS_FL_LANES_CAP 136
+/* ... and that of one vehicle's blades (HS_MAX_BLADES, main_rotor.c) */
+#define HS_FL_LANES_ONE 8
+
+/* Point L's rows into store, HS_FL_LANES_NROWS rows of ld doubles; n = 0. */
+static inline void hs_fl_lanes_bind(hs_fl_lanes_t *L, double *store, size_t ld)
+{
+    L->in = store;
+    L->sc = store + 30 * ld;
+    L->fl = store + 38 * ld;
+    L->inertia = store + 60 * ld;
+    L->ld = ld;
+    L->n = 0;
+}
 
 /* Lane l's inputs from one blade's structs, its outputs into them. */
 static inline void hs_fl_lanes_put(hs_fl_lanes_t *L, int l, const hs_flaplag_in_t *in,
                                    const hs_fl_trig_t *sc)
 {
-    L->in[0][l] = in->e_P;
-    L->in[1][l] = in->e_L;
-    L->in[2][l] = in->e_F;
-    L->in[3][l] = in->M_bl;
-    L->in[4][l] = in->C0;
-    L->in[5][l] = in->I_beta;
-    L->in[6][l] = in->Gamma;
-    L->in[7][l] = in->x_H;
-    L->in[8][l] = in->y_H;
-    L->in[9][l] = in->z_H;
-    L->in[10][l] = in->psi;
-    L->in[11][l] = in->theta;
-    L->in[12][l] = in->beta;
-    L->in[13][l] = in->zeta;
-    L->in[14][l] = in->beta_dot;
-    L->in[15][l] = in->zeta_dot;
-    L->in[16][l] = in->u;
-    L->in[17][l] = in->v;
-    L->in[18][l] = in->w;
-    L->in[19][l] = in->p;
-    L->in[20][l] = in->q;
-    L->in[21][l] = in->r;
-    L->in[22][l] = in->Omega;
-    L->in[23][l] = in->udot;
-    L->in[24][l] = in->vdot;
-    L->in[25][l] = in->wdot;
-    L->in[26][l] = in->pdot;
-    L->in[27][l] = in->qdot;
-    L->in[28][l] = in->rdot;
-    L->in[29][l] = in->Omegadot;
-    L->sc[0][l] = sc->s_psi;
-    L->sc[1][l] = sc->c_psi;
-    L->sc[2][l] = sc->s_theta;
-    L->sc[3][l] = sc->c_theta;
-    L->sc[4][l] = sc->s_beta;
-    L->sc[5][l] = sc->c_beta;
-    L->sc[6][l] = sc->s_zeta;
-    L->sc[7][l] = sc->c_zeta;
+    const size_t ld = L->ld, j = (size_t)l;
+    L->in[0 * ld + j] = in->e_P;
+    L->in[1 * ld + j] = in->e_L;
+    L->in[2 * ld + j] = in->e_F;
+    L->in[3 * ld + j] = in->M_bl;
+    L->in[4 * ld + j] = in->C0;
+    L->in[5 * ld + j] = in->I_beta;
+    L->in[6 * ld + j] = in->Gamma;
+    L->in[7 * ld + j] = in->x_H;
+    L->in[8 * ld + j] = in->y_H;
+    L->in[9 * ld + j] = in->z_H;
+    L->in[10 * ld + j] = in->psi;
+    L->in[11 * ld + j] = in->theta;
+    L->in[12 * ld + j] = in->beta;
+    L->in[13 * ld + j] = in->zeta;
+    L->in[14 * ld + j] = in->beta_dot;
+    L->in[15 * ld + j] = in->zeta_dot;
+    L->in[16 * ld + j] = in->u;
+    L->in[17 * ld + j] = in->v;
+    L->in[18 * ld + j] = in->w;
+    L->in[19 * ld + j] = in->p;
+    L->in[20 * ld + j] = in->q;
+    L->in[21 * ld + j] = in->r;
+    L->in[22 * ld + j] = in->Omega;
+    L->in[23 * ld + j] = in->udot;
+    L->in[24 * ld + j] = in->vdot;
+    L->in[25 * ld + j] = in->wdot;
+    L->in[26 * ld + j] = in->pdot;
+    L->in[27 * ld + j] = in->qdot;
+    L->in[28 * ld + j] = in->rdot;
+    L->in[29 * ld + j] = in->Omegadot;
+    L->sc[0 * ld + j] = sc->s_psi;
+    L->sc[1 * ld + j] = sc->c_psi;
+    L->sc[2 * ld + j] = sc->s_theta;
+    L->sc[3 * ld + j] = sc->c_theta;
+    L->sc[4 * ld + j] = sc->s_beta;
+    L->sc[5 * ld + j] = sc->c_beta;
+    L->sc[6 * ld + j] = sc->s_zeta;
+    L->sc[7 * ld + j] = sc->c_zeta;
 }
 
 static inline void hs_fl_lanes_get(const hs_fl_lanes_t *L, int l, hs_flaplag_out_t *fl,
                                    hs_blade_inertia_t *inertia)
 {
-    fl->A11 = L->fl[0][l];
-    fl->A12 = L->fl[1][l];
-    fl->A21 = L->fl[2][l];
-    fl->A22 = L->fl[3][l];
-    fl->B12 = L->fl[4][l];
-    fl->B21 = L->fl[5][l];
-    fl->F1 = L->fl[6][l];
-    fl->F2 = L->fl[7][l];
-    fl->G1[0] = L->fl[8][l];
-    fl->G1[1] = L->fl[9][l];
-    fl->G1[2] = L->fl[10][l];
-    fl->G1[3] = L->fl[11][l];
-    fl->G1[4] = L->fl[12][l];
-    fl->G1[5] = L->fl[13][l];
-    fl->G1[6] = L->fl[14][l];
-    fl->G2[0] = L->fl[15][l];
-    fl->G2[1] = L->fl[16][l];
-    fl->G2[2] = L->fl[17][l];
-    fl->G2[3] = L->fl[18][l];
-    fl->G2[4] = L->fl[19][l];
-    fl->G2[5] = L->fl[20][l];
-    fl->G2[6] = L->fl[21][l];
-    inertia->L0[0] = L->inertia[0][l];
-    inertia->L0[1] = L->inertia[1][l];
-    inertia->L0[2] = L->inertia[2][l];
-    inertia->L0[3] = L->inertia[3][l];
-    inertia->L0[4] = L->inertia[4][l];
-    inertia->L0[5] = L->inertia[5][l];
-    inertia->Lacc[0][0] = L->inertia[6][l];
-    inertia->Lacc[0][1] = L->inertia[7][l];
-    inertia->Lacc[0][2] = L->inertia[8][l];
-    inertia->Lacc[0][3] = L->inertia[9][l];
-    inertia->Lacc[0][4] = L->inertia[10][l];
-    inertia->Lacc[0][5] = L->inertia[11][l];
-    inertia->Lacc[1][0] = L->inertia[12][l];
-    inertia->Lacc[1][1] = L->inertia[13][l];
-    inertia->Lacc[1][2] = L->inertia[14][l];
-    inertia->Lacc[1][3] = L->inertia[15][l];
-    inertia->Lacc[1][4] = L->inertia[16][l];
-    inertia->Lacc[1][5] = L->inertia[17][l];
-    inertia->Lacc[2][0] = L->inertia[18][l];
-    inertia->Lacc[2][1] = L->inertia[19][l];
-    inertia->Lacc[2][2] = L->inertia[20][l];
-    inertia->Lacc[2][3] = L->inertia[21][l];
-    inertia->Lacc[2][4] = L->inertia[22][l];
-    inertia->Lacc[2][5] = L->inertia[23][l];
-    inertia->Lacc[3][0] = L->inertia[24][l];
-    inertia->Lacc[3][1] = L->inertia[25][l];
-    inertia->Lacc[3][2] = L->inertia[26][l];
-    inertia->Lacc[3][3] = L->inertia[27][l];
-    inertia->Lacc[3][4] = L->inertia[28][l];
-    inertia->Lacc[3][5] = L->inertia[29][l];
-    inertia->Lacc[4][0] = L->inertia[30][l];
-    inertia->Lacc[4][1] = L->inertia[31][l];
-    inertia->Lacc[4][2] = L->inertia[32][l];
-    inertia->Lacc[4][3] = L->inertia[33][l];
-    inertia->Lacc[4][4] = L->inertia[34][l];
-    inertia->Lacc[4][5] = L->inertia[35][l];
-    inertia->Lacc[5][0] = L->inertia[36][l];
-    inertia->Lacc[5][1] = L->inertia[37][l];
-    inertia->Lacc[5][2] = L->inertia[38][l];
-    inertia->Lacc[5][3] = L->inertia[39][l];
-    inertia->Lacc[5][4] = L->inertia[40][l];
-    inertia->Lacc[5][5] = L->inertia[41][l];
-    inertia->Lacc[6][0] = L->inertia[42][l];
-    inertia->Lacc[6][1] = L->inertia[43][l];
-    inertia->Lacc[6][2] = L->inertia[44][l];
-    inertia->Lacc[6][3] = L->inertia[45][l];
-    inertia->Lacc[6][4] = L->inertia[46][l];
-    inertia->Lacc[6][5] = L->inertia[47][l];
-    inertia->Lb[0] = L->inertia[48][l];
-    inertia->Lb[1] = L->inertia[49][l];
-    inertia->Lb[2] = L->inertia[50][l];
-    inertia->Lb[3] = L->inertia[51][l];
-    inertia->Lb[4] = L->inertia[52][l];
-    inertia->Lb[5] = L->inertia[53][l];
-    inertia->Lz[0] = L->inertia[54][l];
-    inertia->Lz[1] = L->inertia[55][l];
-    inertia->Lz[2] = L->inertia[56][l];
-    inertia->Lz[3] = L->inertia[57][l];
-    inertia->Lz[4] = L->inertia[58][l];
-    inertia->Lz[5] = L->inertia[59][l];
+    const size_t ld = L->ld, j = (size_t)l;
+    fl->A11 = L->fl[0 * ld + j];
+    fl->A12 = L->fl[1 * ld + j];
+    fl->A21 = L->fl[2 * ld + j];
+    fl->A22 = L->fl[3 * ld + j];
+    fl->B12 = L->fl[4 * ld + j];
+    fl->B21 = L->fl[5 * ld + j];
+    fl->F1 = L->fl[6 * ld + j];
+    fl->F2 = L->fl[7 * ld + j];
+    fl->G1[0] = L->fl[8 * ld + j];
+    fl->G1[1] = L->fl[9 * ld + j];
+    fl->G1[2] = L->fl[10 * ld + j];
+    fl->G1[3] = L->fl[11 * ld + j];
+    fl->G1[4] = L->fl[12 * ld + j];
+    fl->G1[5] = L->fl[13 * ld + j];
+    fl->G1[6] = L->fl[14 * ld + j];
+    fl->G2[0] = L->fl[15 * ld + j];
+    fl->G2[1] = L->fl[16 * ld + j];
+    fl->G2[2] = L->fl[17 * ld + j];
+    fl->G2[3] = L->fl[18 * ld + j];
+    fl->G2[4] = L->fl[19 * ld + j];
+    fl->G2[5] = L->fl[20 * ld + j];
+    fl->G2[6] = L->fl[21 * ld + j];
+    inertia->L0[0] = L->inertia[0 * ld + j];
+    inertia->L0[1] = L->inertia[1 * ld + j];
+    inertia->L0[2] = L->inertia[2 * ld + j];
+    inertia->L0[3] = L->inertia[3 * ld + j];
+    inertia->L0[4] = L->inertia[4 * ld + j];
+    inertia->L0[5] = L->inertia[5 * ld + j];
+    inertia->Lacc[0][0] = L->inertia[6 * ld + j];
+    inertia->Lacc[0][1] = L->inertia[7 * ld + j];
+    inertia->Lacc[0][2] = L->inertia[8 * ld + j];
+    inertia->Lacc[0][3] = L->inertia[9 * ld + j];
+    inertia->Lacc[0][4] = L->inertia[10 * ld + j];
+    inertia->Lacc[0][5] = L->inertia[11 * ld + j];
+    inertia->Lacc[1][0] = L->inertia[12 * ld + j];
+    inertia->Lacc[1][1] = L->inertia[13 * ld + j];
+    inertia->Lacc[1][2] = L->inertia[14 * ld + j];
+    inertia->Lacc[1][3] = L->inertia[15 * ld + j];
+    inertia->Lacc[1][4] = L->inertia[16 * ld + j];
+    inertia->Lacc[1][5] = L->inertia[17 * ld + j];
+    inertia->Lacc[2][0] = L->inertia[18 * ld + j];
+    inertia->Lacc[2][1] = L->inertia[19 * ld + j];
+    inertia->Lacc[2][2] = L->inertia[20 * ld + j];
+    inertia->Lacc[2][3] = L->inertia[21 * ld + j];
+    inertia->Lacc[2][4] = L->inertia[22 * ld + j];
+    inertia->Lacc[2][5] = L->inertia[23 * ld + j];
+    inertia->Lacc[3][0] = L->inertia[24 * ld + j];
+    inertia->Lacc[3][1] = L->inertia[25 * ld + j];
+    inertia->Lacc[3][2] = L->inertia[26 * ld + j];
+    inertia->Lacc[3][3] = L->inertia[27 * ld + j];
+    inertia->Lacc[3][4] = L->inertia[28 * ld + j];
+    inertia->Lacc[3][5] = L->inertia[29 * ld + j];
+    inertia->Lacc[4][0] = L->inertia[30 * ld + j];
+    inertia->Lacc[4][1] = L->inertia[31 * ld + j];
+    inertia->Lacc[4][2] = L->inertia[32 * ld + j];
+    inertia->Lacc[4][3] = L->inertia[33 * ld + j];
+    inertia->Lacc[4][4] = L->inertia[34 * ld + j];
+    inertia->Lacc[4][5] = L->inertia[35 * ld + j];
+    inertia->Lacc[5][0] = L->inertia[36 * ld + j];
+    inertia->Lacc[5][1] = L->inertia[37 * ld + j];
+    inertia->Lacc[5][2] = L->inertia[38 * ld + j];
+    inertia->Lacc[5][3] = L->inertia[39 * ld + j];
+    inertia->Lacc[5][4] = L->inertia[40 * ld + j];
+    inertia->Lacc[5][5] = L->inertia[41 * ld + j];
+    inertia->Lacc[6][0] = L->inertia[42 * ld + j];
+    inertia->Lacc[6][1] = L->inertia[43 * ld + j];
+    inertia->Lacc[6][2] = L->inertia[44 * ld + j];
+    inertia->Lacc[6][3] = L->inertia[45 * ld + j];
+    inertia->Lacc[6][4] = L->inertia[46 * ld + j];
+    inertia->Lacc[6][5] = L->inertia[47 * ld + j];
+    inertia->Lb[0] = L->inertia[48 * ld + j];
+    inertia->Lb[1] = L->inertia[49 * ld + j];
+    inertia->Lb[2] = L->inertia[50 * ld + j];
+    inertia->Lb[3] = L->inertia[51 * ld + j];
+    inertia->Lb[4] = L->inertia[52 * ld + j];
+    inertia->Lb[5] = L->inertia[53 * ld + j];
+    inertia->Lz[0] = L->inertia[54 * ld + j];
+    inertia->Lz[1] = L->inertia[55 * ld + j];
+    inertia->Lz[2] = L->inertia[56 * ld + j];
+    inertia->Lz[3] = L->inertia[57 * ld + j];
+    inertia->Lz[4] = L->inertia[58 * ld + j];
+    inertia->Lz[5] = L->inertia[59 * ld + j];
 }
 
 #ifdef __cplusplus

@@ -120,10 +120,9 @@ typedef struct hs_cb_lanes {
  * kernel and every na. */
 void hs_cb_lanes_eval(int kernel, const hs_cb_lanes_t *c);
 
-/* The same for one vehicle (na = 1) in its own layout, the same bits; ld and
- * sA ignored: blade k's fields one after the other, at fl[22 k + r] and
- * inertia[60 k + r] (arrays of the structs) and q[4 k + r]; A and z
- * contiguous. */
+/* The same for one vehicle (na = 1), the same bits, with constant strides:
+ * ld = HS_MAX_BLADES (row r of blade k at [r HS_MAX_BLADES + k]), sA = 1
+ * (A and z contiguous). */
 void hs_cb_one_eval(int kernel, const hs_cb_lanes_t *c);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */

@@ -547,6 +547,7 @@ void hs_main_rotor_blade_q(const hs_model_t *m, const hs_rotor_work_t *w, int k,
     q[3 * ld] = b->zeta_dot;
 }
 
+_Static_assert(HS_FL_LANES_ONE == HS_MAX_BLADES, "one vehicle's blades in the flap-lag lanes");
 _Static_assert(sizeof(hs_flaplag_out_t) == 22 * sizeof(double)
                && sizeof(hs_blade_inertia_t) == 60 * sizeof(double),
                "the flap-lag outputs are rows of doubles (hs_cb_lanes_t)");
@@ -869,21 +870,32 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     if (defer == NULL) {
         memset(A_own, 0, (size_t)(n * n) * sizeof *A_own);
         memset(z, 0, (size_t)n * sizeof *z);
-        /* the blades' shares first (coupled_blades_lanes.inc, one lane; the
+        /* the blades' shares first (coupled_blades_lanes.inc, one vehicle; the
          * vector path makes them for its whole block), from the blades'
-         * kinematic pieces evaluated once for both their Lagrange terms and
-         * their inertial loads, with the sines and cosines of hs_blade_trig */
-        hs_flaplag_out_t fo[HS_MAX_BLADES];
-        double q[4 * HS_MAX_BLADES];
+         * flap-lag terms, all of them in one call of the lanes (the generated
+         * code: the kinematic pieces once for both the Lagrange terms and the
+         * inertial load), with the sines and cosines of hs_blade_trig */
+        enum { NL = HS_FL_LANES_ONE };   /* rows of HS_MAX_BLADES lanes */
+        _Alignas(64) double store[HS_FL_LANES_NROWS * NL];
+        double q[4 * NL];
+        hs_fl_lanes_t FL;
+        hs_fl_lanes_bind(&FL, store, NL);
         for (int k = 0; k < nb; ++k) {
             hs_flaplag_in_t fi;
             fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: the unknowns */
-            hs_blade_dynamics_terms(&fi, &w->trig[k], &fo[k], &bis[k]);
-            hs_main_rotor_blade_q(m, w, k, q + 4 * k, 1);
+            hs_fl_lanes_put(&FL, k, &fi, &w->trig[k]);
         }
-        const hs_cb_lanes_t cl = {1, nb, dyn, G, {rH[0], rH[1], rH[2]}, (const double *)fo,
-                                  (const double *)bis, q, 1, A_own, z, 1};
+        FL.n = nb;
+        hs_fl_lanes_eval(m->be_kernel, &FL);
+        for (int k = 0; k < nb; ++k) hs_main_rotor_blade_q(m, w, k, q + k, NL);
+        const hs_cb_lanes_t cl = {1, nb, dyn, G, {rH[0], rH[1], rH[2]}, FL.fl, FL.inertia, q, NL,
+                                  A_own, z, 1};
         hs_cb_one_eval(m->be_kernel, &cl);
+        if (loads != NULL)
+            for (int k = 0; k < nb; ++k) {
+                hs_flaplag_out_t fo;
+                hs_fl_lanes_get(&FL, k, &fo, &bis[k]);
+            }
     }
     const double mB = d->mass_body;
     double wV[3], wwc[3], wc[3], IBw[3], wIBw[3], cwV[3];

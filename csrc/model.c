@@ -411,7 +411,8 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
  * caller-provided (per-thread) buffer rather than on the stack. */
 struct hs_block_work {
     eval_work_t e[HS_LANE_VEHICLES];
-    hs_fl_lanes_t F;                          /* the blades' flap-lag terms */
+    hs_fl_lanes_t F;                          /* the blades' flap-lag terms, in fl_store */
+    _Alignas(64) double fl_store[HS_FL_LANES_NROWS * HS_FL_LANES_CAP];
     double q[4][HS_FL_LANES_CAP];             /* the blades' generalized loads (hs_cb_lanes_t) */
     hs_be_lanes_t L;                          /* the blade elements' lanes, in be_store */
     _Alignas(64) double be_store[HS_BE_NARRAYS * HS_BE_LANES_MAX];
@@ -530,6 +531,7 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     /* the blades' flap-lag terms (generated code), all of the block's
      * together: blade k of the j-th vehicle still going on in lane k na + j */
     hs_fl_lanes_t *F = &bw.F;
+    hs_fl_lanes_bind(F, bw.fl_store, HS_FL_LANES_CAP);
     int na = 0;
     for (int v = 0; v < nv; ++v) slot[v] = (status[v] == HS_OK && !done[v]) ? na++ : -1;
     for (int v = 0; v < nv; ++v) {
@@ -567,8 +569,8 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
                 break;
             }
         const hs_cb_lanes_t cl = {na, nb, (m->opt.components & HS_COMP_ROTOR_DYNAMICS) != 0,
-                                  (double)m->p.Gamma, {rH[0], rH[1], rH[2]}, F->fl[0],
-                                  F->inertia[0], bw.q[0], HS_FL_LANES_CAP, S->A, S->b,
+                                  (double)m->p.Gamma, {rH[0], rH[1], rH[2]}, F->fl,
+                                  F->inertia, bw.q[0], F->ld, S->A, S->b,
                                   HS_LANE_VEHICLES};
         hs_cb_lanes_eval(kernel, &cl);
     }

@@ -115,6 +115,7 @@ INERTIA_FIELDS = ([f"L0[{i}]" for i in range(6)]
 # cache line so that a lane's entries of consecutive rows spread over the L1 cache's sets (a
 # 1 KiB row stride puts all 120 rows into 4 of its 64 sets; measured 7 % more batch throughput)
 FL_LANES_CAP = 136
+FL_LANES_ONE = 8     # one vehicle's blades, a whole AVX-512 vector: HS_MAX_BLADES (helisim.h)
 
 # ------------------------------------------------------------------ symbols
 # Order of the C struct hs_flaplag_in (and of the symbols everywhere).
@@ -594,22 +595,34 @@ def generate():
     w("#ifdef HS_FL_LANES\n")
     w("/* hs_blade_dynamics_terms of lanes [0, L->n) of L (flaplag_gen.h), one lane a\n"
       " * blade, the loop vectorised across the lanes by the compiler. */\n")
-    w("static HS_FL_ATTR void HS_FL_FN(hs_fl_lanes)(hs_fl_lanes_t *restrict L)\n{\n")
-    w("    const int n = L->n;\n    for (int l = 0; l < n; ++l) {\n")
+    w("static inline HS_FL_ATTR __attribute__((always_inline)) void HS_FL_FN(hs_fl_lanes_run)(\n"
+      "    int n, const size_t ld, const double *restrict Lin, const double *restrict Lsc,\n"
+      "    double *restrict Lfl, double *restrict Lbi)\n{\n")
+    w("    for (int l = 0; l < n; ++l) {\n")
     w("        hs_flaplag_in_t in;\n        hs_fl_trig_t sc;\n        hs_fl_pieces_t k;\n"
       "        hs_flaplag_out_t fl;\n        hs_blade_inertia_t bi;\n")
     for i, nm in enumerate(IN_FIELDS):
-        w(f"        in.{nm} = L->in[{i}][l];\n")
+        w(f"        in.{nm} = Lin[{i} * ld + l];\n")
     for i, nm in enumerate(f"{sc}_{a}" for a in ANGLES for sc in ("s", "c")):
-        w(f"        sc.{nm} = L->sc[{i}][l];\n")
+        w(f"        sc.{nm} = Lsc[{i} * ld + l];\n")
     w("        HS_FL_FN(hs_fl_compute_pieces)(&in, &sc, &k);\n"
       "        HS_FL_FN(hs_fl_terms)(&in, &sc, &k, &fl);\n"
       "        HS_FL_FN(hs_fl_inertia)(&in, &sc, &k, &bi);\n")
     for i, nm in enumerate(FL_FIELDS):
-        w(f"        L->fl[{i}][l] = fl.{nm};\n")
+        w(f"        Lfl[{i} * ld + l] = fl.{nm};\n")
     for i, nm in enumerate(INERTIA_FIELDS):
-        w(f"        L->inertia[{i}][l] = bi.{nm};\n")
-    w("    }\n}\n#endif\n\n#undef HS_FL_INLINE\n")
+        w(f"        Lbi[{i} * ld + l] = bi.{nm};\n")
+    w("    }\n}\n\n")
+    w("/* The loop for the two row strides in use as constants (GCC vectorises it\n"
+      " * only when the stride is one), any other at run time. */\n")
+    w("static HS_FL_ATTR void HS_FL_FN(hs_fl_lanes)(hs_fl_lanes_t *L)\n{\n"
+      "    if (L->ld == HS_FL_LANES_CAP)\n"
+      "        HS_FL_FN(hs_fl_lanes_run)(L->n, HS_FL_LANES_CAP, L->in, L->sc, L->fl, L->inertia);\n"
+      "    else if (L->ld == HS_FL_LANES_ONE)\n"
+      "        HS_FL_FN(hs_fl_lanes_run)(L->n, HS_FL_LANES_ONE, L->in, L->sc, L->fl, L->inertia);\n"
+      "    else\n"
+      "        HS_FL_FN(hs_fl_lanes_run)(L->n, L->ld, L->in, L->sc, L->fl, L->inertia);\n}\n")
+    w("#endif\n\n#undef HS_FL_INLINE\n")
     inc_text = "".join(L)
 
     # entry points: the pieces (the blade kinematics) computed once per call
@@ -694,7 +707,7 @@ def _header(stats):
     ]
     t = []
     t.append(_banner("h"))
-    t.append("#ifndef HS_FLAPLAG_GEN_H\n#define HS_FLAPLAG_GEN_H\n\n")
+    t.append("#ifndef HS_FLAPLAG_GEN_H\n#define HS_FLAPLAG_GEN_H\n\n#include <stddef.h>\n\n")
     t.append("/* Operation count of the generated code (SymPy count_ops after CSE, incl. 8 sin/cos):\n"
              f" *   hs_flaplag_terms {stats['ops_flaplag_terms']}, "
              f"hs_blade_inertial_terms {stats['ops_blade_inertial_terms']}. */\n\n")
@@ -739,32 +752,47 @@ def _header(stats):
              " * (the inertial load only). */\n")
     t.append("void hs_blade_dynamics_terms(const hs_flaplag_in_t *in, const hs_fl_trig_t *sc,\n"
              "                             hs_flaplag_out_t *fl, hs_blade_inertia_t *inertia);\n\n")
-    t.append("/* Many blades at once (the batch's vector path, lanes.c): lane l's input\n"
-             " * fields in in[.][l] (those of hs_flaplag_in_t, in order), its sines and\n"
-             " * cosines in sc[.][l] (hs_fl_trig_t's), its outputs in fl[.][l]\n"
-             " * (hs_flaplag_out_t's, G1 and G2 entry by entry) and inertia[.][l]\n"
-             " * (hs_blade_inertia_t's, row by row); n lanes in use. */\n")
-    t.append(f"#define HS_FL_LANES_CAP {FL_LANES_CAP}\n")
+    nrows = len(IN_FIELDS) + 2 * len(ANGLES) + len(FL_FIELDS) + len(INERTIA_FIELDS)
+    t.append("/* Many blades at once (lanes.c): lane l's input fields at in[r ld + l]\n"
+             " * (those of hs_flaplag_in_t, in order), its sines and cosines at\n"
+             " * sc[r ld + l] (hs_fl_trig_t's), its outputs at fl[r ld + l]\n"
+             " * (hs_flaplag_out_t's, G1 and G2 entry by entry) and inertia[r ld + l]\n"
+             " * (hs_blade_inertia_t's, row by row); n <= ld lanes in use.  The rows\n"
+             " * lie in one store of HS_FL_LANES_NROWS rows (hs_fl_lanes_bind). */\n")
     t.append("typedef struct hs_fl_lanes {\n"
-             f"    double in[{len(IN_FIELDS)}][HS_FL_LANES_CAP];\n"
-             f"    double sc[{2 * len(ANGLES)}][HS_FL_LANES_CAP];\n"
-             f"    double fl[{len(FL_FIELDS)}][HS_FL_LANES_CAP];\n"
-             f"    double inertia[{len(INERTIA_FIELDS)}][HS_FL_LANES_CAP];\n"
+             "    double *in, *sc, *fl, *inertia;\n"
+             "    size_t ld;\n"
              "    int n;\n} hs_fl_lanes_t;\n\n")
+    t.append(f"#define HS_FL_LANES_NROWS {nrows}\n")
+    t.append("/* The row stride of the batch's blocks: HS_LANE_VEHICLES x HS_MAX_BLADES (lanes.h)\n"
+             " * blades, padded by one cache line so that a lane's entries of consecutive\n"
+             " * rows spread over the L1 cache's sets */\n")
+    t.append(f"#define HS_FL_LANES_CAP {FL_LANES_CAP}\n")
+    t.append("/* ... and that of one vehicle's blades (HS_MAX_BLADES, main_rotor.c) */\n")
+    t.append(f"#define HS_FL_LANES_ONE {FL_LANES_ONE}\n\n")
+    t.append("/* Point L's rows into store, HS_FL_LANES_NROWS rows of ld doubles; n = 0. */\n")
+    t.append("static inline void hs_fl_lanes_bind(hs_fl_lanes_t *L, double *store, size_t ld)\n{\n"
+             "    L->in = store;\n"
+             f"    L->sc = store + {len(IN_FIELDS)} * ld;\n"
+             f"    L->fl = store + {len(IN_FIELDS) + 2 * len(ANGLES)} * ld;\n"
+             f"    L->inertia = store + {len(IN_FIELDS) + 2 * len(ANGLES) + len(FL_FIELDS)} * ld;\n"
+             "    L->ld = ld;\n    L->n = 0;\n}\n\n")
     t.append("/* Lane l's inputs from one blade's structs, its outputs into them. */\n")
     t.append("static inline void hs_fl_lanes_put(hs_fl_lanes_t *L, int l, const hs_flaplag_in_t *in,\n"
-             "                                   const hs_fl_trig_t *sc)\n{\n")
+             "                                   const hs_fl_trig_t *sc)\n{\n"
+             "    const size_t ld = L->ld, j = (size_t)l;\n")
     for i, nm in enumerate(IN_FIELDS):
-        t.append(f"    L->in[{i}][l] = in->{nm};\n")
+        t.append(f"    L->in[{i} * ld + j] = in->{nm};\n")
     for i, nm in enumerate(f"{c}_{a}" for a in ANGLES for c in ("s", "c")):
-        t.append(f"    L->sc[{i}][l] = sc->{nm};\n")
+        t.append(f"    L->sc[{i} * ld + j] = sc->{nm};\n")
     t.append("}\n\n")
     t.append("static inline void hs_fl_lanes_get(const hs_fl_lanes_t *L, int l, hs_flaplag_out_t *fl,\n"
-             "                                   hs_blade_inertia_t *inertia)\n{\n")
+             "                                   hs_blade_inertia_t *inertia)\n{\n"
+             "    const size_t ld = L->ld, j = (size_t)l;\n")
     for i, nm in enumerate(FL_FIELDS):
-        t.append(f"    fl->{nm} = L->fl[{i}][l];\n")
+        t.append(f"    fl->{nm} = L->fl[{i} * ld + j];\n")
     for i, nm in enumerate(INERTIA_FIELDS):
-        t.append(f"    inertia->{nm} = L->inertia[{i}][l];\n")
+        t.append(f"    inertia->{nm} = L->inertia[{i} * ld + j];\n")
     t.append("}\n\n")
     t.append("#ifdef __cplusplus\n}\n#endif\n\n#endif /* HS_FLAPLAG_GEN_H */\n")
     return "".join(t)

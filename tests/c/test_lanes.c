@@ -326,33 +326,40 @@ int main(void)
     /* the generated flap-lag kernels in lanes against the one-blade function, bit
      * for bit, every kernel: random inputs (angles over a revolution, rates and
      * accelerations of both signs), fewer lanes than the capacity */
-    static hs_fl_lanes_t F;
+    static double fl_store[HS_FL_LANES_NROWS * HS_FL_LANES_CAP];
     int fl_same = 1, fl_cases = 0;
-    for (int kk = 0; kk < 3; ++kk) {
-        if (!hs_kernel_available(kernels[kk])) continue;
-        hs_flaplag_in_t fin[40];
-        hs_fl_trig_t fsc[40];
-        F.n = 40;
-        for (int l = 0; l < F.n; ++l) {
-            double rv[sizeof(hs_flaplag_in_t) / sizeof(double)];   /* all doubles, no padding */
-            for (size_t i = 0; i < sizeof rv / sizeof rv[0]; ++i) rv[i] = 2.0 * uniform() - 1.0;
-            memcpy(&fin[l], rv, sizeof fin[l]);
-            fin[l].Gamma = l % 2 ? 1.0 : -1.0;
-            fin[l].psi = 6.283185307179586 * uniform();
-            hs_flaplag_trig(&fin[l], &fsc[l]);
-            hs_fl_lanes_put(&F, l, &fin[l], &fsc[l]);
+    /* the row strides of the batch's blocks and of one vehicle (constants in
+     * the kernels' loops), and another one (the loop with a run-time stride) */
+    const size_t lds[3] = {HS_FL_LANES_CAP, HS_FL_LANES_ONE, 48};
+    const int nls[3] = {40, HS_FL_LANES_ONE, 40};
+    for (int kk = 0; kk < 3; ++kk)
+        for (int s = 0; s < 3; ++s) {
+            if (!hs_kernel_available(kernels[kk])) continue;
+            hs_fl_lanes_t F;
+            hs_fl_lanes_bind(&F, fl_store, lds[s]);
+            hs_flaplag_in_t fin[40];
+            hs_fl_trig_t fsc[40];
+            F.n = nls[s];
+            for (int l = 0; l < F.n; ++l) {
+                double rv[sizeof(hs_flaplag_in_t) / sizeof(double)];   /* all doubles, no padding */
+                for (size_t i = 0; i < sizeof rv / sizeof rv[0]; ++i) rv[i] = 2.0 * uniform() - 1.0;
+                memcpy(&fin[l], rv, sizeof fin[l]);
+                fin[l].Gamma = l % 2 ? 1.0 : -1.0;
+                fin[l].psi = 6.283185307179586 * uniform();
+                hs_flaplag_trig(&fin[l], &fsc[l]);
+                hs_fl_lanes_put(&F, l, &fin[l], &fsc[l]);
+            }
+            hs_fl_lanes_eval(kernels[kk], &F);
+            for (int l = 0; l < F.n; ++l) {
+                hs_flaplag_out_t fo, fo2;
+                hs_blade_inertia_t bi, bi2;
+                hs_blade_dynamics_terms(&fin[l], &fsc[l], &fo, &bi);
+                hs_fl_lanes_get(&F, l, &fo2, &bi2);
+                fl_same &= memcmp(&fo, &fo2, sizeof fo) == 0 && memcmp(&bi, &bi2, sizeof bi) == 0;
+                ++fl_cases;
+            }
         }
-        hs_fl_lanes_eval(kernels[kk], &F);
-        for (int l = 0; l < F.n; ++l) {
-            hs_flaplag_out_t fo, fo2;
-            hs_blade_inertia_t bi, bi2;
-            hs_blade_dynamics_terms(&fin[l], &fsc[l], &fo, &bi);
-            hs_fl_lanes_get(&F, l, &fo2, &bi2);
-            fl_same &= memcmp(&fo, &fo2, sizeof fo) == 0 && memcmp(&bi, &bi2, sizeof bi) == 0;
-            ++fl_cases;
-        }
-    }
-    CHECK(fl_cases >= 40 && fl_same, "flap-lag lanes == hs_blade_dynamics_terms bit for bit, every kernel");
+    CHECK(fl_cases >= 88 && fl_same, "flap-lag lanes == hs_blade_dynamics_terms bit for bit, every kernel");
     CHECK(swaps > 100, "the random systems pivot");
     CHECK(block_swaps > 100, "the random blade blocks pivot");
     CHECK(same, "lanes' solve == hs_bordered_solve (and hs_dense_solve) bit for bit, every kernel");
