@@ -25,9 +25,14 @@
 #define HS_KCAT2(a, b) a##b
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
 #define HS_KFN(f) HS_KCAT(f, HS_KSUF)
+#if defined(__GNUC__) || defined(__clang__)
+#define HS_CB_INLINE static inline __attribute__((always_inline)) HS_KATTR
+#else
+#define HS_CB_INLINE static inline HS_KATTR
+#endif
 
 /* A[e][j] += v[j], j < na */
-static inline HS_KATTR __attribute__((always_inline)) void HS_KFN(cb_add)(
+HS_CB_INLINE void HS_KFN(cb_add)(
     int na, double *restrict a, const double *restrict v)
 {
     for (int j = 0; j < na; ++j) a[j] += v[j];
@@ -36,7 +41,7 @@ static inline HS_KATTR __attribute__((always_inline)) void HS_KFN(cb_add)(
 /* the kernel for na lanes, rows ld apart, blade k's rows from fl + k kfl,
  * inertia + k kin, q + k kq, entries sA apart (constants in cb_one: no loops
  * and no index arithmetic left) */
-static inline HS_KATTR __attribute__((always_inline)) void HS_KFN(cb_body)(
+HS_CB_INLINE void HS_KFN(cb_body)(
     const hs_cb_lanes_t *c, const int na, const size_t ld, const size_t kfl, const size_t kin,
     const size_t kq, const size_t sA)
 {
@@ -135,6 +140,7 @@ static HS_KATTR void HS_KFN(cb_one)(const hs_cb_lanes_t *c)
     HS_KFN(cb_body)(c, 1, HS_MAX_BLADES, 1, 1, 1, 1);
 }
 
+#undef HS_CB_INLINE
 #undef HS_KFN
 #undef HS_KCAT
 #undef HS_KCAT2

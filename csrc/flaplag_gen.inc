@@ -373,7 +373,7 @@ HS_FL_INLINE void HS_FL_FN(hs_fl_inertia)(const hs_flaplag_in_t *in, const hs_fl
 #ifdef HS_FL_LANES
 /* hs_blade_dynamics_terms of lanes [0, L->n) of L (flaplag_gen.h), one lane a
  * blade, the loop vectorised across the lanes by the compiler. */
-static inline HS_FL_ATTR __attribute__((always_inline)) void HS_FL_FN(hs_fl_lanes_run)(
+HS_FL_INLINE void HS_FL_FN(hs_fl_lanes_run)(
     int n, const size_t ld, const double *restrict Lin, const double *restrict Lsc,
     double *restrict Lfl, double *restrict Lbi)
 {

@@ -595,7 +595,7 @@ def generate():
     w("#ifdef HS_FL_LANES\n")
     w("/* hs_blade_dynamics_terms of lanes [0, L->n) of L (flaplag_gen.h), one lane a\n"
       " * blade, the loop vectorised across the lanes by the compiler. */\n")
-    w("static inline HS_FL_ATTR __attribute__((always_inline)) void HS_FL_FN(hs_fl_lanes_run)(\n"
+    w("HS_FL_INLINE void HS_FL_FN(hs_fl_lanes_run)(\n"
       "    int n, const size_t ld, const double *restrict Lin, const double *restrict Lsc,\n"
       "    double *restrict Lfl, double *restrict Lbi)\n{\n")
     w("    for (int l = 0; l < n; ++l) {\n")
