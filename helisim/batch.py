@@ -104,11 +104,11 @@ class Batch:
     that vehicle ``i`` matches :meth:`helisim.Helicopter.step` bit for bit.
     The vector kernels run the same RK4 and envelope checks on groups of 16
     vehicles in lock step, evaluating together in SIMD registers the main
-    rotor's blade-element stations of all their blades and the sines and
-    cosines of the blades' angles (with the lane kernels that the
-    single-vehicle derivative runs on its own blades), the blades' flap-lag
-    terms, the Johnson inflow of the tail rotors' inflow solves and the
-    coupled linear solves (lane
+    rotor's blade-element stations of all their blades, the sines and
+    cosines of the blades' angles, the blades' flap-lag terms and their
+    shares of the coupled linear systems (with the lane kernels that the
+    single-vehicle derivative runs on its own blades), the Johnson inflow of
+    the tail rotors' inflow solves and the coupled linear solves (lane
     versions of the single-vehicle code, its operations in its order): they
     give :meth:`helisim.Helicopter.step`'s results bit for bit too
     (``tests/test_batch.py``), with every instruction set.  On every kernel a vehicle's result is
