@@ -694,8 +694,6 @@ int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *i
 #define Z_BLADE(k) (7 + 2 * (k))
 _Static_assert(HS_NZ_MAX <= HS_DENSE_MAXN, "the coupled solve must fit hs_bordered_solve");
 
-/* rH x L[0..2] + L[3..5]: a blade load (force, moment about the hub) as a moment
- * about the reference point O */
 /* int a_rigid dm and int HP x a_rigid dm of a blade, a_rigid being the
  * acceleration of the element if it were frozen to the body at its place:
  * a_O + omega_dot x rho + omega x (omega x rho), rho = r_H + P0 + r P1. */

@@ -109,6 +109,26 @@ def test_vector_kernels_equal_single_vehicle_steps_bit_for_bit(heli):
         np.testing.assert_array_equal(b.time, np.full(n, b.time[0]))
 
 
+@pytest.mark.parametrize("rotor", ["trex-3-blades", "bo105-4-blades"])
+def test_vector_kernels_with_other_blade_counts(rotor):
+    """The vector path lays the blades of a block out blade by blade (flap-lag lanes,
+    the coupled systems' blade shares): with three and four blades too, every kernel
+    gives Helicopter.step's bits (one revolution from states scattered around hover)."""
+    heli = (hs.Helicopter(hs.Params.trex(N_b=3)) if rotor.startswith("trex")
+            else hs.bo105.helicopter())
+    assert heli.params.N_b == int(rotor.split("-")[1])
+    n = BLOCK + 3
+    x, u, wind, force, moment, failed = _scatter(heli, n, seed=5)
+    u[:, 0] = np.linspace(0.9, 1.1, n) * heli.trim().controls[0]   # around its hover collective
+    ref = _single(heli, x, u, wind, force, moment, failed, 24)
+    for kernel in VECTOR_KERNELS:
+        b = hs.Batch(heli, n, kernel=kernel)
+        b.state[:] = x
+        b.step(u, 24, wind=wind, force=force, moment=moment, engine_failed=failed)
+        assert np.all(b.status == 0), (kernel, b.status)
+        assert np.array_equal(b.state, ref), (kernel, np.max(np.abs(b.state - ref)))
+
+
 def test_kernel_choice_and_errors(heli):
     assert hs.Batch(heli, BLOCK).kernel == VECTOR_KERNELS[-1]   # auto: the widest this CPU runs,
     b = hs.Batch(heli, 3)
