@@ -129,6 +129,31 @@ def test_vector_kernels_with_other_blade_counts(rotor):
         assert np.array_equal(b.state, ref), (kernel, np.max(np.abs(b.state - ref)))
 
 
+@pytest.mark.parametrize("options", [
+    {"inflow": "uniform"},                        # the inflow solved in phase 1
+    {"components": {"rotor_dynamics": False}},    # blades frozen: identity blade rows
+    {"components": {"rotor_loads": False}},       # the body rows replaced
+    {"components": {"rigid_body": False}},        # held body
+    {"components": {"tail_rotor": False}},
+    {"components": {"rotor_aero": False}},
+], ids=["uniform-inflow", "frozen-blades", "no-rotor-loads", "held-body", "no-tail-rotor",
+        "no-rotor-aero"])
+def test_vector_kernels_with_model_options(options):
+    """The vector path's branches for the model's options (the coupled systems' rows
+    that they replace, the blades' aerodynamics off, the uniform inflow): every kernel
+    gives Helicopter.step's bits."""
+    heli = hs.Helicopter(**options)
+    n = BLOCK + 3
+    x, u, wind, force, moment, failed = _scatter(heli, n, seed=7)
+    ref = _single(heli, x, u, wind, force, moment, failed, 12)
+    for kernel in VECTOR_KERNELS:
+        b = hs.Batch(heli, n, kernel=kernel)
+        b.state[:] = x
+        b.step(u, 12, wind=wind, force=force, moment=moment, engine_failed=failed)
+        assert np.all(b.status == 0), (kernel, b.status)
+        assert np.array_equal(b.state, ref), (kernel, np.max(np.abs(b.state - ref)))
+
+
 def test_kernel_choice_and_errors(heli):
     assert hs.Batch(heli, BLOCK).kernel == VECTOR_KERNELS[-1]   # auto: the widest this CPU runs,
     b = hs.Batch(heli, 3)
