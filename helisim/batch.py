@@ -135,8 +135,9 @@ class Batch:
             raise TypeError(f"argument 'n' must be an int, got {type(n).__name__}")
         if threads is not None and (isinstance(threads, bool) or not isinstance(threads, (int, np.integer))):
             raise TypeError(f"argument 'threads' must be an int or None, got {type(threads).__name__}")
-        if threads is not None and threads < 1:
-            raise ValueError(f"argument 'threads' must be >= 1 (or None: one per CPU), got {threads}")
+        if threads is not None and not 1 <= threads <= 1024:
+            raise ValueError(f"argument 'threads' must be in 1..1024 (or None: one per CPU), "
+                             f"got {threads}")
         self._heli = heli
         self._b = _core.Batch(heli._model, int(n), 0 if threads is None else int(threads))
         self.kernel = kernel

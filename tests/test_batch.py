@@ -384,8 +384,9 @@ def test_inputs_checked_naming_the_argument(heli, kernel):
         hs.Batch(heli._model, 3)
     with pytest.raises(ValueError, match="'n'"):
         hs.Batch(heli, 0)
-    with pytest.raises(ValueError, match="'threads'"):
-        hs.Batch(heli, 3, threads=0)
+    for bad in (0, -2, 1025):   # one rule, stated the same way below and above the range
+        with pytest.raises(ValueError, match=r"'threads' must be in 1\.\.1024 \(or None"):
+            hs.Batch(heli, 3, threads=bad)
 
 
 def test_views_keep_the_memory_alive_and_reinit_is_refused(heli):
