@@ -91,7 +91,7 @@ HS_CB_INLINE void HS_KFN(cb_body)(
             b = z + 6 * sA;
             for (int j = 0; j < na; ++j) b[j] += G * L0[5 * ld + j];
         }
-        /* the blade's own rows */
+        /* the blade's own rows: A [bdd, zdd] + G acc = Q - B rates - F (Eq. 35) */
         double *restrict ab = A + (size_t)(cb * n) * sA, *restrict az = A + (size_t)(cz * n) * sA;
         if (c->dyn) {
             for (int col = 0; col < 7; ++col) {   /* G1, G2 at fl rows 8 + col, 15 + col */
