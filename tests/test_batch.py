@@ -109,6 +109,17 @@ def test_vector_kernels_equal_single_vehicle_steps_bit_for_bit(heli):
         np.testing.assert_array_equal(b.time, np.full(n, b.time[0]))
 
 
+def _assert_vector_kernels_match_single(heli, x, u, wind, force, moment, failed, nsteps):
+    """Every vector kernel steps the batch to Helicopter.step's bits, every vehicle OK."""
+    ref = _single(heli, x, u, wind, force, moment, failed, nsteps)
+    for kernel in VECTOR_KERNELS:
+        b = hs.Batch(heli, len(x), kernel=kernel)
+        b.state[:] = x
+        b.step(u, nsteps, wind=wind, force=force, moment=moment, engine_failed=failed)
+        assert np.all(b.status == 0), (kernel, b.status)
+        assert np.array_equal(b.state, ref), (kernel, np.max(np.abs(b.state - ref)))
+
+
 @pytest.mark.parametrize("rotor", ["trex-3-blades", "bo105-4-blades"])
 def test_vector_kernels_with_other_blade_counts(rotor):
     """The vector path lays the blades of a block out blade by blade (flap-lag lanes,
@@ -120,13 +131,7 @@ def test_vector_kernels_with_other_blade_counts(rotor):
     n = BLOCK + 3
     x, u, wind, force, moment, failed = _scatter(heli, n, seed=5)
     u[:, 0] = np.linspace(0.9, 1.1, n) * heli.trim().controls[0]   # around its hover collective
-    ref = _single(heli, x, u, wind, force, moment, failed, 24)
-    for kernel in VECTOR_KERNELS:
-        b = hs.Batch(heli, n, kernel=kernel)
-        b.state[:] = x
-        b.step(u, 24, wind=wind, force=force, moment=moment, engine_failed=failed)
-        assert np.all(b.status == 0), (kernel, b.status)
-        assert np.array_equal(b.state, ref), (kernel, np.max(np.abs(b.state - ref)))
+    _assert_vector_kernels_match_single(heli, x, u, wind, force, moment, failed, 24)
 
 
 @pytest.mark.parametrize("options", [
@@ -145,13 +150,7 @@ def test_vector_kernels_with_model_options(options):
     heli = hs.Helicopter(**options)
     n = BLOCK + 3
     x, u, wind, force, moment, failed = _scatter(heli, n, seed=7)
-    ref = _single(heli, x, u, wind, force, moment, failed, 12)
-    for kernel in VECTOR_KERNELS:
-        b = hs.Batch(heli, n, kernel=kernel)
-        b.state[:] = x
-        b.step(u, 12, wind=wind, force=force, moment=moment, engine_failed=failed)
-        assert np.all(b.status == 0), (kernel, b.status)
-        assert np.array_equal(b.state, ref), (kernel, np.max(np.abs(b.state - ref)))
+    _assert_vector_kernels_match_single(heli, x, u, wind, force, moment, failed, 12)
 
 
 def test_kernel_choice_and_errors(heli):
