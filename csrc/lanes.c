@@ -209,36 +209,22 @@ void hs_sincos_lanes(int kernel, int n, const double *x, double *s, double *c)
     }
 }
 
-void hs_cb_lanes_eval(int kernel, const hs_cb_lanes_t *c)
+void hs_cb_lanes_eval(int kernel, int one_vehicle, const hs_cb_lanes_t *c)
 {
     switch (kernel) {
 #if HS_X86_DISPATCH
     case HS_KERNEL_AVX512:
-        cb_lanes_avx512(c);
+        if (one_vehicle) cb_one_avx512(c);
+        else cb_lanes_avx512(c);
         return;
     case HS_KERNEL_AVX2:
-        cb_lanes_avx2(c);
+        if (one_vehicle) cb_one_avx2(c);
+        else cb_lanes_avx2(c);
         return;
 #endif
     default:
-        cb_lanes_generic(c);
-        return;
-    }
-}
-
-void hs_cb_one_eval(int kernel, const hs_cb_lanes_t *c)
-{
-    switch (kernel) {
-#if HS_X86_DISPATCH
-    case HS_KERNEL_AVX512:
-        cb_one_avx512(c);
-        return;
-    case HS_KERNEL_AVX2:
-        cb_one_avx2(c);
-        return;
-#endif
-    default:
-        cb_one_generic(c);
+        if (one_vehicle) cb_one_generic(c);
+        else cb_lanes_generic(c);
         return;
     }
 }

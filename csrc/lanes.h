@@ -117,13 +117,12 @@ typedef struct hs_cb_lanes {
 } hs_cb_lanes_t;
 
 /* The above with kernel (resolved, not SCALAR): the same bits with every
- * kernel and every na. */
-void hs_cb_lanes_eval(int kernel, const hs_cb_lanes_t *c);
-
-/* The same for one vehicle (na = 1), the same bits, with constant strides:
- * ld = HS_MAX_BLADES (row r of blade k at [r HS_MAX_BLADES + k]), sA = 1
- * (A and z contiguous). */
-void hs_cb_one_eval(int kernel, const hs_cb_lanes_t *c);
+ * kernel and every na.  one_vehicle != 0 (the single-vehicle derivative):
+ * na = 1 with constant strides, ld = HS_MAX_BLADES (row r of blade k at
+ * [r HS_MAX_BLADES + k]) and sA = 1 (A and z contiguous), the same
+ * expressions without the loops; the layout is the caller's statement, not
+ * inferred from na (a block of one vehicle has the block's strides). */
+void hs_cb_lanes_eval(int kernel, int one_vehicle, const hs_cb_lanes_t *c);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);

@@ -888,7 +888,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         for (int k = 0; k < nb; ++k) hs_main_rotor_blade_q(m, w, k, q + k, NL);
         const hs_cb_lanes_t cl = {1, nb, dyn, G, {rH[0], rH[1], rH[2]}, FL.fl, FL.inertia, q, NL,
                                   A_own, z, 1};
-        hs_cb_one_eval(m->be_kernel, &cl);
+        hs_cb_lanes_eval(m->be_kernel, 1, &cl);
         if (loads != NULL)
             for (int k = 0; k < nb; ++k) {
                 hs_flaplag_out_t fo;

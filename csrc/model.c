@@ -572,7 +572,7 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
                                   (double)m->p.Gamma, {rH[0], rH[1], rH[2]}, F->fl,
                                   F->inertia, bw.q[0], F->ld, S->A, S->b,
                                   HS_LANE_VEHICLES};
-        hs_cb_lanes_eval(kernel, &cl);
+        hs_cb_lanes_eval(kernel, 0, &cl);
     }
     const int tr_on = (m->opt.components & HS_COMP_TAIL_ROTOR) != 0;
     int tr_status[HS_LANE_VEHICLES];
