@@ -597,6 +597,16 @@ int hs_trim(const hs_model_t *m, const hs_trim_spec_t *spec, hs_trim_result_t *r
      * the trim with a power-limited governor or an engine failure starts right */
     res->x[HS_P_SHAFT] = spec->autorotation ? 0.0
                        : avg.power + (p->tail_rotor_drive ? avg.power_TR : 0.0);
+    /* a power-limited engine holds Omega_nom only while the load is within
+     * [0, P_max] (its command is clipped there): beyond, the point found with
+     * the governed engine is no equilibrium of the model (the rotor droops, or
+     * speeds up when the rotors drive the shaft) */
+    res->power_limited = 0;
+    if (!spec->autorotation && m->opt.engine == HS_ENGINE_LIMITED) {
+        const double P_load = res->x[HS_P_SHAFT];
+        res->power_limited = P_load > p->P_max ? 1 : (P_load < 0.0 ? -1 : 0);
+        if (res->power_limited != 0) ok = 0;
+    }
     for (int i = 0; i < c.n; ++i) res->residual[i] = r[i];
     res->residual_norm = rn;
     res->iterations = it;

@@ -69,6 +69,12 @@ class TrimResult:
     converged : bool
     at_limit : tuple of str
         Unknowns sitting at their bounds (actuator limits).
+    power_limited : int
+        Engine on with a ``"limited"`` engine: +1 when the load (main rotor,
+        and the geared tail rotor) exceeds ``params.P_max``, -1 when it is
+        negative (the rotors drive the shaft, which the engine cannot
+        absorb); the engine then cannot hold the nominal rotor speed and the
+        point is no equilibrium (``converged`` False). Else 0.
     """
 
     V_N: float
@@ -91,6 +97,7 @@ class TrimResult:
     iterations: int
     converged: bool
     at_limit: tuple = ()
+    power_limited: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -122,6 +129,9 @@ class TrimResult:
                 ("converged", str(self.converged), "")]
         if self.at_limit:
             rows.append(("at the limit", ", ".join(self.at_limit), ""))
+        if self.power_limited:
+            rows.append(("engine power", "above P_max" if self.power_limited > 0
+                         else "negative (the rotors drive the shaft)", ""))
         return rows
 
     def __repr__(self) -> str:
@@ -152,6 +162,20 @@ def _check_heli(heli) -> None:
         raise TypeError("heli must be a helisim.Helicopter")
 
 
+def _power_limited_message(heli, out: TrimResult) -> str:
+    """Why a power-limited engine cannot hold the trim ``out`` (power_limited != 0)."""
+    load = out.power + (out.power_TR if heli.params.tail_rotor_drive else 0.0)
+    where = f"trim at V = ({out.V_N}, {out.V_E}, {out.V_Z}) m/s (V_Z up), engine on: "
+    if out.power_limited > 0:
+        return (where + f"the rotors draw {load:.1f} W, above params.P_max = "
+                f"{heli.params.P_max:g} W: the power-limited engine (engine='limited') cannot "
+                "hold the nominal rotor speed here, the rotor droops; raise P_max, or trim with "
+                "engine='off' (autorotation)")
+    return (where + f"the rotors drive the shaft with {-load:.1f} W, which the power-limited "
+            "engine (engine='limited') cannot absorb: the rotor speeds up; trim with "
+            "engine='off' (autorotation), or build the model with engine='governed'")
+
+
 _UNKNOWNS = ("theta_0", "theta_1c", "theta_1s", "theta_TR", "phi", "theta", "Omega")
 
 
@@ -176,7 +200,8 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         rotor at its nominal speed, the engine supplying the power the main and
         tail rotors draw; a ``"limited"`` engine trims at the same point as a
         governed one, its governor term being zero at the nominal speed, and the
-        result's shaft-power state is that power).
+        result's shaft-power state is that power, as long as it lies within
+        [0, ``params.P_max``]: else TrimError).
     wind : array_like (3,), optional
         Constant wind in F_E [m/s].
     guess : TrimResult, optional
@@ -191,7 +216,9 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
     ------
     TrimError
         When the residual stays above ``tol`` (e.g. a condition beyond the
-        actuator range); ``err.result`` is the best point found.
+        actuator range), or when a ``"limited"`` engine cannot deliver the
+        load at the nominal rotor speed (above ``params.P_max``, or negative:
+        ``err.result.power_limited``); ``err.result`` is the best point found.
     ValueError
         A non-finite argument, or ``altitude < 0`` (the CG below the ground).
     """
@@ -222,7 +249,10 @@ def trim(heli, V_N: float = 0.0, V_E: float = 0.0, V_Z: float = 0.0, *, p: float
         tpp=np.array([res["beta_0"], res["beta_1c"], res["beta_1s"]]), residual=res["residual"],
         residual_norm=res["residual_norm"], iterations=res["iterations"],
         converged=res["converged"],
-        at_limit=tuple(_UNKNOWNS[i] for i in range(n) if res["at_limit"] >> i & 1))
+        at_limit=tuple(_UNKNOWNS[i] for i in range(n) if res["at_limit"] >> i & 1),
+        power_limited=int(res["power_limited"]))
+    if out.power_limited:
+        raise TrimError(_power_limited_message(heli, out), out)
     if not out.converged:
         lim = f"; at the limit: {', '.join(out.at_limit)}" if out.at_limit else ""
         raise TrimError(f"trim did not converge at V = ({V_N}, {V_E}, {V_Z}) m/s (V_Z up), engine "

@@ -219,6 +219,42 @@ def test_trim_state_carries_the_shaft_power(heli, hover):
     assert np.max(np.abs(hist["Omega"] / heli.params.Omega_nom - 1)) < 2e-3
 
 
+def test_limited_engine_trim_needs_the_load_within_0_and_P_max(heli, hover):
+    """A power-limited engine holds Omega_nom only while the rotors' load lies in
+    [0, P_max] (its command is clipped there, powerplant.c).  The hover load is the
+    governed trim's P_MR + P_TR: with P_max 1 % above it the limited engine trims at
+    the same point; 1 % below, the trim is refused (TrimError naming the load and
+    P_max, result.power_limited = +1) instead of returning a 'converged' hover that
+    the model itself does not hold (it droops: checked by flying it).  In a steep
+    descent the rotors drive the shaft (negative load), which the engine cannot
+    absorb: power_limited = -1."""
+    load = hover.power + hover.power_TR
+    roomy = hs.Helicopter(hs.Params.trex(P_max=1.01 * load), engine="limited")
+    ok = roomy.trim()
+    assert ok.converged and ok.power_limited == 0
+    # the same hover as the governed one: the governor term is zero at Omega_nom
+    np.testing.assert_allclose(ok.controls, hover.controls, rtol=0, atol=1e-9)
+    short = hs.Helicopter(hs.Params.trex(P_max=0.99 * load), engine="limited")
+    with pytest.raises(hs.TrimError, match=r"P_max = .* W") as err:
+        short.trim()
+    assert err.value.result.power_limited == 1 and not err.value.result.converged
+    assert f"{load:.1f} W" in str(err.value)
+    # flown from that point, the short engine cannot hold the speed: the rotor droops.
+    # 1 % of the load missing for 0.5 s takes about dP t / (J Omega) = 6.3 W 0.5 s /
+    # (0.19 kg m^2 141 rad/s) = 0.12 rad/s; the roomy engine flown from its own trim
+    # holds the speed to its governor's transient (0.01 rad/s)
+    droop = hover.Omega - hs.simulate(short, err.value.result.state, 0.5,
+                                      u=err.value.result.controls)["Omega"][-1]
+    held = hover.Omega - hs.simulate(roomy, ok.state, 0.5, u=ok.controls)["Omega"][-1]
+    assert droop > 0.06 and droop > 5 * abs(held)
+    # steep descent: the governed trim's load is negative
+    steep = heli.trim(V_N=10.0, V_Z=-9.0)
+    assert steep.power + steep.power_TR < 0.0
+    with pytest.raises(hs.TrimError, match="cannot absorb") as err:
+        hs.Helicopter(engine="limited").trim(V_N=10.0, V_Z=-9.0)
+    assert err.value.result.power_limited == -1
+
+
 # ------------------------------------------------- sideward flight (issue 9, item 4)
 def test_starboard_sideward_trims_converge_to_12_m_s(heli):
     """Starboard flight of the CW T-REX moves the tail rotor against its thrust (its

@@ -622,6 +622,11 @@ typedef struct hs_trim_result {
     double lambda[3];
     double beta_0, beta_1c, beta_1s;
     int at_limit;             /* bit i set: unknown i sits at its bound */
+    int power_limited;        /* engine on, HS_ENGINE_LIMITED: +1 the load (main rotor, and
+                                 the geared tail rotor) exceeds P_max, -1 it is negative
+                                 (the rotors drive the shaft): the engine cannot hold
+                                 Omega_nom, the point is no equilibrium (HS_ENOCONV);
+                                 else 0 */
 } hs_trim_result_t;
 
 /* Defaults: zero velocity, rates and heading, 30 m, engine on, 8 settling
@@ -629,7 +634,8 @@ typedef struct hs_trim_result {
 void hs_trim_spec_default(hs_trim_spec_t *spec);
 
 /* Newton trim.  HS_OK when the residual is below spec->tol; HS_ENOCONV with
- * the best point found (and its residuals) in res otherwise; HS_EINVAL for a
+ * the best point found (and its residuals) in res otherwise, and when a
+ * power-limited engine cannot deliver the load (res->power_limited); HS_EINVAL for a
  * bad spec (settle_revs, max_iter < 1, tol not finite > 0); HS_EINTERRUPTED
  * when spec->interrupt asked to stop (polled on the caller's thread only: once
  * per revolution of its own work, and after each Jacobian).  The Jacobian's

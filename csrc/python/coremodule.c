@@ -1070,14 +1070,14 @@ static PyObject *Model_trim(ModelObject *self, PyObject *args, PyObject *kwds)
                  spec.V_ned[1], spec.V_ned[2]);
         return raise_status(self->module, st, what);
     }
-    return Py_BuildValue("{s:O,s:N,s:d,s:d,s:d,s:N,s:N,s:d,s:i,s:d,s:d,s:d,s:d,s:N,s:d,s:d,s:d,s:i}",
+    return Py_BuildValue("{s:O,s:N,s:d,s:d,s:d,s:N,s:N,s:d,s:i,s:d,s:d,s:d,s:d,s:N,s:d,s:d,s:d,s:i,s:i}",
         "converged", st == HS_OK ? Py_True : Py_False,
         "controls", vec_n(r.controls, 4), "phi", r.phi, "theta", r.theta, "Omega", r.Omega,
         "x", vec_n(r.x, self->nx), "residual", vec_n(r.residual, r.n_unknowns),
         "residual_norm", r.residual_norm, "iterations", r.iterations,
         "power", r.power, "thrust", r.thrust, "torque", r.torque, "power_TR", r.power_TR,
         "lambda", vec3(r.lambda), "beta_0", r.beta_0, "beta_1c", r.beta_1c, "beta_1s", r.beta_1s,
-        "at_limit", r.at_limit);
+        "at_limit", r.at_limit, "power_limited", r.power_limited);
 }
 
 static PyObject *Model_periodic_average(ModelObject *self, PyObject *args, PyObject *kwds)
