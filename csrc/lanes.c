@@ -229,5 +229,28 @@ void hs_cb_lanes_eval(int kernel, int one_vehicle, const hs_cb_lanes_t *c)
     }
 }
 
+void hs_bk_lanes_eval(int kernel, double *rows, size_t ld, int n)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        if (ld == HS_FL_LANES_CAP) bk_lanes_block_avx512(rows, n);
+        else if (ld == HS_FL_LANES_ONE) bk_lanes_one_avx512(rows, n);
+        else bk_lanes_any_avx512(rows, ld, n);
+        return;
+    case HS_KERNEL_AVX2:
+        if (ld == HS_FL_LANES_CAP) bk_lanes_block_avx2(rows, n);
+        else if (ld == HS_FL_LANES_ONE) bk_lanes_one_avx2(rows, n);
+        else bk_lanes_any_avx2(rows, ld, n);
+        return;
+#endif
+    default:
+        if (ld == HS_FL_LANES_CAP) bk_lanes_block_generic(rows, n);
+        else if (ld == HS_FL_LANES_ONE) bk_lanes_one_generic(rows, n);
+        else bk_lanes_any_generic(rows, ld, n);
+        return;
+    }
+}
+
 double hs_be_atan2(double y, double x) { return v_atan2_generic(y, x); }
 double hs_be_log(double x) { return v_log_generic(x); }

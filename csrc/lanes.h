@@ -21,7 +21,9 @@
  * - the blades' shares of every vehicle's coupled system
  *   (coupled_blades_lanes.inc; the single vehicle's too, with one lane);
  * - the sines and cosines of the blades' angles (trig_lanes.inc), within 2
- *   ulp of libm's.
+ *   ulp of libm's;
+ * - the blades' kinematics (blade_kinematics_lanes.inc; the single
+ *   vehicle's too), the model's only code for them.
  *
  * Each kernel is compiled for several instruction sets and one is picked at
  * run time (enum hs_kernel in helisim.h).  Every variant gives the same
@@ -123,6 +125,24 @@ typedef struct hs_cb_lanes {
  * expressions without the loops; the layout is the caller's statement, not
  * inferred from na (a block of one vehicle has the block's strides). */
 void hs_cb_lanes_eval(int kernel, int one_vehicle, const hs_cb_lanes_t *c);
+
+/* The blade lanes: the flap-lag lanes' rows (flaplag_gen.h: the inputs in
+ * rows 0-29, the sines and cosines of the blade angles in 30-37, the
+ * outputs in 38-119) and the rows below, in one store of HS_BL_NROWS rows,
+ * row r of lane l at [r ld + l] (ld: HS_FL_LANES_CAP in the batch's blocks,
+ * blade k of the j-th vehicle going on in lane k na + j; HS_FL_LANES_ONE
+ * for one vehicle, blade k in lane k). */
+#define HS_BL_WIND HS_FL_LANES_NROWS   /* the wind in F_HB [m/s]: 3 rows */
+#define HS_BL_KIN (HS_BL_WIND + 3)     /* hs_blade_kin_t's T_bl to dzeta1, in order: 36 rows */
+#define HS_BL_AIR (HS_BL_KIN + 36)     /* the air velocity in the blade frame without the
+                                          induced flow, U0 + r U1: U0x, U0z, U1x, U1z */
+#define HS_BL_NROWS (HS_BL_AIR + 4)
+
+/* The kinematics of the blades in lanes [0, n) of the blade lanes rows (row
+ * stride ld), from their flap-lag input rows, sines and cosines and wind:
+ * rows HS_BL_KIN and HS_BL_AIR (blade_kinematics_lanes.inc), with kernel
+ * (resolved, not SCALAR): the same bits with every kernel and stride. */
+void hs_bk_lanes_eval(int kernel, double *rows, size_t ld, int n);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);

@@ -15,3 +15,4 @@
 #include "inflow_lanes.inc"
 #include "trig_lanes.inc"
 #include "coupled_blades_lanes.inc"
+#include "blade_kinematics_lanes.inc"

@@ -105,50 +105,6 @@ static void mat3_mul(const double A[9], const double B[9], double C[9])
             C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
 }
 
-/* C = A R for the elementary rotations of the hinge sequence (c, s: cosine and sine
- * of the angle): only two columns mix, the products with R's zeros are left out. */
-static void mul_Ry(const double A[9], double c, double s, double C[9])
-{
-    for (int i = 0; i < 3; ++i) {
-        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
-        C[3 * i] = a0 * c - a2 * s;
-        C[3 * i + 1] = a1;
-        C[3 * i + 2] = a0 * s + a2 * c;
-    }
-}
-
-static void mul_Rz(const double A[9], double c, double s, double C[9])
-{
-    for (int i = 0; i < 3; ++i) {
-        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
-        C[3 * i] = a0 * c + a1 * s;
-        C[3 * i + 1] = a1 * c - a0 * s;
-        C[3 * i + 2] = a2;
-    }
-}
-
-/* A dRz/dzeta */
-static void mul_dRz(const double A[9], double c, double s, double C[9])
-{
-    for (int i = 0; i < 3; ++i) {
-        const double a0 = A[3 * i], a1 = A[3 * i + 1];
-        C[3 * i] = a1 * c - a0 * s;
-        C[3 * i + 1] = -(a0 * c) - a1 * s;
-        C[3 * i + 2] = 0.0;
-    }
-}
-
-/* A Rx(-beta) */
-static void mul_Rxm(const double A[9], double c, double s, double C[9])
-{
-    for (int i = 0; i < 3; ++i) {
-        const double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
-        C[3 * i] = a0;
-        C[3 * i + 1] = a1 * c - a2 * s;
-        C[3 * i + 2] = a1 * s + a2 * c;
-    }
-}
-
 static double dot3(const double a[3], const double b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -189,101 +145,81 @@ void hs_blade_angles(const hs_model_t *m, const double *x, const double controls
     ang[2] = zeta;
 }
 
-void hs_blade_trig(const hs_model_t *m, int kernel, int nv, const double *const *x,
-                   const double *const *controls, hs_fl_trig_t (*trig)[HS_MAX_BLADES])
+/* row r of blade k of the vehicle of w in its blade lanes */
+static inline double *brow(const hs_rotor_work_t *w, int r, int k)
 {
-    const int nb = m->p.N_b;
-    double psi[HS_LANES_MAX], sp[HS_LANES_MAX], cp[HS_LANES_MAX];
-    double ang[3 * HS_LANES_MAX], sa[3 * HS_LANES_MAX], ca[3 * HS_LANES_MAX];
-    const int na = nv * nb;
-    if (na <= 0 || nv > HS_LANE_VEHICLES) return;
-    psi[0] = hs_blade_azimuth(m, x[0], 0);   /* (one store before the loop: no
-                                               * maybe-uninitialized warning) */
-    for (int j = 1; j < na; ++j) psi[j] = hs_blade_azimuth(m, x[j / nb], j % nb);
-    hs_sincos_lanes(kernel, na, psi, sp, cp);
-    for (int j = 0; j < na; ++j)
-        hs_blade_angles(m, x[j / nb], controls[j / nb], j % nb, psi[j], sp[j], cp[j], ang + 3 * j);
-    hs_sincos_lanes(kernel, 3 * na, ang, sa, ca);
-    for (int v = 0, j = 0; v < nv; ++v)
-        for (int k = 0; k < nb; ++k, ++j) {
-            hs_fl_trig_t *t = &trig[v][k];
-            t->s_psi = sp[j];
-            t->c_psi = cp[j];
-            t->s_theta = sa[3 * j];
-            t->c_theta = ca[3 * j];
-            t->s_beta = sa[3 * j + 1];
-            t->c_beta = ca[3 * j + 1];
-            t->s_zeta = sa[3 * j + 2];
-            t->c_zeta = ca[3 * j + 2];
-        }
+    return w->rows + (size_t)r * w->ld + (size_t)(w->lane0 + k * w->lstep);
 }
+#define BR(w, r, k) (*brow((w), (r), (k)))
 
-void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
-                      int k, const hs_fl_trig_t *sc, hs_blade_kin_t *kin)
+void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *const *x,
+                         hs_rotor_work_t *const *w, int nl)
 {
     const hs_params_t *p = &m->p;
-    const double G = (double)p->Gamma;
-    const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
-    const double bd = x[o + HS_BL_BETA_DOT], zd = x[o + HS_BL_ZETA_DOT];
-    const double psi = hs_blade_azimuth(m, x, k);
-    const double sp = sc->s_psi, cp = sc->c_psi;
-    double ang[3];
-    hs_blade_angles(m, x, env->controls, k, psi, sp, cp, ang);
-    kin->psi = psi;
-    kin->theta = ang[0];
-    kin->beta = ang[1];
-    kin->zeta = ang[2];
-    kin->beta_dot = bd;
-    kin->zeta_dot = zd;
-    const double st = sc->s_theta, ct = sc->c_theta, sz = sc->s_zeta, cz = sc->c_zeta;
-    const double sb = sc->s_beta, cb = sc->c_beta;
-    /* frames (DESIGN.md Section 4; reproduces the paper's Eqs. 20-22) */
-    const double T6[9] = {sp, -cp, 0.0, G * cp, G * sp, 0.0, 0.0, 0.0, 1.0};
-    const double dT6[9] = {cp, sp, 0.0, -G * sp, G * cp, 0.0, 0.0, 0.0, 0.0};
-    const double Ry[9] = {ct, 0.0, st, 0.0, 1.0, 0.0, -st, 0.0, ct};
-    const double Rz[9] = {cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0};
-
-    /* T6 Ry, T6 Ry Rz, their psi derivatives, the zeta derivative, T_bl = T6 Ry Rz Rx(-beta) */
-    double T6y[9], T6yz[9], dT6y[9], dT6yz[9], T6ydz[9];
-    mul_Ry(T6, ct, st, T6y);
-    mul_Rz(T6y, cz, sz, T6yz);
-    mul_Ry(dT6, ct, st, dT6y);
-    mul_Rz(dT6y, cz, sz, dT6yz);
-    mul_dRz(T6y, cz, sz, T6ydz);
-    mul_Rxm(T6yz, cb, sb, kin->T_bl);
-
-    const double eb[3] = {0.0, cb, -sb};        /* Rx(-beta) (0, 1, 0) */
-    const double deb[3] = {0.0, -sb, -cb};      /* d/dbeta */
-    const double yF[3] = {0.0, p->e_F, 0.0};
-    /* inboard point (r = 0) in frame 6 before T6: Ry (Rz (0,eF,0) + (0,eL,0)) + (0,eP,0) */
-    double tmp[3], in6[3];
-    hs_mat3_vec(Rz, yF, tmp);
-    tmp[1] += p->e_L;
-    hs_mat3_vec(Ry, tmp, in6);
-    in6[1] += p->e_P;
-
-    hs_mat3_vec(T6, in6, kin->P0);
-    hs_mat3_vec(T6yz, eb, kin->P1);
-    hs_mat3_vec(T6yz, deb, kin->dbeta1);
-    hs_mat3_vec(T6ydz, yF, kin->dzeta0);
-    hs_mat3_vec(T6ydz, eb, kin->dzeta1);
-    double dpsi0[3], dpsi1[3];
-    hs_mat3_vec(dT6, in6, dpsi0);
-    hs_mat3_vec(dT6yz, eb, dpsi1);
-
-    const double Om = env->Omega;
-    double wxr[3], rH[3] = {env->r_H[0] + kin->P0[0], env->r_H[1] + kin->P0[1],
-                            env->r_H[2] + kin->P0[2]};
-    for (int i = 0; i < 3; ++i) {
-        kin->Pd0[i] = Om * dpsi0[i] + zd * kin->dzeta0[i];
-        kin->Pd1[i] = Om * dpsi1[i] + bd * kin->dbeta1[i] + zd * kin->dzeta1[i];
+    const int nb = p->N_b;
+    if (nv <= 0 || nl <= 0) return;
+    double *const rows = w[0]->rows;
+    const size_t ld = w[0]->ld;
+    /* the flap-lag inputs (accelerations zero: the unknowns of the coupled
+     * solve, entering through the generated coefficients), the wind */
+    for (int v = 0; v < nv; ++v) {
+        const hs_rotor_work_t *wv = w[v];
+        const hs_rotor_env_t *env = &wv->env;
+        const double *xv = x[v];
+        for (int k = 0; k < nb; ++k) {
+            const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
+            const double in[30] = {p->e_P, p->e_L, p->e_F, p->M_bl, m->d.C0, m->d.I_beta,
+                                   (double)p->Gamma, env->r_H[0], env->r_H[1], env->r_H[2],
+                                   hs_blade_azimuth(m, xv, k), 0.0,
+                                   xv[o + HS_BL_BETA] + p->beta_P, xv[o + HS_BL_ZETA],
+                                   xv[o + HS_BL_BETA_DOT], xv[o + HS_BL_ZETA_DOT],
+                                   env->V_b[0], env->V_b[1], env->V_b[2],
+                                   env->omega[0], env->omega[1], env->omega[2], env->Omega,
+                                   0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+            for (int r = 0; r < 30; ++r) BR(wv, r, k) = in[r];
+            for (int i = 0; i < 3; ++i) BR(wv, HS_BL_WIND + i, k) = env->wind_HB[i];
+        }
     }
-    /* Eq. 18: V = V_b + dP/dt|_HB + omega x (GH + HP) */
-    hs_cross(env->omega, rH, wxr);
-    for (int i = 0; i < 3; ++i) kin->V0[i] = env->V_b[i] + kin->Pd0[i] + wxr[i];
-    hs_cross(env->omega, kin->P1, wxr);
-    for (int i = 0; i < 3; ++i) kin->V1[i] = kin->Pd1[i] + wxr[i];
+    /* the sines and cosines: of the azimuth, then of the pitch (which takes
+     * them: Eq. 23), flap and lag, all of the lanes in one call each */
+    hs_sincos_lanes(kernel, nl, rows + 10 * ld, rows + 30 * ld, rows + 31 * ld);
+    for (int v = 0; v < nv; ++v) {
+        const hs_rotor_work_t *wv = w[v];
+        for (int k = 0; k < nb; ++k) {
+            double ang[3];
+            hs_blade_angles(m, x[v], wv->env.controls, k, BR(wv, 10, k), BR(wv, 30, k),
+                            BR(wv, 31, k), ang);
+            BR(wv, 11, k) = ang[0];
+        }
+    }
+    hs_sincos_lanes(kernel, nl, rows + 11 * ld, rows + 32 * ld, rows + 33 * ld);
+    hs_sincos_lanes(kernel, nl, rows + 12 * ld, rows + 34 * ld, rows + 35 * ld);
+    hs_sincos_lanes(kernel, nl, rows + 13 * ld, rows + 36 * ld, rows + 37 * ld);
+    hs_bk_lanes_eval(kernel, rows, ld, nl);
 }
+
+/* blade k's kinematics from its lanes, as a struct (the loads, the C API) */
+static void blade_kin(const hs_rotor_work_t *w, int k, hs_blade_kin_t *kin)
+{
+    kin->psi = BR(w, 10, k);
+    kin->theta = BR(w, 11, k);
+    kin->beta = BR(w, 12, k);
+    kin->zeta = BR(w, 13, k);
+    kin->beta_dot = BR(w, 14, k);
+    kin->zeta_dot = BR(w, 15, k);
+    double *f[] = {kin->T_bl, kin->P0, kin->P1, kin->Pd0, kin->Pd1, kin->V0, kin->V1,
+                   kin->dbeta1, kin->dzeta0, kin->dzeta1};
+    for (int i = 0; i < 9; ++i) kin->T_bl[i] = BR(w, HS_BL_KIN + i, k);
+    for (size_t a = 1; a < sizeof f / sizeof f[0]; ++a)
+        for (int i = 0; i < 3; ++i) f[a][i] = BR(w, HS_BL_KIN + 6 + 3 * (int)a + i, k);
+}
+
+/* a 3-vector of blade k's kinematics rows (HS_BL_KIN + off) */
+static void blade_vec(const hs_rotor_work_t *w, int off, int k, double v[3])
+{
+    for (int i = 0; i < 3; ++i) v[i] = BR(w, HS_BL_KIN + off + i, k);
+}
+enum { KIN_T = 0, KIN_P0 = 9, KIN_P1 = 12, KIN_DBETA1 = 27, KIN_DZETA0 = 30, KIN_DZETA1 = 33 };
 
 void hs_main_rotor_init(hs_model_t *m)
 {
@@ -329,91 +265,81 @@ void hs_main_rotor_init(hs_model_t *m)
     }
 }
 
-/* The blade's air velocity in its own frame, affine in r along the span:
- * T_bl^T (V0 + r V1 - wind - v_i z_HB) = U0 + r U1 - v_i Uz (x and z components;
- * the spanwise flow is ignored, Section 3.1). */
-typedef struct blade_air {
-    double U0[3], U1[3], Uz[3];
-} blade_air_t;
-
-/* The blade's air velocity in its frame: U0, U1 and Uz of blade_air_t. */
-static inline void blade_air(const hs_rotor_env_t *env, const hs_blade_kin_t *kin, blade_air_t *ba)
-{
-    const double *T = kin->T_bl;
-    double V0w[3];
-    for (int c = 0; c < 3; ++c) {
-        V0w[c] = kin->V0[c] - env->wind_HB[c];
-        ba->Uz[c] = T[6 + c];   /* T_bl^T z_HB */
-    }
-    hs_mat3T_vec(T, V0w, ba->U0);
-    hs_mat3T_vec(T, kin->V1, ba->U1);
-}
-
 /* The blade's loads from the three station sums in the blade frame (x, z
  * components; y is zero): B0 = sum w f, B1 = sum w r f, Bx = sum w (r/R) f. */
-static inline void blade_loads(const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, const double B0[3],
-                        const double B1[3], const double Bx[3], hs_blade_aero_t *a)
+static inline void blade_loads(const hs_rotor_work_t *w, int k, const double B0[3],
+                               const double B1[3], const double Bx[3], hs_blade_aero_t *a)
 {
-    const double *T = kin->T_bl;
-    const double sp = sc->s_psi, cp = sc->c_psi;
+    double T[9], P0[3], P1[3], db1[3], dz0[3], dz1[3];
+    for (int i = 0; i < 9; ++i) T[i] = BR(w, HS_BL_KIN + KIN_T + i, k);
+    blade_vec(w, KIN_P0, k, P0);
+    blade_vec(w, KIN_P1, k, P1);
+    blade_vec(w, KIN_DBETA1, k, db1);
+    blade_vec(w, KIN_DZETA0, k, dz0);
+    blade_vec(w, KIN_DZETA1, k, dz1);
+    const double sp = BR(w, 30, k), cp = BR(w, 31, k);
     double S0[3], S1[3], m0[3], m1[3];
     hs_mat3_vec(T, B0, S0);   /* sum w f, F_HB */
     hs_mat3_vec(T, B1, S1);   /* sum w r f */
-    hs_cross(kin->P0, S0, m0);
-    hs_cross(kin->P1, S1, m1);
+    hs_cross(P0, S0, m0);
+    hs_cross(P1, S1, m1);
     for (int c = 0; c < 3; ++c) {
         a->F[c] = S0[c];
         a->M_hub[c] = m0[c] + m1[c];
     }
-    a->Q_beta = dot3(S1, kin->dbeta1);
-    a->Q_zeta = dot3(S0, kin->dzeta0) + dot3(S1, kin->dzeta1);
+    a->Q_beta = dot3(S1, db1);
+    a->Q_zeta = dot3(S0, dz0) + dot3(S1, dz1);
     /* sum (r/R) dT for the inflow forcing, dT = -f_z (F_HB) */
     const double Tx = -(T[6] * Bx[0] + T[8] * Bx[2]);
     a->T_s = Tx * sp;
     a->T_c = Tx * cp;
 }
 
-void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_env_t *env,
-                           const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, hs_be_lanes_t *L,
-                           int b)
+void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
+                           hs_be_lanes_t *L, int b)
 {
-    blade_air_t ba;
-    blade_air(env, kin, &ba);
+    /* the blade's air velocity in its frame, affine in r along the span:
+     * T_bl^T (V0 + r V1 - wind - v_i z_HB) = U0 + r U1 - v_i Uz (x and z
+     * components; the spanwise flow is ignored, Section 3.1), U0 and U1 from
+     * the blade kinematics lanes, Uz = T_bl^T z_HB */
+    const double U0x = BR(w, HS_BL_AIR, k), U0z = BR(w, HS_BL_AIR + 1, k);
+    const double U1x = BR(w, HS_BL_AIR + 2, k), U1z = BR(w, HS_BL_AIR + 3, k);
+    const double Uzx = BR(w, HS_BL_KIN + KIN_T + 6, k), Uzz = BR(w, HS_BL_KIN + KIN_T + 8, k);
     /* Eq. 65: v_i = Omega R (lambda_0 + (r/R) (lambda_s sin psi + lambda_c cos psi)),
      * induced velocity along +z_HB (down) */
+    const hs_rotor_env_t *env = &w->env;
     const double ORv = env->Omega * m->p.R_rot, lam0 = env->lambda[0];
-    const double lam1 = env->lambda[1] * sc->s_psi + env->lambda[2] * sc->c_psi;
+    const double lam1 = env->lambda[1] * BR(w, 30, k) + env->lambda[2] * BR(w, 31, k);
     for (int l = HS_BE_STATIONS * b; l < HS_BE_STATIONS * (b + 1); ++l) {
-        L->U0x[l] = ba.U0[0];
-        L->U0z[l] = ba.U0[2];
-        L->U1x[l] = ba.U1[0];
-        L->U1z[l] = ba.U1[2];
-        L->Uzx[l] = ba.Uz[0];
-        L->Uzz[l] = ba.Uz[2];
+        L->U0x[l] = U0x;
+        L->U0z[l] = U0z;
+        L->U1x[l] = U1x;
+        L->U1z[l] = U1z;
+        L->Uzx[l] = Uzx;
+        L->Uzz[l] = Uzz;
         L->ORv[l] = ORv;
         L->lam0[l] = lam0;
         L->lam1[l] = lam1;
     }
 }
 
-void hs_blade_aero_lane_out(const hs_model_t *m, const hs_blade_kin_t *kin,
-                            const hs_fl_trig_t *sc, const hs_be_lanes_t *L, int b,
-                            hs_blade_aero_t *a)
+void hs_blade_aero_lane_out(const hs_model_t *m, const hs_rotor_work_t *w, int k,
+                            const hs_be_lanes_t *L, int b, hs_blade_aero_t *a)
 {
     memset(a, 0, sizeof *a);
     /* the station sums: sum w f, sum w r f, sum w (r/R) f (blade frame, x and z) */
     double B0[3] = {0.0, 0.0, 0.0}, B1[3] = {0.0, 0.0, 0.0}, Bx[3] = {0.0, 0.0, 0.0};
     const double *fx = L->fx + HS_BE_STATIONS * b, *fz = L->fz + HS_BE_STATIONS * b;
     for (int s = 0; s < HS_BE_STATIONS; ++s) {
-        const double w = m->be_w[s], wr = w * m->be_r[s], wx = w * m->be_xr[s];
-        B0[0] += w * fx[s];
-        B0[2] += w * fz[s];
+        const double wt = m->be_w[s], wr = wt * m->be_r[s], wx = wt * m->be_xr[s];
+        B0[0] += wt * fx[s];
+        B0[2] += wt * fz[s];
         B1[0] += wr * fx[s];
         B1[2] += wr * fz[s];
         Bx[0] += wx * fx[s];
         Bx[2] += wx * fz[s];
     }
-    blade_loads(kin, sc, B0, B1, Bx, a);
+    blade_loads(w, k, B0, B1, Bx, a);
 }
 
 /* The aerodynamic loads of the nb blades of one vehicle (Eqs. 51-59): lift
@@ -424,27 +350,26 @@ void hs_blade_aero_lane_out(const hs_model_t *m, const hs_blade_kin_t *kin,
  * The loads are linear in the section force and in r (P = P0 + r P1,
  * dP/dzeta = dzeta0 + r dzeta1, dP/dbeta = r dbeta1): the lanes' three sums in
  * the blade frame, sum w f, sum w r f and sum w (r/R) f, serve them all. */
-static void blades_aero(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
-                        const hs_fl_trig_t *sc, int nb, hs_blade_aero_t *a)
+static void blades_aero(const hs_model_t *m, const hs_rotor_work_t *w, hs_blade_aero_t *a)
 {
     enum { CAP = HS_MAX_BLADES * HS_BE_STATIONS };   /* a multiple of 8 */
     _Alignas(64) double store[HS_BE_NARRAYS * CAP];
+    const int nb = m->p.N_b;
     hs_be_lanes_t L;
     hs_be_lanes_bind(&L, store, CAP);
-    for (int k = 0; k < nb; ++k) hs_blade_aero_lane_in(m, env, &kin[k], &sc[k], &L, k);
+    for (int k = 0; k < nb; ++k) hs_blade_aero_lane_in(m, w, k, &L, k);
     L.n = HS_BE_STATIONS * nb;
     hs_be_lanes_eval(m, m->be_kernel, &L);
-    for (int k = 0; k < nb; ++k) hs_blade_aero_lane_out(m, &kin[k], &sc[k], &L, k, &a[k]);
+    for (int k = 0; k < nb; ++k) hs_blade_aero_lane_out(m, w, k, &L, k, &a[k]);
 }
 
-/* Total aerodynamic thrust (up, N) of all blades for the given inflow. */
-static double rotor_thrust(const hs_model_t *m, const hs_rotor_env_t *env,
-                           const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, int nb)
+/* Total aerodynamic thrust (up, N) of all blades for the inflow of w->env. */
+static double rotor_thrust(const hs_model_t *m, const hs_rotor_work_t *w)
 {
     hs_blade_aero_t a[HS_MAX_BLADES];
-    blades_aero(m, env, kin, sc, nb, a);
+    blades_aero(m, w, a);
     double T = 0.0;
-    for (int k = 0; k < nb; ++k) T -= a[k].F[2];
+    for (int k = 0; k < m->p.N_b; ++k) T -= a[k].F[2];
     return T;
 }
 
@@ -453,10 +378,10 @@ static double rotor_thrust(const hs_model_t *m, const hs_rotor_env_t *env,
  * on h(l) = l - lambda_emp(C_T(l)); returns the iteration count. */
 #define HS_QS_MAXIT 30
 #define HS_QS_TOL 1e-9   /* on lambda_0 (~0.03 in hover): 3e-8 relative */
-static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_env_t *env,
-                                const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, int nb,
-                                double mu, double mu_z, double guess)
+static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_work_t *w, double mu, double mu_z,
+                                double guess)
 {
+    hs_rotor_env_t *env = &w->env;
     const double R = m->p.R_rot, ORv = env->Omega * R;
     const double norm = m->p.rho * PI * R * R * ORv * ORv;
     if (!(norm > 0.0)) {
@@ -465,7 +390,7 @@ static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_env_t *env,
     }
     env->lambda[1] = env->lambda[2] = 0.0;
 #define H_OF(l) (env->lambda[0] = (l), \
-                 (l) - hs_inflow_lambda_emp(mu, mu_z, rotor_thrust(m, env, kin, sc, nb) / norm))
+                 (l) - hs_inflow_lambda_emp(mu, mu_z, rotor_thrust(m, w) / norm))
     double l0 = isfinite(guess) ? guess : 0.0;
     double h0 = H_OF(l0);
     double l1 = l0 - h0;   /* one fixed-point step */
@@ -493,70 +418,38 @@ static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_env_t *env,
     return it;
 }
 
-/* Generalized gravity forces: int g . dP/dq dm (Eqs. 47-50 in exact form). */
-static void gravity_Q(const hs_model_t *m, const hs_rotor_env_t *env, const hs_blade_kin_t *kin,
-                      double *Qb, double *Qz)
+/* Generalized gravity forces of blade k: int g . dP/dq dm (Eqs. 47-50 in exact form). */
+static void gravity_Q(const hs_model_t *m, const hs_rotor_work_t *w, int k, double *Qb, double *Qz)
 {
     const double M = m->p.M_bl, C0 = m->d.C0;
-    *Qb = C0 * dot3(env->g_HB, kin->dbeta1);
-    *Qz = M * dot3(env->g_HB, kin->dzeta0) + C0 * dot3(env->g_HB, kin->dzeta1);
-}
-
-/* Inputs of the generated flap-lag code for blade k: geometry, blade state, body
- * motion; the accelerations are left zero (they are the unknowns of the coupled
- * solve, entering through the generated coefficients G1, G2 and Lacc). */
-static void fill_flaplag_in(const hs_model_t *m, const hs_rotor_env_t *env,
-                            const hs_blade_kin_t *kin, hs_flaplag_in_t *fi)
-{
-    const hs_params_t *p = &m->p;
-    memset(fi, 0, sizeof *fi);
-    fi->e_P = p->e_P;
-    fi->e_L = p->e_L;
-    fi->e_F = p->e_F;
-    fi->M_bl = p->M_bl;
-    fi->C0 = m->d.C0;
-    fi->I_beta = m->d.I_beta;
-    fi->Gamma = (double)p->Gamma;
-    fi->x_H = env->r_H[0];
-    fi->y_H = env->r_H[1];
-    fi->z_H = env->r_H[2];
-    fi->psi = kin->psi;
-    fi->theta = kin->theta;
-    fi->beta = kin->beta;
-    fi->zeta = kin->zeta;
-    fi->beta_dot = kin->beta_dot;
-    fi->zeta_dot = kin->zeta_dot;
-    fi->Omega = env->Omega;
-    fi->u = env->V_b[0];
-    fi->v = env->V_b[1];
-    fi->w = env->V_b[2];
-    fi->p = env->omega[0];
-    fi->q = env->omega[1];
-    fi->r = env->omega[2];
+    const double *g = w->env.g_HB;
+    double db1[3], dz0[3], dz1[3];
+    blade_vec(w, KIN_DBETA1, k, db1);
+    blade_vec(w, KIN_DZETA0, k, dz0);
+    blade_vec(w, KIN_DZETA1, k, dz1);
+    *Qb = C0 * dot3(g, db1);
+    *Qz = M * dot3(g, dz0) + C0 * dot3(g, dz1);
 }
 
 void hs_main_rotor_blade_q(const hs_model_t *m, const hs_rotor_work_t *w, int k, double *q,
                            size_t ld)
 {
     const hs_params_t *p = &m->p;
-    const hs_blade_kin_t *b = &w->kin[k];
-    q[0] = w->aero[k].Q_beta + w->Qg[k][0] - p->K_D_beta * b->beta_dot
-         - p->K_S_beta * (b->beta - p->beta_P);
-    q[ld] = w->aero[k].Q_zeta + w->Qg[k][1] - p->K_D_zeta * b->zeta_dot - p->K_S_zeta * b->zeta;
-    q[2 * ld] = b->beta_dot;
-    q[3 * ld] = b->zeta_dot;
+    const double beta = BR(w, 12, k), zeta = BR(w, 13, k);
+    const double bd = BR(w, 14, k), zd = BR(w, 15, k);
+    q[0] = w->aero[k].Q_beta + w->Qg[k][0] - p->K_D_beta * bd - p->K_S_beta * (beta - p->beta_P);
+    q[ld] = w->aero[k].Q_zeta + w->Qg[k][1] - p->K_D_zeta * zd - p->K_S_zeta * zeta;
+    q[2 * ld] = bd;
+    q[3 * ld] = zd;
 }
 
 _Static_assert(HS_FL_LANES_ONE == HS_MAX_BLADES, "one vehicle's blades in the flap-lag lanes");
 _Static_assert(sizeof(hs_flaplag_out_t) == 22 * sizeof(double)
                && sizeof(hs_blade_inertia_t) == 60 * sizeof(double),
                "the flap-lag outputs are rows of doubles (hs_cb_lanes_t)");
-
-void hs_main_rotor_flaplag_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
-                              hs_flaplag_in_t *fi)
-{
-    fill_flaplag_in(m, &w->env, &w->kin[k], fi);
-}
+_Static_assert(sizeof(hs_flaplag_in_t) == 30 * sizeof(double)
+               && sizeof(hs_fl_trig_t) == 8 * sizeof(double),
+               "the flap-lag inputs are rows 0-29 of the blade lanes, the sines and cosines 30-37");
 
 /* Add a hub load (force F, moment about the hub M) to the CG totals. */
 static void hub_to_cg(const hs_model_t *m, const double F_HB[3], const double M_HB[3],
@@ -576,11 +469,13 @@ static void hub_to_cg(const hs_model_t *m, const double F_HB[3], const double M_
     }
 }
 
-/* The rotor's view of the vehicle state: body motion, wind and gravity in F_HB
- * (T: T_ob of the state's attitude). */
-static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in, const double T[9],
-                      hs_rotor_env_t *env)
+void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in,
+                       const double controls[HS_NU], hs_rotor_work_t *w)
 {
+    /* the rotor's view of the vehicle state: body motion, wind and gravity in F_HB */
+    hs_rotor_env_t *env = &w->env;
+    hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
+    const double *T = w->att.T;
     memset(env, 0, sizeof *env);
     env->Omega = x[HS_OMEGA];
     double C[9], wind_b[3], g_b[3];
@@ -593,60 +488,64 @@ static void rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in
     hs_mat3_vec(C, wind_b, env->wind_HB);
     for (int i = 0; i < 3; ++i) g_b[i] = m->p.g * T[6 + i];
     hs_mat3_vec(C, g_b, env->g_HB);
+    env->controls = controls;
 }
 
 void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_input_t *in,
                               const double controls[HS_NU], int k, hs_blade_kin_t *out)
 {
-    hs_rotor_env_t env;
-    hs_attitude_t att;
-    hs_fl_trig_t sc[1][HS_MAX_BLADES];
-    hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &att);
-    rotor_env(m, x, in, att.T, &env);
-    env.controls = controls;
-    hs_blade_trig(m, m->be_kernel, 1, &x, &controls, sc);
-    hs_blade_kin_env(m, &env, x, k, &sc[0][k], out);
+    _Alignas(64) double rows[HS_BL_NROWS * HS_FL_LANES_ONE];
+    hs_rotor_work_t w;
+    hs_main_rotor_env(m, x, in, controls, &w);
+    hs_main_rotor_bind_one(m, rows, &w);
+    hs_rotor_work_t *wp = &w;
+    hs_main_rotor_lanes(m, m->be_kernel, 1, &x, &wp, m->p.N_b);
+    blade_kin(&w, k, out);
 }
 
-int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
-                        const double controls[HS_NU], const hs_fl_trig_t *trig,
-                        hs_rotor_work_t *w)
+void hs_main_rotor_bind_one(const hs_model_t *m, double *rows, hs_rotor_work_t *w)
+{
+    (void)m;
+    w->rows = rows;
+    w->ld = HS_FL_LANES_ONE;
+    w->lane0 = 0;
+    w->lstep = 1;
+}
+
+int hs_main_rotor_inflow(const hs_model_t *m, const double *x, hs_rotor_work_t *w)
 {
     const hs_params_t *p = &m->p;
-    const unsigned comp = m->opt.components;
-    const int nb = p->N_b;
-    const int aero_on = (comp & HS_COMP_ROTOR_AERO) != 0;
-    hs_rotor_env_t *envp = &w->env;
-    hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
-    rotor_env(m, x, in, w->att.T, envp);
-    envp->controls = controls;
-#define env (*envp)
-    hs_blade_kin_t *kin = w->kin;
-    if (trig != NULL) memcpy(w->trig, trig, (size_t)nb * sizeof w->trig[0]);
-    else hs_blade_trig(m, m->be_kernel, 1, &x, &controls, &w->trig);
-    for (int k = 0; k < nb; ++k) hs_blade_kin_env(m, &env, x, k, &w->trig[k], &kin[k]);
-
+    hs_rotor_env_t *env = &w->env;
     /* hub velocity relative to the air, advance ratio and axial inflow ratio */
     double wxr[3];
-    hs_cross(env.omega, env.r_H, wxr);
-    for (int i = 0; i < 3; ++i) w->Vh[i] = env.V_b[i] + wxr[i] - env.wind_HB[i];
-    w->ORv = env.Omega * p->R_rot;
+    hs_cross(env->omega, env->r_H, wxr);
+    for (int i = 0; i < 3; ++i) w->Vh[i] = env->V_b[i] + wxr[i] - env->wind_HB[i];
+    w->ORv = env->Omega * p->R_rot;
     w->mu = w->mu_z = 0.0;
     w->iters = 0;
     if (w->ORv > 0.0) {
         w->mu = sqrt(w->Vh[0] * w->Vh[0] + w->Vh[1] * w->Vh[1]) / w->ORv;
         w->mu_z = -w->Vh[2] / w->ORv;   /* climb positive */
     }
-    if (aero_on) {
+    if (hs_main_rotor_aero_on(m)) {
         if (m->opt.inflow == HS_INFLOW_DYNAMIC) {
-            for (int i = 0; i < 3; ++i) env.lambda[i] = x[HS_LAMBDA_0 + i];
+            for (int i = 0; i < 3; ++i) env->lambda[i] = x[HS_LAMBDA_0 + i];
         } else {
-            w->iters = solve_uniform_inflow(m, &env, kin, w->trig, nb, w->mu, w->mu_z, x[HS_LAMBDA_0]);
-            if (!isfinite(env.lambda[0])) return HS_ENONFINITE;
+            w->iters = solve_uniform_inflow(m, w, w->mu, w->mu_z, x[HS_LAMBDA_0]);
+            if (!isfinite(env->lambda[0])) return HS_ENONFINITE;
         }
     }
-#undef env
     return HS_OK;
+}
+
+int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
+                        const double controls[HS_NU], double *rows, hs_rotor_work_t *w)
+{
+    hs_main_rotor_env(m, x, in, controls, w);
+    hs_main_rotor_bind_one(m, rows, w);
+    hs_rotor_work_t *wp = w;
+    hs_main_rotor_lanes(m, m->be_kernel, 1, &x, &wp, m->p.N_b);
+    return hs_main_rotor_inflow(m, x, w);
 }
 
 int hs_main_rotor_aero_on(const hs_model_t *m)
@@ -656,7 +555,7 @@ int hs_main_rotor_aero_on(const hs_model_t *m)
 
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w)
 {
-    if (hs_main_rotor_aero_on(m)) blades_aero(m, &w->env, w->kin, w->trig, m->p.N_b, w->aero);
+    if (hs_main_rotor_aero_on(m)) blades_aero(m, w, w->aero);
     else memset(w->aero, 0, (size_t)m->p.N_b * sizeof w->aero[0]);
 }
 
@@ -669,22 +568,12 @@ void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w)
             w->Fa[i] += w->aero[k].F[i];
             w->Ma_hub[i] += w->aero[k].M_hub[i];
         }
-        gravity_Q(m, &w->env, &w->kin[k], &w->Qg[k][0], &w->Qg[k][1]);
+        gravity_Q(m, w, k, &w->Qg[k][0], &w->Qg[k][1]);
     }
     /* the rotation vector of the rotor is -Gamma Omega z_HB: the torque opposing the
      * rotation is Gamma M_z (P = M_z Omega > 0 when the rotor absorbs power, Eq. 72) */
     w->torque = (double)p->Gamma * w->Ma_hub[2];
     w->P_req = w->torque * w->env.Omega;
-}
-
-int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
-                       const double controls[HS_NU], hs_rotor_work_t *w)
-{
-    const int st = hs_main_rotor_begin(m, x, in, controls, NULL, w);
-    if (st != HS_OK) return st;
-    hs_main_rotor_blades(m, w);
-    hs_main_rotor_end(m, w);
-    return HS_OK;
 }
 
 /* Unknowns of the coupled solve, in this order: the body accelerations
@@ -772,7 +661,6 @@ static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_roto
 void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot)
 {
     const int nb = m->p.N_b;
-    const hs_blade_kin_t *kin = w->kin;
     double C[9], ab[6];   /* body accelerations back to body axes */
     shaft_rotation(m, C);
     hs_mat3T_vec(C, z, ab);
@@ -782,8 +670,8 @@ void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const do
     if (m->opt.components & HS_COMP_ROTOR_DYNAMICS)
         for (int k = 0; k < nb; ++k) {
             const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
-            xdot[o + HS_BL_BETA] = kin[k].beta_dot;
-            xdot[o + HS_BL_ZETA] = kin[k].zeta_dot;
+            xdot[o + HS_BL_BETA] = BR(w, 14, k);   /* beta_dot, zeta_dot */
+            xdot[o + HS_BL_ZETA] = BR(w, 15, k);
             xdot[o + HS_BL_BETA_DOT] = z[Z_BLADE(k)];
             xdot[o + HS_BL_ZETA_DOT] = z[Z_BLADE(k) + 1];
         }
@@ -803,7 +691,6 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     const int body_free = (comp & HS_COMP_RIGID_BODY) != 0;
     const int dyn_inflow = m->opt.inflow == HS_INFLOW_DYNAMIC;
     const hs_rotor_env_t env = w->env;
-    const hs_blade_kin_t *kin = w->kin;
     const hs_blade_aero_t *aero = w->aero;
     double (*Qg)[2] = w->Qg;
     const double *Fa = w->Fa, *Ma_hub = w->Ma_hub, *Vh = w->Vh;
@@ -872,22 +759,15 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
          * vector path makes them for its whole block), from the blades'
          * flap-lag terms, all of them in one call of the lanes (the generated
          * code: the kinematic pieces once for both the Lagrange terms and the
-         * inertial load), with the sines and cosines of hs_blade_trig */
-        enum { NL = HS_FL_LANES_ONE };   /* rows of HS_MAX_BLADES lanes */
-        _Alignas(64) double store[HS_FL_LANES_NROWS * NL];
-        double q[4 * NL];
+         * inertial load) on the vehicle's blade lanes (hs_main_rotor_begin) */
+        double q[4 * HS_FL_LANES_ONE];
         hs_fl_lanes_t FL;
-        hs_fl_lanes_bind(&FL, store, NL);
-        for (int k = 0; k < nb; ++k) {
-            hs_flaplag_in_t fi;
-            fill_flaplag_in(m, &env, &kin[k], &fi);   /* accelerations zero: the unknowns */
-            hs_fl_lanes_put(&FL, k, &fi, &w->trig[k]);
-        }
+        hs_fl_lanes_bind(&FL, w->rows, HS_FL_LANES_ONE);
         FL.n = nb;
         hs_fl_lanes_eval(m->be_kernel, &FL);
-        for (int k = 0; k < nb; ++k) hs_main_rotor_blade_q(m, w, k, q + k, NL);
-        const hs_cb_lanes_t cl = {1, nb, dyn, G, {rH[0], rH[1], rH[2]}, FL.fl, FL.inertia, q, NL,
-                                  A_own, z, 1};
+        for (int k = 0; k < nb; ++k) hs_main_rotor_blade_q(m, w, k, q + k, HS_FL_LANES_ONE);
+        const hs_cb_lanes_t cl = {1, nb, dyn, G, {rH[0], rH[1], rH[2]}, FL.fl, FL.inertia, q,
+                                  HS_FL_LANES_ONE, A_own, z, 1};
         hs_cb_lanes_eval(m->be_kernel, 1, &cl);
         if (loads != NULL)
             for (int k = 0; k < nb; ++k) {
@@ -939,8 +819,11 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     for (int i = 0; i < 3; ++i) S[i] = mB * cB[i];
     for (int k = 0; k < nb; ++k) {
         double Sh[3], Sg[3];
+        double P0[3], P1[3];
+        blade_vec(w, KIN_P0, k, P0);
+        blade_vec(w, KIN_P1, k, P1);
         for (int i = 0; i < 3; ++i) {
-            Sh[i] = p->M_bl * kin[k].P0[i] + d->C0 * kin[k].P1[i];
+            Sh[i] = p->M_bl * P0[i] + d->C0 * P1[i];
             S[i] += Sh[i] + p->M_bl * rH[i];
         }
         hs_cross(Sh, g, Sg);
@@ -989,6 +872,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 
     if (loads != NULL) {
         memset(loads, 0, sizeof *loads);
+        hs_blade_kin_t kin[HS_MAX_BLADES];
+        for (int k = 0; k < nb; ++k) blade_kin(w, k, &kin[k]);
         /* blade inertial reaction of the motion relative to the body,
          * -int (P'' + 2 omega x P') dm = -int (a - a_rigid) dm, at the solution */
         double Fin[3] = {0, 0, 0}, Min_hub[3] = {0, 0, 0};
@@ -1047,7 +932,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         /* tip-path plane by least squares on beta_k and beta_dot_k / Omega */
         double N[9] = {0}, rhs[3] = {0};
         for (int k = 0; k < nb; ++k) {
-            const double s = w->trig[k].s_psi, c = w->trig[k].c_psi;
+            const double s = BR(w, 30, k), c = BR(w, 31, k);   /* sin, cos psi */
             const double rows[2][3] = {{1.0, c, s}, {0.0, -s, c}};
             const double obs[2] = {kin[k].beta, env.Omega > 0.0 ? kin[k].beta_dot / env.Omega : 0.0};
             for (int a = 0; a < 2; ++a)

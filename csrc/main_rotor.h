@@ -36,21 +36,6 @@ void hs_main_rotor_init(hs_model_t *m);
 void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_input_t *in,
                               const double controls[HS_NU], int k, hs_blade_kin_t *out);
 
-/* The sines and cosines of the blade angles (azimuth, pitch, flap, lag; those
- * of hs_blade_azimuth and hs_blade_angles) of nv <= HS_LANE_VEHICLES vehicles,
- * states x[v] and blade-pitch controls controls[v], into trig[v][k], by the
- * lanes' sin and cos with kernel (lanes.h; within 2 ulp of libm's, the same
- * bits with every kernel): the same numbers for
- * one vehicle (the single-vehicle derivative) and for a block (the vector
- * path), once per derivative. */
-void hs_blade_trig(const hs_model_t *m, int kernel, int nv, const double *const *x,
-                   const double *const *controls, hs_fl_trig_t (*trig)[HS_MAX_BLADES]);
-
-/* Kinematics of blade k, with sc the sines and cosines of its angles
- * (hs_blade_trig). */
-void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const double *x,
-                      int k, const hs_fl_trig_t *sc, hs_blade_kin_t *kin);
-
 /* Phase 1 of the main rotor, everything that does not depend on
  * accelerations: kinematics, inflow (quasi-steady uniform inflow solved here,
  * or the dynamic inflow states), blade aerodynamics, generalized gravity
@@ -59,8 +44,12 @@ void hs_blade_kin_env(const hs_model_t *m, const hs_rotor_env_t *env, const doub
 typedef struct hs_rotor_work {
     hs_rotor_env_t env;
     hs_attitude_t att;             /* T_ob and the Euler-rate matrix, once per derivative */
-    hs_blade_kin_t kin[HS_MAX_BLADES];
-    hs_fl_trig_t trig[HS_MAX_BLADES];   /* sin, cos of each blade's angles */
+    /* the blade lanes (lanes.h) that hold the blades' flap-lag inputs, sines
+     * and cosines, kinematics: row r of blade k at rows[r ld + lane0 + k lstep]
+     * (the vehicle's own store, or its lanes in the vector path's block) */
+    double *rows;
+    size_t ld;
+    int lane0, lstep;
     hs_blade_aero_t aero[HS_MAX_BLADES];
     double Qg[HS_MAX_BLADES][2];   /* generalized gravity forces (beta, zeta) */
     double Fa[3], Ma_hub[3];       /* aerodynamic force, moment about the hub */
@@ -70,24 +59,33 @@ typedef struct hs_rotor_work {
     int iters;                     /* quasi-steady inflow iterations */
 } hs_rotor_work_t;
 
-int hs_main_rotor_aero(const hs_model_t *m, const double *x, const hs_input_t *in,
-                       const double controls[HS_NU], hs_rotor_work_t *w);
-
-/* hs_main_rotor_aero in three parts, so that the vector path (model.c) can
- * evaluate the blades of many vehicles together between them:
- * begin: attitude, the rotor's environment, blade kinematics, the inflow;
+/* Phase 1 in parts, so that the vector path (model.c) can evaluate the
+ * blades of many vehicles together between them:
+ * env: attitude and the rotor's environment (w->env, w->att);
+ * lanes: the blade lanes of nv vehicles (w[v]: env done, rows, ld, lane0 and
+ * lstep set, all in one store; their blades fill lanes [0, nl) of it): the
+ * blades' flap-lag inputs (accelerations zero: the coupled solve's unknowns),
+ * the wind, the sines and cosines of the blade angles by the lanes' sin and
+ * cos (lanes.h; within 2 ulp of libm's), the kinematics
+ * (hs_bk_lanes_eval), with kernel (resolved, not SCALAR);
+ * inflow: the hub's air velocity, mu, mu_z, and the inflow (the dynamic
+ * inflow states, or the quasi-steady uniform inflow solved here);
+ * begin: the three for one vehicle, its blade lanes in rows
+ * (HS_BL_NROWS x HS_FL_LANES_ONE doubles, 64-byte aligned: bind_one);
  * blades: each blade's aerodynamics, lane_in, hs_be_lanes_eval and lane_out
  * below for the vehicle's blades (zero when the rotor aerodynamics is switched
  * off: hs_main_rotor_aero_on);
- * end: the rotor's aerodynamic sums, gravity forces, torque and power.
- * trig (one entry a blade): the sines and cosines of the blade angles from
- * the caller's hs_blade_trig (the vector path's, for its whole block), or
- * NULL: computed here. */
+ * end: the rotor's aerodynamic sums, gravity forces, torque and power. */
+void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in,
+                       const double controls[HS_NU], hs_rotor_work_t *w);
+void hs_main_rotor_bind_one(const hs_model_t *m, double *rows, hs_rotor_work_t *w);
+void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *const *x,
+                         hs_rotor_work_t *const *w, int nl);
+int hs_main_rotor_inflow(const hs_model_t *m, const double *x, hs_rotor_work_t *w);
 int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
-                        const double controls[HS_NU], const hs_fl_trig_t *trig,
-                        hs_rotor_work_t *w);
+                        const double controls[HS_NU], double *rows, hs_rotor_work_t *w);
 
-/* The angles of blade k that hs_blade_kin_env takes the sines and cosines of:
+/* The angles of blade k that the blade lanes take the sines and cosines of:
  * hs_blade_azimuth its azimuth psi; hs_blade_angles, given psi and its sine
  * and cosine, ang = (theta, beta, zeta): pitch (Eq. 23 with the swashplate
  * phase and the pitch-flap and pitch-lag couplings), geometric flap angle
@@ -99,17 +97,15 @@ int hs_main_rotor_aero_on(const hs_model_t *m);
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);
 
-/* The lane inputs of one blade, the HS_BE_STATIONS lanes of blade b of L, and
- * its loads from their forces (hs_blade_aero_t): a blade's aerodynamics is
- * lane_in, hs_be_lanes_eval, lane_out, for one vehicle's blades
- * (hs_main_rotor_blades) or for those of a block of vehicles (the vector
- * path, model.c). */
-void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_env_t *env,
-                           const hs_blade_kin_t *kin, const hs_fl_trig_t *sc, hs_be_lanes_t *L,
-                           int b);
-void hs_blade_aero_lane_out(const hs_model_t *m, const hs_blade_kin_t *kin,
-                            const hs_fl_trig_t *sc, const hs_be_lanes_t *L, int b,
-                            hs_blade_aero_t *a);
+/* The lane inputs of blade k of w (after the inflow), the HS_BE_STATIONS
+ * lanes of blade b of L, and its loads from their forces (hs_blade_aero_t):
+ * a blade's aerodynamics is lane_in, hs_be_lanes_eval, lane_out, for one
+ * vehicle's blades (hs_main_rotor_blades) or for those of a block of vehicles
+ * (the vector path, model.c). */
+void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
+                           hs_be_lanes_t *L, int b);
+void hs_blade_aero_lane_out(const hs_model_t *m, const hs_rotor_work_t *w, int k,
+                            const hs_be_lanes_t *L, int b, hs_blade_aero_t *a);
 
 /* Where the vector path wants one vehicle's coupled system (7 + 2 N_b
  * unknowns): entry k of the row-major A at A[k stride], of the right-hand side
@@ -140,12 +136,6 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
  * it (z receives the accelerations) and hs_main_rotor_apply writes them into
  * xdot, as hs_main_rotor_eval would. */
 void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot);
-
-/* The input of the generated flap-lag code for blade k after
- * hs_main_rotor_begin (accelerations zero: they are the coupled solve's
- * unknowns), for a caller that evaluates many blades at once. */
-void hs_main_rotor_flaplag_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
-                              hs_flaplag_in_t *fi);
 
 /* Blade k's generalized loads after its aerodynamics (hs_main_rotor_end):
  * q[0] = Q_beta, q[ld] = Q_zeta [N m] (aerodynamic, gravity, hinge spring

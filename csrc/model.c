@@ -396,11 +396,12 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
 {
     (void)t;   /* the model is autonomous: time enters through the inputs */
     eval_work_t e;
+    _Alignas(64) double rows[HS_BL_NROWS * HS_FL_LANES_ONE];   /* the blade lanes */
     int done;
     int st = eval_begin(m, x, in, xdot, loads, &e, &done);
     if (st != HS_OK || done) return st;
     /* main rotor, phase 1 (loads that do not depend on accelerations): up to the blades */
-    st = hs_main_rotor_begin(m, x, in, e.pos, NULL, &e.w);
+    st = hs_main_rotor_begin(m, x, in, e.pos, rows, &e.w);
     if (st != HS_OK) return st;
     hs_main_rotor_blades(m, &e.w);
     hs_main_rotor_end(m, &e.w);
@@ -411,35 +412,15 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
  * caller-provided (per-thread) buffer rather than on the stack. */
 struct hs_block_work {
     eval_work_t e[HS_LANE_VEHICLES];
-    hs_fl_lanes_t F;                          /* the blades' flap-lag terms, in fl_store */
-    _Alignas(64) double fl_store[HS_FL_LANES_NROWS * HS_FL_LANES_CAP];
+    hs_fl_lanes_t F;                          /* the blades' flap-lag terms, in rows */
+    _Alignas(64) double rows[HS_BL_NROWS * HS_FL_LANES_CAP];   /* the blade lanes (lanes.h) */
     double q[4][HS_FL_LANES_CAP];             /* the blades' generalized loads (hs_cb_lanes_t) */
     hs_be_lanes_t L;                          /* the blade elements' lanes, in be_store */
     _Alignas(64) double be_store[HS_BE_NARRAYS * HS_BE_LANES_MAX];
     hs_lu_lanes_t S;
     hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
-    hs_fl_trig_t trig[HS_LANE_VEHICLES][HS_MAX_BLADES];   /* the blades' sines, cosines */
 };
-
-/* The sines and cosines of the blade angles of the vehicles [0, nv) that go
- * on (status HS_OK, not done) into bw->trig, all of them in one call. */
-static void block_blade_trig(const hs_model_t *m, int kernel, hs_block_work_t *bw, int nv,
-                             const double *const *x, const int *status, const int *done)
-{
-    const double *xs[HS_LANE_VEHICLES], *us[HS_LANE_VEHICLES];
-    hs_fl_trig_t tr[HS_LANE_VEHICLES][HS_MAX_BLADES];
-    int who[HS_LANE_VEHICLES], na = 0;
-    for (int v = 0; v < nv; ++v)
-        if (status[v] == HS_OK && !done[v]) {
-            xs[na] = x[v];
-            us[na] = bw->e[v].pos;
-            who[na++] = v;
-        }
-    if (na == 0) return;
-    hs_blade_trig(m, kernel, na, xs, us, tr);
-    for (int j = 0; j < na; ++j) memcpy(bw->trig[who[j]], tr[j], sizeof tr[j]);
-}
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
  * done, as hs_tail_rotor computes them (bit for bit): each vehicle's inflow
@@ -509,49 +490,63 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
             st = HS_EDIVERGED;   /* computed, not an input: as hs_model_evaluate */
         status[v] = st;
     }
-    /* the main rotor's phase 1, with the sines and cosines of the blade angles
-     * of the whole block from the lanes */
-    block_blade_trig(m, kernel, bwp, nv, x, status, done);
+    /* the main rotor's phase 1: the rotor's environment of each vehicle that
+     * goes on, the blade lanes of the block (blade k of the j-th of them in
+     * lane k na + j), each vehicle's inflow, the blades' aerodynamics */
+    int na = 0;
     for (int v = 0; v < nv; ++v) {
-        if (status[v] != HS_OK || done[v]) continue;
-        int st = hs_main_rotor_begin(m, x[v], in[v], e[v].pos, bw.trig[v], &e[v].w);
+        slot[v] = (status[v] == HS_OK && !done[v]) ? na++ : -1;
+        if (slot[v] < 0) continue;
+        hs_main_rotor_env(m, x[v], in[v], e[v].pos, &e[v].w);
+    }
+    if (na == 0) return;
+    {
+        const double *xs[HS_LANE_VEHICLES];
+        hs_rotor_work_t *ws[HS_LANE_VEHICLES];
+        for (int v = 0; v < nv; ++v) {
+            if (slot[v] < 0) continue;
+            hs_rotor_work_t *w = &e[v].w;
+            w->rows = bw.rows;
+            w->ld = HS_FL_LANES_CAP;
+            w->lane0 = slot[v];
+            w->lstep = na;
+            xs[slot[v]] = x[v];
+            ws[slot[v]] = w;
+        }
+        hs_main_rotor_lanes(m, kernel, na, xs, ws, na * nb);
+    }
+    for (int v = 0; v < nv; ++v) {
+        if (slot[v] < 0) continue;
+        int st = hs_main_rotor_inflow(m, x[v], &e[v].w);
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
-        status[v] = st;
+        status[v] = st;   /* a vehicle that fails keeps its lanes, unused */
         if (st != HS_OK) continue;
         if (aero_on) {
             blade0[v] = L->n / HS_BE_STATIONS;
             for (int k = 0; k < nb; ++k, L->n += HS_BE_STATIONS)
-                hs_blade_aero_lane_in(m, &e[v].w.env, &e[v].w.kin[k], &e[v].w.trig[k], L,
-                                      L->n / HS_BE_STATIONS);
+                hs_blade_aero_lane_in(m, &e[v].w, k, L, L->n / HS_BE_STATIONS);
         } else {
             hs_main_rotor_blades(m, &e[v].w);
         }
     }
     if (L->n > 0) hs_be_lanes_eval(m, kernel, L);
     /* the blades' flap-lag terms (generated code), all of the block's
-     * together: blade k of the j-th vehicle still going on in lane k na + j */
+     * together, on their lanes */
     hs_fl_lanes_t *F = &bw.F;
-    hs_fl_lanes_bind(F, bw.fl_store, HS_FL_LANES_CAP);
-    int na = 0;
-    for (int v = 0; v < nv; ++v) slot[v] = (status[v] == HS_OK && !done[v]) ? na++ : -1;
-    for (int v = 0; v < nv; ++v) {
-        if (slot[v] < 0) continue;
-        for (int k = 0; k < nb; ++k) {
-            hs_flaplag_in_t fi;
-            hs_main_rotor_flaplag_in(m, &e[v].w, k, &fi);
-            hs_fl_lanes_put(F, k * na + slot[v], &fi, &e[v].w.trig[k]);
-        }
-    }
+    hs_fl_lanes_bind(F, bw.rows, HS_FL_LANES_CAP);
     F->n = na * nb;
-    if (na == 0) return;
     hs_fl_lanes_eval(kernel, F);
     /* the blades' aerodynamics back, their generalized loads */
     for (int v = 0; v < nv; ++v) {
         if (slot[v] < 0) continue;
+        if (status[v] != HS_OK) {   /* lanes unused: finite loads */
+            for (int k = 0; k < nb; ++k)
+                for (int r = 0; r < 4; ++r) bw.q[r][k * na + slot[v]] = 0.0;
+            continue;
+        }
         if (aero_on)
             for (int k = 0; k < nb; ++k)
-                hs_blade_aero_lane_out(m, &e[v].w.kin[k], &e[v].w.trig[k], L, blade0[v] + k,
-                                       &e[v].w.aero[k]);
+                hs_blade_aero_lane_out(m, &e[v].w, k, L, blade0[v] + k, &e[v].w.aero[k]);
         hs_main_rotor_end(m, &e[v].w);
         for (int k = 0; k < nb; ++k)
             hs_main_rotor_blade_q(m, &e[v].w, k, bw.q[0] + k * na + slot[v], HS_FL_LANES_CAP);
@@ -581,12 +576,14 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     for (int v = 0; v < nv; ++v) {
         if (slot[v] < 0) continue;
         const int l = slot[v];
-        hs_rotor_system_t sy = {0, 0, S->A + l, S->b + l, HS_LANE_VEHICLES};
-        int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
-                             tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK);
-        if (st == HS_ENONFINITE) st = HS_EDIVERGED;
-        status[v] = st;
-        if (st != HS_OK) {   /* lane l: the identity, regular and finite, result unused */
+        if (status[v] == HS_OK) {
+            hs_rotor_system_t sy = {0, 0, S->A + l, S->b + l, HS_LANE_VEHICLES};
+            int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
+                                 tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK);
+            if (st == HS_ENONFINITE) st = HS_EDIVERGED;
+            status[v] = st;
+        }
+        if (status[v] != HS_OK) {   /* lane l: the identity, regular and finite, result unused */
             for (int i = 0; i < nz * nz; ++i)
                 S->A[(size_t)i * HS_LANE_VEHICLES + l] = (i % (nz + 1) == 0) ? 1.0 : 0.0;
             for (int i = 0; i < nz; ++i) S->b[(size_t)i * HS_LANE_VEHICLES + l] = 0.0;

@@ -360,6 +360,60 @@ int main(void)
             }
         }
     CHECK(fl_cases >= 88 && fl_same, "flap-lag lanes == hs_blade_dynamics_terms bit for bit, every kernel");
+    /* the blade kinematics lanes: random blades (angles over a revolution,
+     * rates, body motion, wind), the same bits at the three strides and with
+     * every kernel; T_bl orthonormal and its span column P1 (the frames'
+     * structure, DESIGN.md Section 4) */
+    {
+        enum { NB = 40 };
+        static double bk_store[3][3][HS_BL_NROWS * HS_FL_LANES_CAP];
+        static double bk_in[NB][HS_BL_WIND + 3], bk_ref[NB][40];
+        for (int l = 0; l < NB; ++l) {
+            for (int r = 0; r < HS_BL_WIND + 3; ++r) bk_in[l][r] = 2.0 * uniform() - 1.0;
+            bk_in[l][6] = l % 2 ? 1.0 : -1.0;   /* Gamma */
+            for (int a = 0; a < 4; ++a) {       /* psi, theta, beta, zeta: sin, cos */
+                const double ang = 6.283185307179586 * uniform();
+                bk_in[l][10 + a] = ang;
+                bk_in[l][30 + 2 * a] = sin(ang);
+                bk_in[l][31 + 2 * a] = cos(ang);
+            }
+        }
+        int bk_same = 1, bk_runs = 0;
+        double bk_orth = 0.0, bk_span = 0.0;
+        for (int kk = 0; kk < 3; ++kk)
+            for (int s = 0; s < 3; ++s) {
+                if (!hs_kernel_available(kernels[kk])) continue;
+                double *rows = bk_store[kk][s];
+                const size_t ld = lds[s];
+                const int chunk = nls[s];   /* one vehicle's stride: 8 lanes at a time */
+                for (int l0 = 0; l0 < NB; l0 += chunk) {
+                    for (int l = l0; l < l0 + chunk && l < NB; ++l)
+                        for (int r = 0; r < HS_BL_WIND + 3; ++r) rows[(size_t)r * ld + (size_t)(l - l0)] = bk_in[l][r];
+                    hs_bk_lanes_eval(kernels[kk], rows, ld, chunk < NB - l0 ? chunk : NB - l0);
+                    for (int l = l0; l < l0 + chunk && l < NB; ++l) {
+                        const size_t j = (size_t)(l - l0);
+                        double out[40];
+                        for (int r = 0; r < 40; ++r) out[r] = rows[(size_t)(HS_BL_KIN + r) * ld + j];
+                        if (bk_runs == 0) memcpy(bk_ref[l], out, sizeof out);
+                        else bk_same &= memcmp(bk_ref[l], out, sizeof out) == 0;
+                        const double *T = out;
+                        for (int a = 0; a < 3; ++a) {
+                            for (int b = 0; b < 3; ++b) {
+                                const double d = T[3 * a] * T[3 * b] + T[3 * a + 1] * T[3 * b + 1]
+                                               + T[3 * a + 2] * T[3 * b + 2] - (a == b);
+                                bk_orth = fabs(d) > bk_orth ? fabs(d) : bk_orth;
+                            }
+                            const double e = fabs(out[12 + a] - T[3 * a + 1]);   /* P1 */
+                            bk_span = e > bk_span ? e : bk_span;
+                        }
+                    }
+                }
+                ++bk_runs;
+            }
+        /* orthonormality: products of unit rotations, a few ulp (measured 4e-16) */
+        CHECK(bk_orth < 2e-15 && bk_span < 1e-15, "blade kinematics lanes: T_bl orthonormal, P1 its span axis");
+        CHECK(bk_runs >= 3 && bk_same, "blade kinematics lanes: the same bits at every stride, every kernel");
+    }
     CHECK(swaps > 100, "the random systems pivot");
     CHECK(block_swaps > 100, "the random blade blocks pivot");
     CHECK(same, "lanes' solve == hs_bordered_solve (and hs_dense_solve) bit for bit, every kernel");
