@@ -213,6 +213,94 @@ static HS_KATTR void HS_KFN(be_lanes)(const hs_model_t *m, hs_be_lanes_t *L)
     }
 }
 
+/* The blades' loads from their stations' forces (lanes.h, hs_be_loads_eval):
+ * lane j of the blade lanes (row r at rows[r ld + lane0 + j lstep], j < n),
+ * its stations at fx, fz + HS_BE_STATIONS j.  Its three station sums in the
+ * blade frame (x, z; y is zero), B0 = sum w f, B1 = sum w r f,
+ * Bx = sum w (r/R) f, turned into F_HB by T_bl: the force, its moment about
+ * the hub (P = P0 + r P1), the generalized forces Q_beta = S1 . dbeta1 and
+ * Q_zeta = S0 . dzeta0 + S1 . dzeta1 (Eqs. 56-59), and the first-harmonic
+ * thrust moments sum (r/R) sin/cos(psi) dT, dT = -f_z (F_HB), of the inflow
+ * forcing.  The sums are taken station by station in order, as one blade's
+ * code would. */
+#if defined(__GNUC__) || defined(__clang__)
+#define HS_BL_INLINE static inline __attribute__((always_inline)) HS_KATTR
+#else
+#define HS_BL_INLINE static inline HS_KATTR
+#endif
+HS_BL_INLINE void HS_KFN(be_loads_body)(const hs_model_t *m, double *const rows, const size_t ld,
+                                       const size_t lane0, const size_t lstep, const int n,
+                                       const double *const fx, const double *const fz)
+{
+    double wt[HS_BE_STATIONS], wr[HS_BE_STATIONS], wx[HS_BE_STATIONS];
+    for (int s = 0; s < HS_BE_STATIONS; ++s) {
+        wt[s] = m->be_w[s];
+        wr[s] = wt[s] * m->be_r[s];
+        wx[s] = wt[s] * m->be_xr[s];
+    }
+#define BR(r) rows[(size_t)(r) * ld + lane0 + (size_t)j * lstep]
+    for (int j = 0; j < n; ++j) {
+        double B0x = 0.0, B0z = 0.0, B1x = 0.0, B1z = 0.0, Bxx = 0.0, Bxz = 0.0;
+        for (int s = 0; s < HS_BE_STATIONS; ++s) {
+            const double fxs = fx[HS_BE_STATIONS * j + s], fzs = fz[HS_BE_STATIONS * j + s];
+            B0x += wt[s] * fxs;
+            B0z += wt[s] * fzs;
+            B1x += wr[s] * fxs;
+            B1z += wr[s] * fzs;
+            Bxx += wx[s] * fxs;
+            Bxz += wx[s] * fzs;
+        }
+        double T[9];
+        for (int i = 0; i < 9; ++i) T[i] = BR(HS_BL_KIN + i);
+        const double P0[3] = {BR(HS_BL_KIN + 9), BR(HS_BL_KIN + 10), BR(HS_BL_KIN + 11)};
+        const double P1[3] = {BR(HS_BL_KIN + 12), BR(HS_BL_KIN + 13), BR(HS_BL_KIN + 14)};
+        const double db1[3] = {BR(HS_BL_KIN + 27), BR(HS_BL_KIN + 28), BR(HS_BL_KIN + 29)};
+        const double dz0[3] = {BR(HS_BL_KIN + 30), BR(HS_BL_KIN + 31), BR(HS_BL_KIN + 32)};
+        const double dz1[3] = {BR(HS_BL_KIN + 33), BR(HS_BL_KIN + 34), BR(HS_BL_KIN + 35)};
+        /* S0 = T B0, S1 = T B1 (B's y component zero: hs_mat3_vec's products) */
+        double S0[3], S1[3];
+        for (int i = 0; i < 3; ++i) {
+            S0[i] = T[3 * i] * B0x + T[3 * i + 1] * 0.0 + T[3 * i + 2] * B0z;
+            S1[i] = T[3 * i] * B1x + T[3 * i + 1] * 0.0 + T[3 * i + 2] * B1z;
+        }
+        const double m0[3] = {P0[1] * S0[2] - P0[2] * S0[1], P0[2] * S0[0] - P0[0] * S0[2],
+                              P0[0] * S0[1] - P0[1] * S0[0]};
+        const double m1[3] = {P1[1] * S1[2] - P1[2] * S1[1], P1[2] * S1[0] - P1[0] * S1[2],
+                              P1[0] * S1[1] - P1[1] * S1[0]};
+        for (int i = 0; i < 3; ++i) {
+            BR(HS_BL_AERO + i) = S0[i];
+            BR(HS_BL_AERO + 3 + i) = m0[i] + m1[i];
+        }
+        BR(HS_BL_AERO + 6) = S1[0] * db1[0] + S1[1] * db1[1] + S1[2] * db1[2];
+        BR(HS_BL_AERO + 7) = (S0[0] * dz0[0] + S0[1] * dz0[1] + S0[2] * dz0[2])
+                           + (S1[0] * dz1[0] + S1[1] * dz1[1] + S1[2] * dz1[2]);
+        const double Tx = -(T[6] * Bxx + T[8] * Bxz);
+        BR(HS_BL_AERO + 8) = Tx * BR(30);   /* sin psi */
+        BR(HS_BL_AERO + 9) = Tx * BR(31);   /* cos psi */
+    }
+#undef BR
+}
+
+static HS_KATTR void HS_KFN(be_loads_block)(const hs_model_t *m, double *rows, int n,
+                                            const double *fx, const double *fz)
+{
+    HS_KFN(be_loads_body)(m, rows, HS_FL_LANES_CAP, 0, 1, n, fx, fz);
+}
+
+static HS_KATTR void HS_KFN(be_loads_one)(const hs_model_t *m, double *rows, int n,
+                                          const double *fx, const double *fz)
+{
+    HS_KFN(be_loads_body)(m, rows, HS_FL_LANES_ONE, 0, 1, n, fx, fz);
+}
+
+static HS_KATTR void HS_KFN(be_loads_any)(const hs_model_t *m, double *rows, size_t ld,
+                                          size_t lane0, size_t lstep, int n, const double *fx,
+                                          const double *fz)
+{
+    HS_KFN(be_loads_body)(m, rows, ld, lane0, lstep, n, fx, fz);
+}
+#undef HS_BL_INLINE
+
 #undef HS_KFN
 #undef HS_KCAT
 #undef HS_KCAT2

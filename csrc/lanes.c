@@ -252,5 +252,30 @@ void hs_bk_lanes_eval(int kernel, double *rows, size_t ld, int n)
     }
 }
 
+void hs_be_loads_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, size_t lane0,
+                      size_t lstep, int n, const double *fx, const double *fz)
+{
+    const int contiguous = lane0 == 0 && lstep == 1;
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        if (contiguous && ld == HS_FL_LANES_CAP) be_loads_block_avx512(m, rows, n, fx, fz);
+        else if (contiguous && ld == HS_FL_LANES_ONE) be_loads_one_avx512(m, rows, n, fx, fz);
+        else be_loads_any_avx512(m, rows, ld, lane0, lstep, n, fx, fz);
+        return;
+    case HS_KERNEL_AVX2:
+        if (contiguous && ld == HS_FL_LANES_CAP) be_loads_block_avx2(m, rows, n, fx, fz);
+        else if (contiguous && ld == HS_FL_LANES_ONE) be_loads_one_avx2(m, rows, n, fx, fz);
+        else be_loads_any_avx2(m, rows, ld, lane0, lstep, n, fx, fz);
+        return;
+#endif
+    default:
+        if (contiguous && ld == HS_FL_LANES_CAP) be_loads_block_generic(m, rows, n, fx, fz);
+        else if (contiguous && ld == HS_FL_LANES_ONE) be_loads_one_generic(m, rows, n, fx, fz);
+        else be_loads_any_generic(m, rows, ld, lane0, lstep, n, fx, fz);
+        return;
+    }
+}
+
 double hs_be_atan2(double y, double x) { return v_atan2_generic(y, x); }
 double hs_be_log(double x) { return v_log_generic(x); }

@@ -136,13 +136,23 @@ void hs_cb_lanes_eval(int kernel, int one_vehicle, const hs_cb_lanes_t *c);
 #define HS_BL_KIN (HS_BL_WIND + 3)     /* hs_blade_kin_t's T_bl to dzeta1, in order: 36 rows */
 #define HS_BL_AIR (HS_BL_KIN + 36)     /* the air velocity in the blade frame without the
                                           induced flow, U0 + r U1: U0x, U0z, U1x, U1z */
-#define HS_BL_NROWS (HS_BL_AIR + 4)
+#define HS_BL_AERO (HS_BL_AIR + 4)     /* the blade's aerodynamic loads, hs_blade_aero_t's
+                                          fields in order: 10 rows */
+#define HS_BL_NROWS (HS_BL_AERO + 10)
 
 /* The kinematics of the blades in lanes [0, n) of the blade lanes rows (row
  * stride ld), from their flap-lag input rows, sines and cosines and wind:
  * rows HS_BL_KIN and HS_BL_AIR (blade_kinematics_lanes.inc), with kernel
  * (resolved, not SCALAR): the same bits with every kernel and stride. */
 void hs_bk_lanes_eval(int kernel, double *rows, size_t ld, int n);
+
+/* The aerodynamic loads of the blades in lanes lane0 + j lstep (j < n) of
+ * the blade lanes rows (row stride ld; kinematics rows filled) from their
+ * stations' forces, blade j's at fx, fz + HS_BE_STATIONS j (a
+ * hs_be_lanes_t's): rows HS_BL_AERO (blade_element_lanes.inc), with kernel
+ * (resolved, not SCALAR): the same bits with every kernel and layout. */
+void hs_be_loads_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, size_t lane0,
+                      size_t lstep, int n, const double *fx, const double *fz);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);

@@ -265,36 +265,6 @@ void hs_main_rotor_init(hs_model_t *m)
     }
 }
 
-/* The blade's loads from the three station sums in the blade frame (x, z
- * components; y is zero): B0 = sum w f, B1 = sum w r f, Bx = sum w (r/R) f. */
-static inline void blade_loads(const hs_rotor_work_t *w, int k, const double B0[3],
-                               const double B1[3], const double Bx[3], hs_blade_aero_t *a)
-{
-    double T[9], P0[3], P1[3], db1[3], dz0[3], dz1[3];
-    for (int i = 0; i < 9; ++i) T[i] = BR(w, HS_BL_KIN + KIN_T + i, k);
-    blade_vec(w, KIN_P0, k, P0);
-    blade_vec(w, KIN_P1, k, P1);
-    blade_vec(w, KIN_DBETA1, k, db1);
-    blade_vec(w, KIN_DZETA0, k, dz0);
-    blade_vec(w, KIN_DZETA1, k, dz1);
-    const double sp = BR(w, 30, k), cp = BR(w, 31, k);
-    double S0[3], S1[3], m0[3], m1[3];
-    hs_mat3_vec(T, B0, S0);   /* sum w f, F_HB */
-    hs_mat3_vec(T, B1, S1);   /* sum w r f */
-    hs_cross(P0, S0, m0);
-    hs_cross(P1, S1, m1);
-    for (int c = 0; c < 3; ++c) {
-        a->F[c] = S0[c];
-        a->M_hub[c] = m0[c] + m1[c];
-    }
-    a->Q_beta = dot3(S1, db1);
-    a->Q_zeta = dot3(S0, dz0) + dot3(S1, dz1);
-    /* sum (r/R) dT for the inflow forcing, dT = -f_z (F_HB) */
-    const double Tx = -(T[6] * Bx[0] + T[8] * Bx[2]);
-    a->T_s = Tx * sp;
-    a->T_c = Tx * cp;
-}
-
 void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
                            hs_be_lanes_t *L, int b)
 {
@@ -323,23 +293,16 @@ void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
     }
 }
 
-void hs_blade_aero_lane_out(const hs_model_t *m, const hs_rotor_work_t *w, int k,
-                            const hs_be_lanes_t *L, int b, hs_blade_aero_t *a)
+void hs_blade_aero_get(const hs_rotor_work_t *w, int k, hs_blade_aero_t *a)
 {
-    memset(a, 0, sizeof *a);
-    /* the station sums: sum w f, sum w r f, sum w (r/R) f (blade frame, x and z) */
-    double B0[3] = {0.0, 0.0, 0.0}, B1[3] = {0.0, 0.0, 0.0}, Bx[3] = {0.0, 0.0, 0.0};
-    const double *fx = L->fx + HS_BE_STATIONS * b, *fz = L->fz + HS_BE_STATIONS * b;
-    for (int s = 0; s < HS_BE_STATIONS; ++s) {
-        const double wt = m->be_w[s], wr = wt * m->be_r[s], wx = wt * m->be_xr[s];
-        B0[0] += wt * fx[s];
-        B0[2] += wt * fz[s];
-        B1[0] += wr * fx[s];
-        B1[2] += wr * fz[s];
-        Bx[0] += wx * fx[s];
-        Bx[2] += wx * fz[s];
+    for (int i = 0; i < 3; ++i) {
+        a->F[i] = BR(w, HS_BL_AERO + i, k);
+        a->M_hub[i] = BR(w, HS_BL_AERO + 3 + i, k);
     }
-    blade_loads(w, k, B0, B1, Bx, a);
+    a->Q_beta = BR(w, HS_BL_AERO + 6, k);
+    a->Q_zeta = BR(w, HS_BL_AERO + 7, k);
+    a->T_s = BR(w, HS_BL_AERO + 8, k);
+    a->T_c = BR(w, HS_BL_AERO + 9, k);
 }
 
 /* The aerodynamic loads of the nb blades of one vehicle (Eqs. 51-59): lift
@@ -350,7 +313,7 @@ void hs_blade_aero_lane_out(const hs_model_t *m, const hs_rotor_work_t *w, int k
  * The loads are linear in the section force and in r (P = P0 + r P1,
  * dP/dzeta = dzeta0 + r dzeta1, dP/dbeta = r dbeta1): the lanes' three sums in
  * the blade frame, sum w f, sum w r f and sum w (r/R) f, serve them all. */
-static void blades_aero(const hs_model_t *m, const hs_rotor_work_t *w, hs_blade_aero_t *a)
+static void blades_aero(const hs_model_t *m, hs_rotor_work_t *w, hs_blade_aero_t *a)
 {
     enum { CAP = HS_MAX_BLADES * HS_BE_STATIONS };   /* a multiple of 8 */
     _Alignas(64) double store[HS_BE_NARRAYS * CAP];
@@ -360,11 +323,13 @@ static void blades_aero(const hs_model_t *m, const hs_rotor_work_t *w, hs_blade_
     for (int k = 0; k < nb; ++k) hs_blade_aero_lane_in(m, w, k, &L, k);
     L.n = HS_BE_STATIONS * nb;
     hs_be_lanes_eval(m, m->be_kernel, &L);
-    for (int k = 0; k < nb; ++k) hs_blade_aero_lane_out(m, w, k, &L, k, &a[k]);
+    hs_be_loads_eval(m, m->be_kernel, w->rows, w->ld, (size_t)w->lane0, (size_t)w->lstep, nb,
+                     L.fx, L.fz);
+    for (int k = 0; k < nb; ++k) hs_blade_aero_get(w, k, &a[k]);
 }
 
 /* Total aerodynamic thrust (up, N) of all blades for the inflow of w->env. */
-static double rotor_thrust(const hs_model_t *m, const hs_rotor_work_t *w)
+static double rotor_thrust(const hs_model_t *m, hs_rotor_work_t *w)
 {
     hs_blade_aero_t a[HS_MAX_BLADES];
     blades_aero(m, w, a);

@@ -98,14 +98,14 @@ void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);
 
 /* The lane inputs of blade k of w (after the inflow), the HS_BE_STATIONS
- * lanes of blade b of L, and its loads from their forces (hs_blade_aero_t):
- * a blade's aerodynamics is lane_in, hs_be_lanes_eval, lane_out, for one
- * vehicle's blades (hs_main_rotor_blades) or for those of a block of vehicles
- * (the vector path, model.c). */
+ * lanes of blade b of L; its loads, from the blade lanes' HS_BL_AERO rows
+ * once hs_be_loads_eval has made them: a blade's aerodynamics is lane_in,
+ * hs_be_lanes_eval, hs_be_loads_eval (blade b's stations for the lane's
+ * blade), get, for one vehicle's blades (hs_main_rotor_blades) or for those
+ * of a block of vehicles (the vector path, model.c). */
 void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
                            hs_be_lanes_t *L, int b);
-void hs_blade_aero_lane_out(const hs_model_t *m, const hs_rotor_work_t *w, int k,
-                            const hs_be_lanes_t *L, int b, hs_blade_aero_t *a);
+void hs_blade_aero_get(const hs_rotor_work_t *w, int k, hs_blade_aero_t *a);
 
 /* Where the vector path wants one vehicle's coupled system (7 + 2 N_b
  * unknowns): entry k of the row-major A at A[k stride], of the right-hand side

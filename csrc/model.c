@@ -477,7 +477,7 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     hs_be_lanes_t *L = &bw.L;
     hs_be_lanes_bind(L, bw.be_store, HS_BE_LANES_MAX);
     hs_lu_lanes_t *S = &bw.S;
-    int blade0[HS_LANE_VEHICLES], done[HS_LANE_VEHICLES] = {0}, slot[HS_LANE_VEHICLES];
+    int done[HS_LANE_VEHICLES] = {0}, slot[HS_LANE_VEHICLES];
     const int aero_on = hs_main_rotor_aero_on(m), nb = m->p.N_b;
     L->n = 0;
     for (int v = 0; v < nv; ++v) {
@@ -521,15 +521,26 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
         status[v] = st;   /* a vehicle that fails keeps its lanes, unused */
         if (st != HS_OK) continue;
-        if (aero_on) {
-            blade0[v] = L->n / HS_BE_STATIONS;
-            for (int k = 0; k < nb; ++k, L->n += HS_BE_STATIONS)
-                hs_blade_aero_lane_in(m, &e[v].w, k, L, L->n / HS_BE_STATIONS);
-        } else {
+        if (aero_on)   /* blade lane l's stations: blade l of the blade-element lanes */
+            for (int k = 0; k < nb; ++k) hs_blade_aero_lane_in(m, &e[v].w, k, L, k * na + slot[v]);
+        else
             hs_main_rotor_blades(m, &e[v].w);
-        }
     }
-    if (L->n > 0) hs_be_lanes_eval(m, kernel, L);
+    if (aero_on) {
+        /* the blades of a vehicle that failed: no air velocity, no force */
+        for (int v = 0; v < nv; ++v)
+            if (slot[v] >= 0 && status[v] != HS_OK)
+                for (int k = 0; k < nb; ++k) {
+                    const int l0 = HS_BE_STATIONS * (k * na + slot[v]);
+                    double *arr[9] = {L->U0x, L->U0z, L->U1x, L->U1z, L->Uzx, L->Uzz, L->ORv,
+                                      L->lam0, L->lam1};
+                    for (int a = 0; a < 9; ++a)
+                        for (int l = l0; l < l0 + HS_BE_STATIONS; ++l) arr[a][l] = 0.0;
+                }
+        L->n = HS_BE_STATIONS * na * nb;
+        hs_be_lanes_eval(m, kernel, L);
+        hs_be_loads_eval(m, kernel, bw.rows, HS_FL_LANES_CAP, 0, 1, na * nb, L->fx, L->fz);
+    }
     /* the blades' flap-lag terms (generated code), all of the block's
      * together, on their lanes */
     hs_fl_lanes_t *F = &bw.F;
@@ -545,8 +556,7 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
             continue;
         }
         if (aero_on)
-            for (int k = 0; k < nb; ++k)
-                hs_blade_aero_lane_out(m, &e[v].w, k, L, blade0[v] + k, &e[v].w.aero[k]);
+            for (int k = 0; k < nb; ++k) hs_blade_aero_get(&e[v].w, k, &e[v].w.aero[k]);
         hs_main_rotor_end(m, &e[v].w);
         for (int k = 0; k < nb; ++k)
             hs_main_rotor_blade_q(m, &e[v].w, k, bw.q[0] + k * na + slot[v], HS_FL_LANES_CAP);

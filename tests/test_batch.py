@@ -481,7 +481,7 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, opt):
     induced inflow (the tail rotors') equal to hs_inflow_lambda_emp bit for bit; the blade
     kinematics lanes the same bits at every row stride and with every kernel (at -O2
     GCC 12 fused the rotations' products into FMA instructions in the AVX-512 variant:
-    blade_kinematics_lanes.inc), their frame orthonormal."""
+    blade_kinematics_lanes.inc), their frame orthonormal; the blade loads lanes likewise."""
     import re
     import subprocess
 
@@ -493,7 +493,7 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, opt):
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
-    assert m is not None and int(m.group(1)) == 21 and int(m.group(2)) == 0, proc.stdout
+    assert m is not None and int(m.group(1)) == 23 and int(m.group(2)) == 0, proc.stdout
 
 
 def test_c_batch_program(c_batch_exe):

@@ -321,9 +321,10 @@ MUTATIONS: tuple[Mutation, ...] = (
              "every vehicle gets vehicle 0's engine-failure flag", T_BATCH),
     # ------------------------------------------------- vector kernel (batch default)
     Mutation("vec-lane-blade", "csrc/model.c",
-             "hs_blade_aero_lane_out(m, &e[v].w, k, L, blade0[v] + k,",
-             "hs_blade_aero_lane_out(m, &e[v].w, k, L, blade0[v],",
-             "every blade of a vehicle gets blade 0's lanes", T_BATCH),
+             "hs_blade_aero_lane_in(m, &e[v].w, k, L, k * na + slot[v]);",
+             "hs_blade_aero_lane_in(m, &e[v].w, k, L, slot[v]);",
+             "every blade of a vehicle puts its stations in blade 0's blade-element lanes",
+             T_BATCH),
     Mutation("vec-fl-lane-two-blades", "csrc/model.c",
              "hs_main_rotor_lanes(m, kernel, na, xs, ws, na * nb);",
              "hs_main_rotor_lanes(m, kernel, na, xs, ws, na * 2);",

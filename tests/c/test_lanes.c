@@ -410,6 +410,55 @@ int main(void)
                 }
                 ++bk_runs;
             }
+        /* the blades' loads from random station forces on those kinematics
+         * (hs_be_loads_eval): the same bits at every stride, for contiguous
+         * lanes and for one vehicle's blades spread lstep apart in a block, and
+         * with every kernel; the force normal to the span (the section force
+         * lies in the blade's chord-normal plane: F = T_bl (B0x, 0, B0z)) */
+        hs_model_t *lm = NULL;
+        CHECK(hs_model_create(&prm, NULL, &lm, msg, sizeof msg) == HS_OK, "model for the blade loads");
+        static double lf[2][NB * HS_BE_STATIONS], lref[NB][10];
+        for (int i = 0; i < NB * HS_BE_STATIONS; ++i) {
+            lf[0][i] = 200.0 * uniform() - 100.0;
+            lf[1][i] = 200.0 * uniform() - 100.0;
+        }
+        int bl_same = 1, bl_runs = 0;
+        double bl_span = 0.0;
+        for (int kk = 0; kk < 3 && lm != NULL; ++kk)
+            for (int s = 0; s < 4; ++s) {
+                if (!hs_kernel_available(kernels[kk])) continue;
+                /* s = 3: the block's stride, 8 lanes at lane0 = 1, lstep = 5 */
+                double *rows = bk_store[kk][s < 3 ? s : 0];
+                const size_t ld = lds[s < 3 ? s : 0];
+                const int chunk = s == 3 ? 8 : nls[s];
+                const size_t lane0 = s == 3 ? 1 : 0, lstep = s == 3 ? 5 : 1;
+                for (int l0 = 0; l0 < NB; l0 += chunk) {
+                    const int nn = chunk < NB - l0 ? chunk : NB - l0;
+                    for (int l = l0; l < l0 + nn; ++l) {
+                        const size_t j = lane0 + (size_t)(l - l0) * lstep;
+                        for (int r = 0; r < HS_BL_WIND + 3; ++r) rows[(size_t)r * ld + j] = bk_in[l][r];
+                        for (int r = 0; r < 40; ++r) rows[(size_t)(HS_BL_KIN + r) * ld + j] = bk_ref[l][r];
+                    }
+                    hs_be_loads_eval(lm, kernels[kk], rows, ld, lane0, lstep, nn,
+                                     lf[0] + l0 * HS_BE_STATIONS, lf[1] + l0 * HS_BE_STATIONS);
+                    for (int l = l0; l < l0 + nn; ++l) {
+                        const size_t j = lane0 + (size_t)(l - l0) * lstep;
+                        double out[10];
+                        for (int r = 0; r < 10; ++r) out[r] = rows[(size_t)(HS_BL_AERO + r) * ld + j];
+                        if (bl_runs == 0) memcpy(lref[l], out, sizeof out);
+                        else bl_same &= memcmp(lref[l], out, sizeof out) == 0;
+                        const double *T = bk_ref[l];
+                        const double Fs = out[0] * T[1] + out[1] * T[4] + out[2] * T[7];
+                        const double Fn = fabs(out[0]) + fabs(out[1]) + fabs(out[2]);
+                        bl_span = fabs(Fs) / Fn > bl_span ? fabs(Fs) / Fn : bl_span;
+                    }
+                }
+                ++bl_runs;
+            }
+        hs_model_free(lm);
+        /* a force of ~100 N/m turned by an orthonormal T_bl: rounding, 1e-15 of it */
+        CHECK(bl_runs >= 4 && bl_same && bl_span < 1e-14,
+              "blade loads lanes: the same bits at every stride and kernel, the force normal to the span");
         /* orthonormality: products of unit rotations, a few ulp (measured 4e-16) */
         CHECK(bk_orth < 2e-15 && bk_span < 1e-15, "blade kinematics lanes: T_bl orthonormal, P1 its span axis");
         CHECK(bk_runs >= 3 && bk_same, "blade kinematics lanes: the same bits at every stride, every kernel");
