@@ -109,10 +109,15 @@ void hs_tail_rotor_advance(hs_tr_solve_t *s, double lam)
     /* secant on the last two iterates where it stays in the bracket, else
      * Illinois regula falsi on the bracket, and a bisection every 8th */
     double cand;
-    if (isnan(s->r_prev))    /* first step: Newton with dlambda/dC ~ 0.75 lambda/C
-                              * (0.5 in hover, 1 in fast flow) */
-        cand = C - r / (1.0 + s->c * s->t1 * 0.75 * lam / C);
-    else
+    if (isnan(s->r_prev)) {
+        /* first step: Newton with momentum theory's slope at lam, from
+         * 2 lam V = C, V = |(mu, lam + mu_climb)| (mu_climb = -mu_z):
+         * dlam/dC = 1 / (2 V + 2 lam (lam + mu_climb) / V) (lam / 2C in hover) */
+        const double u = lam - s->mu_z, V = hypot(s->mu_xy, u);
+        const double den = 2.0 * V + 2.0 * lam * u / V;
+        const double dlam = V > 0.0 && den > 0.0 ? 1.0 / den : 0.75 * lam / C;
+        cand = C - r / (1.0 + s->c * s->t1 * dlam);
+    } else
         cand = (r != s->r_prev) ? C - r * (C - s->C_prev) / (r - s->r_prev) : NAN;
     s->r = r;
     if (!(cand > s->lo && cand < s->hi) || s->it % 8 == 0) {
@@ -259,6 +264,24 @@ int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_ai
         const double cn = s->c * t1;
         const double l0 = (-cn + sqrt(cn * cn + 8.0 * s->c * fabs(s->N))) / 4.0;
         s->C = (s->N > 0.0) ? 2.0 * l0 * l0 : -2.0 * l0 * l0;
+        /* then momentum theory at the rotor's own flow, 2 lam V = c (N - lam t1),
+         * V = |(mu, lam + mu_climb)| (mu_climb = -mu_z), by Newton steps from the
+         * hover root: Johnson's inflow is momentum theory outside the vortex-ring
+         * state, where this start leaves little to do; kept only while the slope
+         * stays positive (a fold in descent: the hover start) */
+        double l = s->N > 0.0 ? l0 : -l0;
+        int ok = 1;
+        for (int i = 0; i < 5 && ok; ++i) {
+            const double u = l - mu_z, V = sqrt(mu2 + u * u);
+            const double g = 2.0 * l * V - s->c * (s->N - l * t1);
+            const double dg = 2.0 * V + (V > 0.0 ? 2.0 * l * u / V : 0.0) + cn;
+            ok = dg > 0.0 && isfinite(g);
+            if (!ok) break;
+            const double step = g / dg;
+            l -= step;
+            if (fabs(step) <= 1e-13 * fabs(l)) break;   /* quadratic: the next is rounding */
+        }
+        if (ok && isfinite(l)) s->C = s->c * (s->N - l * t1);
         if (!(s->C > s->lo && s->C < s->hi)) s->C = 0.5 * (s->lo + s->hi);
     }
     s->it = 1;

@@ -118,8 +118,13 @@ typedef struct hs_tail_rotor_out {
  * continuous and non-decreasing in C (checked on a dense grid by the tests:
  * thrust monotonic in pitch), and C_BE decreases with lambda_dw, so r is
  * increasing with one root, which lies between 0 and c N (N = theta' t2 +
- * mu_z t1, r(0) = -c N, r(c N) = c t1 lambda_i(c N)).  From the exact hover
- * root: a first Newton step with dlambda_i/dC ~ 0.75 lambda_i/C, then secant
+ * mu_z t1, r(0) = -c N, r(c N) = c t1 lambda_i(c N)).  It starts from
+ * momentum theory at the rotor's own flow, 2 lambda V = C_BE(lambda),
+ * V = |(mu, lambda - mu_z)|, solved by Newton steps from the exact hover root
+ * without evaluating lambda_i (Johnson's inflow is momentum theory outside
+ * the vortex-ring state: there the start is the root to the tolerance);
+ * then a first Newton step with momentum theory's slope
+ * dlambda/dC = 1 / (2 V + 2 lambda (lambda - mu_z) / V), then secant
  * steps on the last two iterates while they stay inside the bracket, Illinois
  * regula falsi on the bracket when they do not (r(c N) evaluated only then),
  * and a bisection step every eighth iteration (never leaves the bracket,
@@ -129,8 +134,9 @@ typedef struct hs_tail_rotor_out {
  * monotonic in pitch.  The outputs satisfy the blade-element equation
  * exactly (T from lambda_dw) and the induced-inflow law to the tolerance.
  * Measured on the tests' 29,265-case grid (mu up to 0.5 in any direction,
- * pitch -20..20 deg): all converge, median 5 iterations, at most 14 (one
- * residual evaluation each, plus the c N end where a regula-falsi step needs it).
+ * pitch -20..20 deg): all converge, 95.8 % in one iteration, mean 1.22, at
+ * most 13 (one residual evaluation each, plus the c N end where a
+ * regula-falsi step needs it; from the hover root alone: median 5, at most 14).
  *
  * Fin blockage (b_t1, v_bl of Table 1) is NOT applied: the paper's Section
  * 4.1, assumption 2, neglects it, and neither the paper nor the sources we

@@ -295,8 +295,10 @@ def test_dense_grid_converges_and_is_finite(lib, gamma):
     assert np.max(np.abs(lam - lam_j)) <= 1e-8
     # reverse axial flow actually occurs on the grid (windmill states)
     assert np.any(lamTR < -0.05)
-    # the solver is efficient
-    assert np.median(r["iterations"]) <= 8
+    # the solver is efficient: outside the vortex-ring state the momentum-theory
+    # start is Johnson's root to the tolerance (one evaluation; measured: 95.8 % of
+    # the grid, mean 1.22, at most 13)
+    assert np.median(r["iterations"]) == 1 and np.mean(r["iterations"]) < 1.5
 
 
 def test_momentum_theory_in_the_normal_working_state(lib):
@@ -491,13 +493,15 @@ def test_blockage_constants_are_unused(lib):
 
 # ========================================================= edge cases
 def test_nonconvergence_is_flagged_and_finite(lib):
-    """With an iteration limit of 1 in forward flight the tolerance cannot be met:
+    """With an iteration limit of 1 in the tail rotor's vortex-ring state (the hub
+    moving against its thrust at 0.03 tip speeds, where Johnson's inflow departs
+    from the momentum-theory start of the solve) the tolerance cannot be met:
     HS_ENOCONV, converged = 0, and finite loads computed from the last iterate
     (consistent with it: the blade-element thrust at lambda_dw, to rounding)."""
     P = Params(lib)
     k = consts(P)
     tip = k["Om"] * k["R"]
-    V = [[0.3 * tip, 0.05 * tip, 0.0]]
+    V = [[0.0, 0.03 * tip, 0.0]]
     r = run(lib, P, V, theta=10 * DEG, max_iter=1)
     assert r["status"][0] == HS_ENOCONV and r["converged"][0] == 0
     assert r["iterations"][0] == 1
