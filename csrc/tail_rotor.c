@@ -279,7 +279,9 @@ int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_ai
             if (!ok) break;
             const double step = g / dg;
             l -= step;
-            if (fabs(step) <= 1e-13 * fabs(l)) break;   /* quadratic: the next is rounding */
+            /* quadratic convergence: a step below 1e-6 leaves an error of order
+             * its square, 1e-12 of lambda, far below the solve's tolerance */
+            if (fabs(step) <= 1e-6 * fabs(l)) break;
         }
         if (ok && isfinite(l)) s->C = s->c * (s->N - l * t1);
         if (!(s->C > s->lo && s->C < s->hi)) s->C = 0.5 * (s->lo + s->hi);
