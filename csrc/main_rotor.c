@@ -462,15 +462,14 @@ void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_inp
     _Alignas(64) double rows[HS_BL_NROWS * HS_FL_LANES_ONE];
     hs_rotor_work_t w;
     hs_main_rotor_env(m, x, in, controls, &w);
-    hs_main_rotor_bind_one(m, rows, &w);
+    hs_main_rotor_bind_one(rows, &w);
     hs_rotor_work_t *wp = &w;
     hs_main_rotor_lanes(m, m->be_kernel, 1, &x, &wp, m->p.N_b);
     blade_kin(&w, k, out);
 }
 
-void hs_main_rotor_bind_one(const hs_model_t *m, double *rows, hs_rotor_work_t *w)
+void hs_main_rotor_bind_one(double *rows, hs_rotor_work_t *w)
 {
-    (void)m;
     w->rows = rows;
     w->ld = HS_FL_LANES_ONE;
     w->lane0 = 0;
@@ -507,7 +506,7 @@ int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *
                         const double controls[HS_NU], double *rows, hs_rotor_work_t *w)
 {
     hs_main_rotor_env(m, x, in, controls, w);
-    hs_main_rotor_bind_one(m, rows, w);
+    hs_main_rotor_bind_one(rows, w);
     hs_rotor_work_t *wp = w;
     hs_main_rotor_lanes(m, m->be_kernel, 1, &x, &wp, m->p.N_b);
     return hs_main_rotor_inflow(m, x, w);

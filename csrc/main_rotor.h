@@ -78,7 +78,7 @@ typedef struct hs_rotor_work {
  * end: the rotor's aerodynamic sums, gravity forces, torque and power. */
 void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in,
                        const double controls[HS_NU], hs_rotor_work_t *w);
-void hs_main_rotor_bind_one(const hs_model_t *m, double *rows, hs_rotor_work_t *w);
+void hs_main_rotor_bind_one(double *rows, hs_rotor_work_t *w);
 void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *const *x,
                          hs_rotor_work_t *const *w, int nl);
 int hs_main_rotor_inflow(const hs_model_t *m, const double *x, hs_rotor_work_t *w);
