@@ -74,10 +74,14 @@ core_sources = files(
 # (selects between values computed unconditionally, without the branches that
 # floating-point traps would need) let the lane loops of lanes.c
 # vectorise.  Neither changes a value: the core never reads errno nor enables
-# floating-point traps.  tests/cbuild.py builds the C tests with the same two.
+# floating-point traps.  -ffp-contract=off: no fused multiply-adds the source
+# does not write, so that every instruction set's kernel gives the same bits
+# (GCC's ISO C mode implies it; clang contracts by default: with it, every
+# bit-for-bit check of tests/c/test_lanes.c failed).  tests/cbuild.py builds
+# the C tests with the same three.
 core_lib = static_library('helisim_core', core_sources,
   include_directories: inc,
-  c_args: lapacke_args + ['-fno-math-errno', '-fno-trapping-math'],
+  c_args: lapacke_args + ['-fno-math-errno', '-fno-trapping-math', '-ffp-contract=off'],
   dependencies: [lapacke_dep, m_dep, threads_dep],
   override_options: ['werror=true'],
   pic: true,

@@ -19,7 +19,8 @@ ROOT = Path(__file__).resolve().parent.parent
 CSRC = ROOT / "csrc"
 
 # The project's warning policy (DESIGN.md Section 3): any warning fails.
-STRICT_FLAGS = ["-std=c11", "-O2", "-fno-math-errno", "-fno-trapping-math", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
+STRICT_FLAGS = ["-std=c11", "-O2", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off", "-Wall",
+                "-Wextra", "-Wpedantic", "-Werror"]
 
 
 def compiler() -> str | None:

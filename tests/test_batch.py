@@ -472,22 +472,32 @@ def c_batch_exe(tmp_path_factory):
 
 
 # -O3 as the package is built (meson's release buildtype): GCC vectorises the lane
-# loops only there, so the bit-for-bit checks run on that code as well
-@pytest.mark.parametrize("opt", ["-O2", "-O3"])
-def test_the_vector_kernels_pieces_from_c(tmp_path, opt):
+# loops only there, so the bit-for-bit checks run on that code as well; and clang,
+# which contracts products into fused multiply-adds unless told not to (macOS wheels
+# are built with it): CI installs it (tools/install_clang.sh)
+@pytest.mark.parametrize("cc, opt", [(None, "-O2"), (None, "-O3"), ("clang", "-O3")])
+def test_the_vector_kernels_pieces_from_c(tmp_path, monkeypatch, cc, opt):
     """tests/c/test_lanes.c: the vector kernels' own atan2 and log, the only arithmetic
     in which they differ from the scalar path, within a few ulp of libm's; their
     linear solve equal to hs_bordered_solve bit for bit on systems that pivot; their
     induced inflow (the tail rotors') equal to hs_inflow_lambda_emp bit for bit; the blade
     kinematics lanes the same bits at every row stride and with every kernel (at -O2
     GCC 12 fused the rotations' products into FMA instructions in the AVX-512 variant:
-    blade_kinematics_lanes.inc), their frame orthonormal; the blade loads lanes likewise."""
+    blade_kinematics_lanes.inc), their frame orthonormal; the blade loads lanes likewise.
+    With clang too (every bit-for-bit check failed before the build passed
+    -ffp-contract=off: clang contracts by default)."""
     import re
     import subprocess
 
     from cbuild import ROOT, build, core_sources
 
     _need_compiler()
+    if cc is not None:
+        import shutil
+
+        if shutil.which(cc) is None:
+            pytest.skip(f"{cc} is not installed (tools/install_clang.sh installs it; CI runs it)")
+        monkeypatch.setenv("CC", cc)
     exe = build(tmp_path / "test_lanes", core_sources() + [ROOT / "tests" / "c" / "test_lanes.c"],
                 extra_cflags=[opt])
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
