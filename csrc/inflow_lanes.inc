@@ -54,6 +54,7 @@ static HS_KATTR void HS_KFN(lambda_emp_lanes)(int n, const double *mu, const dou
         Vx[l] = vx;
         Vz[l] = vz;
         lh[l] = lhl;
+        v[l] = 1.0;   /* a lane that is not fast: replaced below, but defined (memcheck) */
     }
     if (any) {
         /* mt_root(Vx, Vz, largest = 1): the bracket and the start */
