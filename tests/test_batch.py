@@ -551,6 +551,25 @@ def test_c_batch_program_under_address_and_ub_sanitizers(tmp_path):
     assert "ERROR: AddressSanitizer" not in proc.stderr and "runtime error" not in proc.stderr
 
 
+def test_c_batch_program_reads_no_uninitialised_memory(c_batch_exe):
+    """tests/c/test_batch.c under valgrind's memcheck: no read of uninitialised memory
+    (which AddressSanitizer does not see: the inflow lanes once floored a value left
+    undefined in the lanes that leave the fast path, with unchanged results).  Valgrind
+    runs the kernels its CPU model has (no AVX-512: the baseline and AVX2 ones)."""
+    import os
+    import shutil
+    import subprocess
+
+    vg = shutil.which("valgrind")
+    if vg is None:
+        pytest.skip("valgrind is not installed (Debian: apt-get install valgrind)")
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    proc = subprocess.run([vg, "-q", "--error-exitcode=99", "--leak-check=no", str(c_batch_exe)],
+                          capture_output=True, text=True, timeout=600, env=env)
+    assert proc.returncode != 99 and "uninitialised" not in proc.stderr, proc.stderr[-4000:]
+    _check_c_output(proc)
+
+
 def test_linsolve_matches_numpy():
     """hs_linalg_solve (now LAPACKE's column-major work routine on stack copies) against
     NumPy's solver; 1e-12 relative: both are LU with partial pivoting on matrices of
