@@ -170,8 +170,7 @@ void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *
             const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
             const double in[30] = {p->e_P, p->e_L, p->e_F, p->M_bl, m->d.C0, m->d.I_beta,
                                    (double)p->Gamma, env->r_H[0], env->r_H[1], env->r_H[2],
-                                   hs_blade_azimuth(m, xv, k), 0.0,
-                                   xv[o + HS_BL_BETA] + p->beta_P, xv[o + HS_BL_ZETA],
+                                   hs_blade_azimuth(m, xv, k), 0.0, 0.0, 0.0,   /* angles below */
                                    xv[o + HS_BL_BETA_DOT], xv[o + HS_BL_ZETA_DOT],
                                    env->V_b[0], env->V_b[1], env->V_b[2],
                                    env->omega[0], env->omega[1], env->omega[2], env->Omega,
@@ -189,7 +188,7 @@ void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *
             double ang[3];
             hs_blade_angles(m, x[v], wv->env.controls, k, BR(wv, 10, k), BR(wv, 30, k),
                             BR(wv, 31, k), ang);
-            BR(wv, 11, k) = ang[0];
+            for (int i = 0; i < 3; ++i) BR(wv, 11 + i, k) = ang[i];   /* theta, beta, zeta */
         }
     }
     hs_sincos_lanes(kernel, nl, rows + 11 * ld, rows + 32 * ld, rows + 33 * ld);
