@@ -72,7 +72,7 @@ typedef struct hs_rotor_work {
  * inflow states, or the quasi-steady uniform inflow solved here);
  * begin: the three for one vehicle, its blade lanes in rows
  * (HS_BL_NROWS x HS_FL_LANES_ONE doubles, 64-byte aligned: bind_one);
- * blades: each blade's aerodynamics, lane_in, hs_be_lanes_eval and lane_out
+ * blades: each blade's aerodynamics, lane_in, hs_be_lanes_eval, hs_be_loads_eval and get
  * below for the vehicle's blades (zero when the rotor aerodynamics is switched
  * off: hs_main_rotor_aero_on);
  * end: the rotor's aerodynamic sums, gravity forces, torque and power. */
