@@ -21,8 +21,13 @@
  *  - Eqs. 52-55: lift q c c_l normal to the relative velocity (cos a, 0,
  *    sin a), drag q c c_d along it, one expression for every quadrant and
  *    either rotation direction, back in the blade frame;
- * One lane is one station of one blade (lanes.h); the caller forms the
- * blade's sums over its stations.  Reciprocals where a division by the same
+ * Two layouts of the same expressions: one lane a station of a blade, the
+ * blade's inputs replicated over its stations (hs_be_lanes_eval, one
+ * vehicle's few blades, whose stations fill the vectors), or one lane a
+ * blade, the blades' stations one after another (hs_be_blades_eval, the
+ * batch's blocks, whose blades fill the vectors: no replicated input, each
+ * station's constants the same across a vector); the station sums of each
+ * blade in the same order in both, so the same bits.  Reciprocals where a division by the same
  * number repeats (1/V, 1/dalpha, rho c / mu, 1/(log Re_{j+1} - log Re_j)). */
 
 #define HS_KCAT2(a, b) a##b
@@ -106,7 +111,27 @@ static inline HS_KATTR double HS_KFN(v_atan2)(double y, double x)
 #define HS_BE_CHUNK 64
 #endif
 
-static HS_KATTR void HS_KFN(be_lanes)(const hs_model_t *m, hs_be_lanes_t *L)
+#if defined(__GNUC__) || defined(__clang__)
+#define HS_BL_INLINE static inline __attribute__((always_inline)) HS_KATTR
+#else
+#define HS_BL_INLINE static inline HS_KATTR
+#endif
+
+/* The stations' forces fx, fz of n lanes (a multiple of 8, at most
+ * HS_BE_CHUNK), the inputs lane by lane (hs_be_lanes_t's, from U0x to lam1);
+ * the station constants (hs_model_t.be_*) lane by lane with cs = 1, or one
+ * station's for every lane with cs = 0 (rs[0], ...: the station-major layout
+ * of hs_be_blades_eval, where a vector holds one station of 8 blades). */
+HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int cs,
+                                   const double *restrict rs, const double *restrict xrs,
+                                   const double *restrict cts, const double *restrict sts,
+                                   const double *restrict lifts, const int32_t *restrict offs,
+                                   const double *restrict U0x, const double *restrict U0z,
+                                   const double *restrict U1x, const double *restrict U1z,
+                                   const double *restrict Uzx, const double *restrict Uzz,
+                                   const double *restrict ORv, const double *restrict lam0,
+                                   const double *restrict lam1, double *restrict fx,
+                                   double *restrict fz)
 {
     const hs_params_t *p = &m->p;
     const hs_airfoil_t *af = &m->af;
@@ -122,94 +147,94 @@ static HS_KATTR void HS_KFN(be_lanes)(const hs_model_t *m, hs_be_lanes_t *L)
     /* the coefficient tables: cl and cd lie in one array (hs_model_t.af_data),
      * a lane's table at offset be_off from cl */
     const double *restrict tab = af->cl;
+    if (n % 8 != 0 || n > HS_BE_CHUNK) __builtin_unreachable();   /* whole vectors */
+    _Alignas(64) double V2s[HS_BE_CHUNK], cas[HS_BE_CHUNK], sas[HS_BE_CHUNK];
+    _Alignas(64) double fs[HS_BE_CHUNK], res[HS_BE_CHUNK], lres[HS_BE_CHUNK];
+    _Alignas(64) double l0s[HS_BE_CHUNK], idls[HS_BE_CHUNK];
+    _Alignas(64) int32_t ia[HS_BE_CHUNK], jr[HS_BE_CHUNK];
+    /* the forces, local until the end of the chunk: stores the compiler can
+     * prove do not touch the tables it gathers from (else it keeps the
+     * loop scalar) */
+    _Alignas(64) double fxs[HS_BE_CHUNK], fzs[HS_BE_CHUNK];
+    /* Eqs. 65 and 51, twist; angle of attack, Reynolds number, the alpha index */
+    for (int l = 0; l < n; ++l) {
+        const double r = rs[l * cs], c_t = cts[l * cs], s_t = sts[l * cs];
+        const double vi = ORv[l] * (lam0[l] + xrs[l * cs] * lam1[l]);
+        const double Vx = U0x[l] + r * U1x[l] - vi * Uzx[l];
+        const double Vz = U0z[l] + r * U1z[l] - vi * Uzz[l];
+        const double vx = c_t * Vx - s_t * Vz, vz = s_t * Vx + c_t * Vz;
+        const double V2 = vx * vx + vz * vz;
+        const double V = sqrt(V2 > 0.0 ? V2 : 1.0), iV = 1.0 / V;
+        cas[l] = vx * iV;
+        sas[l] = vz * iV;
+        V2s[l] = V2;
+        double alpha = HS_KFN(v_atan2)(vz, vx);
+        const double alpha_wrapped = alpha - TWO_PI;
+        alpha = alpha >= PI_ ? alpha_wrapped : alpha;   /* wrap_pi of atan2's range */
+        double t = (alpha - alpha0) * idalpha;
+        t = t > 0.0 ? t : 0.0;   /* NaN too */
+        t = t > tmax ? tmax : t;
+        int32_t ii = (int32_t)t;
+        ii = ii > n_alpha - 2 ? n_alpha - 2 : ii;
+        ia[l] = ii;
+        fs[l] = t - (double)ii;
+        const double re = V * re_per_V;
+        res[l] = re;
+        lres[l] = HS_KFN(v_log)(re > 0.0 ? re : 1.0);
+        jr[l] = 0;
+        l0s[l] = lre_tab[0];
+        idls[l] = idl_tab[0];   /* 0 with one Re row */
+    }
+    /* the Re row j = #{k in 1..n_re-2 : re[k] < Re} (rows ascending), its
+     * log(Re) and 1/(log Re_{j+1} - log Re_j), by selects */
+    for (int k = 1; k < n_re - 1; ++k) {
+        const double rk = re_tab[k], lk = lre_tab[k], ik = idl_tab[k];
+        for (int l = 0; l < n; ++l) {
+            const int above = rk < res[l];
+            jr[l] = above ? k : jr[l];
+            l0s[l] = above ? lk : l0s[l];
+            idls[l] = above ? ik : idls[l];
+        }
+    }
+    /* the coefficient (linear in alpha, in log Re), Eqs. 52-55 */
+    for (int l = 0; l < n; ++l) {
+        double wre = (lres[l] - l0s[l]) * idls[l];   /* one Re row: idls = 0 */
+        wre = res[l] <= re_lo ? 0.0 : wre;
+        wre = res[l] >= re_hi ? 1.0 : wre;
+        wre = jn ? wre : 0.0;
+        const int32_t o0 = offs[l * cs] + jr[l] * n_alpha + ia[l];
+        const int32_t o1 = o0 + jn * n_alpha;
+        const double f = fs[l];
+        const double c = (1.0 - wre) * ((1.0 - f) * tab[o0] + f * tab[o0 + 1])
+                       + wre * ((1.0 - f) * tab[o1] + f * tab[o1 + 1]);
+        const double V2 = V2s[l];
+        const double qc = half_rho_c * V2 * c;
+        const double ca = cas[l], sa = sas[l];
+        /* lift normal to the relative velocity (cos a, 0, sin a), drag along it */
+        const int lift = lifts[l * cs] != 0.0;
+        const double qsa = qc * sa, qca = -qc * ca, mqsa = -qc * sa;
+        const double fs_x = lift ? qsa : qca;
+        const double fs_z = lift ? qca : mqsa;
+        const int ok = V2 > 0.0;
+        const double c_t = cts[l * cs], s_t = sts[l * cs];
+        const double g0 = c_t * fs_x + s_t * fs_z, g1 = -s_t * fs_x + c_t * fs_z;
+        fxs[l] = ok ? g0 : 0.0;
+        fzs[l] = ok ? g1 : 0.0;
+    }
+    memcpy(fx, fxs, (size_t)n * sizeof *fx);
+    memcpy(fz, fzs, (size_t)n * sizeof *fz);
+}
+
+/* hs_be_lanes_eval: one lane a station of a blade, the inputs replicated
+ * over a blade's stations (one vehicle's blades) */
+static HS_KATTR void HS_KFN(be_lanes)(const hs_model_t *m, hs_be_lanes_t *L)
+{
     for (int c0 = 0; c0 < L->n; c0 += HS_BE_CHUNK) {
         const int n = L->n - c0 < HS_BE_CHUNK ? L->n - c0 : HS_BE_CHUNK;
-        if (n % 8 != 0) __builtin_unreachable();   /* padded by hs_be_lanes_eval */
-        const double *restrict U0x = L->U0x + c0, *restrict U0z = L->U0z + c0;
-        const double *restrict U1x = L->U1x + c0, *restrict U1z = L->U1z + c0;
-        const double *restrict Uzx = L->Uzx + c0, *restrict Uzz = L->Uzz + c0;
-        const double *restrict ORv = L->ORv + c0, *restrict lam0 = L->lam0 + c0;
-        const double *restrict lam1 = L->lam1 + c0;
-        const double *restrict rs = m->be_r + c0, *restrict xrs = m->be_xr + c0;
-        const double *restrict cts = m->be_ct + c0, *restrict sts = m->be_st + c0;
-        const double *restrict lifts = m->be_lift + c0;
-        const int32_t *restrict offs = m->be_off + c0;
-        double *restrict fx = L->fx + c0, *restrict fz = L->fz + c0;
-        _Alignas(64) double V2s[HS_BE_CHUNK], cas[HS_BE_CHUNK], sas[HS_BE_CHUNK];
-        _Alignas(64) double fs[HS_BE_CHUNK], res[HS_BE_CHUNK], lres[HS_BE_CHUNK];
-        _Alignas(64) double l0s[HS_BE_CHUNK], idls[HS_BE_CHUNK];
-        _Alignas(64) int32_t ia[HS_BE_CHUNK], jr[HS_BE_CHUNK];
-        /* the forces, local until the end of the chunk: stores the compiler can
-         * prove do not touch the tables it gathers from (else it keeps the
-         * loop scalar) */
-        _Alignas(64) double fxs[HS_BE_CHUNK], fzs[HS_BE_CHUNK];
-        /* Eqs. 65 and 51, twist; angle of attack, Reynolds number, the alpha index */
-        for (int l = 0; l < n; ++l) {
-            const double r = rs[l], c_t = cts[l], s_t = sts[l];
-            const double vi = ORv[l] * (lam0[l] + xrs[l] * lam1[l]);
-            const double Vx = U0x[l] + r * U1x[l] - vi * Uzx[l];
-            const double Vz = U0z[l] + r * U1z[l] - vi * Uzz[l];
-            const double vx = c_t * Vx - s_t * Vz, vz = s_t * Vx + c_t * Vz;
-            const double V2 = vx * vx + vz * vz;
-            const double V = sqrt(V2 > 0.0 ? V2 : 1.0), iV = 1.0 / V;
-            cas[l] = vx * iV;
-            sas[l] = vz * iV;
-            V2s[l] = V2;
-            double alpha = HS_KFN(v_atan2)(vz, vx);
-            const double alpha_wrapped = alpha - TWO_PI;
-            alpha = alpha >= PI_ ? alpha_wrapped : alpha;   /* wrap_pi of atan2's range */
-            double t = (alpha - alpha0) * idalpha;
-            t = t > 0.0 ? t : 0.0;   /* NaN too */
-            t = t > tmax ? tmax : t;
-            int32_t ii = (int32_t)t;
-            ii = ii > n_alpha - 2 ? n_alpha - 2 : ii;
-            ia[l] = ii;
-            fs[l] = t - (double)ii;
-            const double re = V * re_per_V;
-            res[l] = re;
-            lres[l] = HS_KFN(v_log)(re > 0.0 ? re : 1.0);
-            jr[l] = 0;
-            l0s[l] = lre_tab[0];
-            idls[l] = idl_tab[0];   /* 0 with one Re row */
-        }
-        /* the Re row j = #{k in 1..n_re-2 : re[k] < Re} (rows ascending), its
-         * log(Re) and 1/(log Re_{j+1} - log Re_j), by selects */
-        for (int k = 1; k < n_re - 1; ++k) {
-            const double rk = re_tab[k], lk = lre_tab[k], ik = idl_tab[k];
-            for (int l = 0; l < n; ++l) {
-                const int above = rk < res[l];
-                jr[l] = above ? k : jr[l];
-                l0s[l] = above ? lk : l0s[l];
-                idls[l] = above ? ik : idls[l];
-            }
-        }
-        /* the coefficient (linear in alpha, in log Re), Eqs. 52-55 */
-        for (int l = 0; l < n; ++l) {
-            double wre = (lres[l] - l0s[l]) * idls[l];   /* one Re row: idls = 0 */
-            wre = res[l] <= re_lo ? 0.0 : wre;
-            wre = res[l] >= re_hi ? 1.0 : wre;
-            wre = jn ? wre : 0.0;
-            const int32_t o0 = offs[l] + jr[l] * n_alpha + ia[l];
-            const int32_t o1 = o0 + jn * n_alpha;
-            const double f = fs[l];
-            const double c = (1.0 - wre) * ((1.0 - f) * tab[o0] + f * tab[o0 + 1])
-                           + wre * ((1.0 - f) * tab[o1] + f * tab[o1 + 1]);
-            const double V2 = V2s[l];
-            const double qc = half_rho_c * V2 * c;
-            const double ca = cas[l], sa = sas[l];
-            /* lift normal to the relative velocity (cos a, 0, sin a), drag along it */
-            const int lift = lifts[l] != 0.0;
-            const double qsa = qc * sa, qca = -qc * ca, mqsa = -qc * sa;
-            const double fs_x = lift ? qsa : qca;
-            const double fs_z = lift ? qca : mqsa;
-            const int ok = V2 > 0.0;
-            const double c_t = cts[l], s_t = sts[l];
-            const double g0 = c_t * fs_x + s_t * fs_z, g1 = -s_t * fs_x + c_t * fs_z;
-            fxs[l] = ok ? g0 : 0.0;
-            fzs[l] = ok ? g1 : 0.0;
-        }
-        memcpy(fx, fxs, (size_t)n * sizeof *fx);
-        memcpy(fz, fzs, (size_t)n * sizeof *fz);
+        HS_KFN(be_chunk)(m, n, 1, m->be_r + c0, m->be_xr + c0, m->be_ct + c0, m->be_st + c0,
+                         m->be_lift + c0, m->be_off + c0, L->U0x + c0, L->U0z + c0,
+                         L->U1x + c0, L->U1z + c0, L->Uzx + c0, L->Uzz + c0, L->ORv + c0,
+                         L->lam0 + c0, L->lam1 + c0, L->fx + c0, L->fz + c0);
     }
 }
 
@@ -223,14 +248,10 @@ static HS_KATTR void HS_KFN(be_lanes)(const hs_model_t *m, hs_be_lanes_t *L)
  * thrust moments sum (r/R) sin/cos(psi) dT, dT = -f_z (F_HB), of the inflow
  * forcing.  The sums are taken station by station in order, as one blade's
  * code would. */
-#if defined(__GNUC__) || defined(__clang__)
-#define HS_BL_INLINE static inline __attribute__((always_inline)) HS_KATTR
-#else
-#define HS_BL_INLINE static inline HS_KATTR
-#endif
 HS_BL_INLINE void HS_KFN(be_loads_body)(const hs_model_t *m, double *const rows, const size_t ld,
                                        const size_t lane0, const size_t lstep, const int n,
-                                       const double *const fx, const double *const fz)
+                                       const double *const fx, const double *const fz,
+                                       const int ss, const int sj)
 {
     double wt[HS_BE_STATIONS], wr[HS_BE_STATIONS], wx[HS_BE_STATIONS];
     for (int s = 0; s < HS_BE_STATIONS; ++s) {
@@ -242,7 +263,7 @@ HS_BL_INLINE void HS_KFN(be_loads_body)(const hs_model_t *m, double *const rows,
     for (int j = 0; j < n; ++j) {
         double B0x = 0.0, B0z = 0.0, B1x = 0.0, B1z = 0.0, Bxx = 0.0, Bxz = 0.0;
         for (int s = 0; s < HS_BE_STATIONS; ++s) {
-            const double fxs = fx[HS_BE_STATIONS * j + s], fzs = fz[HS_BE_STATIONS * j + s];
+            const double fxs = fx[ss * s + sj * j], fzs = fz[ss * s + sj * j];
             B0x += wt[s] * fxs;
             B0z += wt[s] * fzs;
             B1x += wr[s] * fxs;
@@ -284,20 +305,46 @@ HS_BL_INLINE void HS_KFN(be_loads_body)(const hs_model_t *m, double *const rows,
 static HS_KATTR void HS_KFN(be_loads_block)(const hs_model_t *m, double *rows, int n,
                                             const double *fx, const double *fz)
 {
-    HS_KFN(be_loads_body)(m, rows, HS_FL_LANES_CAP, 0, 1, n, fx, fz);
+    HS_KFN(be_loads_body)(m, rows, HS_FL_LANES_CAP, 0, 1, n, fx, fz, 1, HS_BE_STATIONS);
 }
 
 static HS_KATTR void HS_KFN(be_loads_one)(const hs_model_t *m, double *rows, int n,
                                           const double *fx, const double *fz)
 {
-    HS_KFN(be_loads_body)(m, rows, HS_FL_LANES_ONE, 0, 1, n, fx, fz);
+    HS_KFN(be_loads_body)(m, rows, HS_FL_LANES_ONE, 0, 1, n, fx, fz, 1, HS_BE_STATIONS);
 }
 
 static HS_KATTR void HS_KFN(be_loads_any)(const hs_model_t *m, double *rows, size_t ld,
                                           size_t lane0, size_t lstep, int n, const double *fx,
                                           const double *fz)
 {
-    HS_KFN(be_loads_body)(m, rows, ld, lane0, lstep, n, fx, fz);
+    HS_KFN(be_loads_body)(m, rows, ld, lane0, lstep, n, fx, fz, 1, HS_BE_STATIONS);
+}
+
+/* hs_be_blades_eval: one lane a blade, station by station (the stations'
+ * constants the same across a vector), the inputs read from the blade
+ * lanes' rows, the forces of a chunk of blades station-major */
+static HS_KATTR void HS_KFN(be_blades)(const hs_model_t *m, double *rows, size_t ld, int n)
+{
+    const int n8 = (n + 7) / 8 * 8;
+    const int in_rows[9] = {HS_BL_AIR, HS_BL_AIR + 1, HS_BL_AIR + 2, HS_BL_AIR + 3,
+                            HS_BL_KIN + 6, HS_BL_KIN + 8,   /* Uz = T_bl^T z_HB */
+                            HS_BL_INFLOW, HS_BL_INFLOW + 1, HS_BL_INFLOW + 2};
+    for (int i = 0; i < 9; ++i)   /* the padding: no air velocity, no force */
+        for (int l = n; l < n8; ++l) rows[(size_t)in_rows[i] * ld + (size_t)l] = 0.0;
+    for (int c0 = 0; c0 < n8; c0 += HS_BE_CHUNK) {
+        const int nc = n8 - c0 < HS_BE_CHUNK ? n8 - c0 : HS_BE_CHUNK;
+        _Alignas(64) double fx[HS_BE_STATIONS * HS_BE_CHUNK], fz[HS_BE_STATIONS * HS_BE_CHUNK];
+        const double *in[9];
+        for (int i = 0; i < 9; ++i) in[i] = rows + (size_t)in_rows[i] * ld + (size_t)c0;
+        for (int s = 0; s < HS_BE_STATIONS; ++s)
+            HS_KFN(be_chunk)(m, nc, 0, m->be_r + s, m->be_xr + s, m->be_ct + s, m->be_st + s,
+                             m->be_lift + s, m->be_off + s, in[0], in[1], in[2], in[3], in[4],
+                             in[5], in[6], in[7], in[8], fx + s * HS_BE_CHUNK,
+                             fz + s * HS_BE_CHUNK);
+        const int nr = n - c0 < nc ? n - c0 : nc;
+        HS_KFN(be_loads_body)(m, rows, ld, (size_t)c0, 1, nr, fx, fz, HS_BE_CHUNK, 1);
+    }
 }
 #undef HS_BL_INLINE
 

@@ -23,12 +23,14 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
 #define BL(i) (b + (size_t)(i) * NL)
     _Alignas(64) double amax[NL], inv[NL], lf[NL];
     _Alignas(64) double inv_d[HS_DENSE_MAXN][NL];   /* the pivots' reciprocals */
-    _Alignas(64) int32_t piv[NL];
+    /* the pivot rows as doubles: a select of the width of the compare, which
+     * the compiler vectorises (an int32 index kept it scalar) */
+    _Alignas(64) double piv[NL];
     for (int k = 0; k < n; ++k) {
         double *restrict rk = AL(k, 0), *restrict bk = BL(k);
         for (int l = 0; l < NL; ++l) {
             amax[l] = fabs(rk[(size_t)k * NL + l]);
-            piv[l] = k;
+            piv[l] = (double)k;
         }
         for (int i = k + 1; i < n; ++i) {
             const double *restrict ai = AL(i, k);
@@ -36,29 +38,29 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
                 const double a = fabs(ai[l]);
                 const int gt = a > amax[l];
                 amax[l] = gt ? a : amax[l];
-                piv[l] = gt ? i : piv[l];
+                piv[l] = gt ? (double)i : piv[l];
             }
         }
         int any_swap = 0;
         for (int l = 0; l < NL; ++l) {
             sing[l] |= amax[l] == 0.0;
-            any_swap |= piv[l] != k;
+            any_swap |= piv[l] != (double)k;
         }
         if (any_swap)
             for (int i = k + 1; i < n; ++i) {
                 int used = 0;
-                for (int l = 0; l < NL; ++l) used |= piv[l] == i;
+                for (int l = 0; l < NL; ++l) used |= piv[l] == (double)i;
                 if (!used) continue;
                 double *restrict ri = AL(i, 0), *restrict bi = BL(i);
                 for (int j = k; j < n; ++j)
                     for (int l = 0; l < NL; ++l) {
-                        const int sel = piv[l] == i;
+                        const int sel = piv[l] == (double)i;
                         const double t = rk[(size_t)j * NL + l], u = ri[(size_t)j * NL + l];
                         rk[(size_t)j * NL + l] = sel ? u : t;
                         ri[(size_t)j * NL + l] = sel ? t : u;
                     }
                 for (int l = 0; l < NL; ++l) {
-                    const int sel = piv[l] == i;
+                    const int sel = piv[l] == (double)i;
                     const double t = bk[l], u = bi[l];
                     bk[l] = sel ? u : t;
                     bi[l] = sel ? t : u;

@@ -140,8 +140,9 @@ int hs_envelope_check_states(const hs_model_t *m, const double *x, hs_violation_
     const hs_envelope_t *e = &m->opt.envelope;
     const unsigned comp = m->opt.components;
     const int nx = m->d.nx;
-    for (int i = 0; i < nx; ++i)
-        if (!isfinite(x[i])) return violation(v, HS_ENONFINITE, i, x[i], 0.0);
+    if (!hs_all_finite(x, nx))   /* the first non-finite entry named */
+        for (int i = 0; i < nx; ++i)
+            if (!isfinite(x[i])) return violation(v, HS_ENONFINITE, i, x[i], 0.0);
     if (comp & HS_COMP_ROTOR_AERO) {
         const double Om = x[HS_OMEGA], Onom = m->p.Omega_nom;
         if (Om < e->Omega_min * Onom) return violation(v, HS_EENVELOPE, HS_OMEGA, Om, e->Omega_min * Onom);

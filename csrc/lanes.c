@@ -277,5 +277,22 @@ void hs_be_loads_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, 
     }
 }
 
+void hs_be_blades_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, int n)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        be_blades_avx512(m, rows, ld, n);
+        return;
+    case HS_KERNEL_AVX2:
+        be_blades_avx2(m, rows, ld, n);
+        return;
+#endif
+    default:
+        be_blades_generic(m, rows, ld, n);
+        return;
+    }
+}
+
 double hs_be_atan2(double y, double x) { return v_atan2_generic(y, x); }
 double hs_be_log(double x) { return v_log_generic(x); }

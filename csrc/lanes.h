@@ -136,7 +136,9 @@ void hs_cb_lanes_eval(int kernel, int one_vehicle, const hs_cb_lanes_t *c);
 #define HS_BL_KIN (HS_BL_WIND + 3)     /* hs_blade_kin_t's T_bl to dzeta1, in order: 36 rows */
 #define HS_BL_AIR (HS_BL_KIN + 36)     /* the air velocity in the blade frame without the
                                           induced flow, U0 + r U1: U0x, U0z, U1x, U1z */
-#define HS_BL_AERO (HS_BL_AIR + 4)     /* the blade's aerodynamic loads, hs_blade_aero_t's
+#define HS_BL_INFLOW (HS_BL_AIR + 4)   /* the induced velocity's factors (Eq. 65): Omega R,
+                                          lambda_0 and lambda_s sin psi + lambda_c cos psi */
+#define HS_BL_AERO (HS_BL_INFLOW + 3)  /* the blade's aerodynamic loads, hs_blade_aero_t's
                                           fields in order: 10 rows */
 #define HS_BL_NROWS (HS_BL_AERO + 10)
 
@@ -153,6 +155,18 @@ void hs_bk_lanes_eval(int kernel, double *rows, size_t ld, int n);
  * (resolved, not SCALAR): the same bits with every kernel and layout. */
 void hs_be_loads_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, size_t lane0,
                       size_t lstep, int n, const double *fx, const double *fz);
+
+/* The blade-element stations and loads of the blades in lanes [0, n) of
+ * the blade lanes rows (row stride ld >= n rounded up to a multiple of 8),
+ * station by station across the blades: from their rows HS_BL_AIR,
+ * HS_BL_KIN (Uz = T_bl^T z_HB, entries 6 and 8) and HS_BL_INFLOW, rows
+ * HS_BL_AERO, the same bits as hs_be_lanes_eval with hs_be_loads_eval give
+ * for the blades one by one (the same expressions, the station sums in the
+ * same order), with kernel (resolved, not SCALAR).  No input is replicated
+ * over a blade's stations: the layout of the batch's blocks, whose lanes
+ * fill whole vectors.  The input rows' lanes [n, n rounded up to 8) are
+ * padding, set to zero here. */
+void hs_be_blades_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, int n);
 
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);

@@ -264,21 +264,32 @@ void hs_main_rotor_init(hs_model_t *m)
     }
 }
 
-void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
-                           hs_be_lanes_t *L, int b)
+void hs_main_rotor_inflow_rows(const hs_model_t *m, hs_rotor_work_t *w)
 {
-    /* the blade's air velocity in its frame, affine in r along the span:
-     * T_bl^T (V0 + r V1 - wind - v_i z_HB) = U0 + r U1 - v_i Uz (x and z
-     * components; the spanwise flow is ignored, Section 3.1), U0 and U1 from
-     * the blade kinematics lanes, Uz = T_bl^T z_HB */
-    const double U0x = BR(w, HS_BL_AIR, k), U0z = BR(w, HS_BL_AIR + 1, k);
-    const double U1x = BR(w, HS_BL_AIR + 2, k), U1z = BR(w, HS_BL_AIR + 3, k);
-    const double Uzx = BR(w, HS_BL_KIN + KIN_T + 6, k), Uzz = BR(w, HS_BL_KIN + KIN_T + 8, k);
     /* Eq. 65: v_i = Omega R (lambda_0 + (r/R) (lambda_s sin psi + lambda_c cos psi)),
      * induced velocity along +z_HB (down) */
     const hs_rotor_env_t *env = &w->env;
     const double ORv = env->Omega * m->p.R_rot, lam0 = env->lambda[0];
-    const double lam1 = env->lambda[1] * BR(w, 30, k) + env->lambda[2] * BR(w, 31, k);
+    for (int k = 0; k < m->p.N_b; ++k) {
+        BR(w, HS_BL_INFLOW, k) = ORv;
+        BR(w, HS_BL_INFLOW + 1, k) = lam0;
+        BR(w, HS_BL_INFLOW + 2, k) = env->lambda[1] * BR(w, 30, k) + env->lambda[2] * BR(w, 31, k);
+    }
+}
+
+/* The lane inputs of blade k of w, replicated over the HS_BE_STATIONS lanes
+ * of blade b of L (one vehicle's blades: blades_aero). */
+static void blade_aero_lane_in(const hs_rotor_work_t *w, int k, hs_be_lanes_t *L, int b)
+{
+    /* the blade's air velocity in its frame, affine in r along the span:
+     * T_bl^T (V0 + r V1 - wind - v_i z_HB) = U0 + r U1 - v_i Uz (x and z
+     * components; the spanwise flow is ignored, Section 3.1), U0 and U1 from
+     * the blade kinematics lanes, Uz = T_bl^T z_HB, v_i from the inflow rows */
+    const double U0x = BR(w, HS_BL_AIR, k), U0z = BR(w, HS_BL_AIR + 1, k);
+    const double U1x = BR(w, HS_BL_AIR + 2, k), U1z = BR(w, HS_BL_AIR + 3, k);
+    const double Uzx = BR(w, HS_BL_KIN + KIN_T + 6, k), Uzz = BR(w, HS_BL_KIN + KIN_T + 8, k);
+    const double ORv = BR(w, HS_BL_INFLOW, k), lam0 = BR(w, HS_BL_INFLOW + 1, k);
+    const double lam1 = BR(w, HS_BL_INFLOW + 2, k);
     for (int l = HS_BE_STATIONS * b; l < HS_BE_STATIONS * (b + 1); ++l) {
         L->U0x[l] = U0x;
         L->U0z[l] = U0z;
@@ -319,7 +330,8 @@ static void blades_aero(const hs_model_t *m, hs_rotor_work_t *w, hs_blade_aero_t
     const int nb = m->p.N_b;
     hs_be_lanes_t L;
     hs_be_lanes_bind(&L, store, CAP);
-    for (int k = 0; k < nb; ++k) hs_blade_aero_lane_in(m, w, k, &L, k);
+    hs_main_rotor_inflow_rows(m, w);   /* the inflow of w->env */
+    for (int k = 0; k < nb; ++k) blade_aero_lane_in(w, k, &L, k);
     L.n = HS_BE_STATIONS * nb;
     hs_be_lanes_eval(m, m->be_kernel, &L);
     hs_be_loads_eval(m, m->be_kernel, w->rows, w->ld, (size_t)w->lane0, (size_t)w->lstep, nb,
@@ -497,6 +509,7 @@ int hs_main_rotor_inflow(const hs_model_t *m, const double *x, hs_rotor_work_t *
             w->iters = solve_uniform_inflow(m, w, w->mu, w->mu_z, x[HS_LAMBDA_0]);
             if (!isfinite(env->lambda[0])) return HS_ENONFINITE;
         }
+        hs_main_rotor_inflow_rows(m, w);
     }
     return HS_OK;
 }

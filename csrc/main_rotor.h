@@ -72,8 +72,7 @@ typedef struct hs_rotor_work {
  * inflow states, or the quasi-steady uniform inflow solved here);
  * begin: the three for one vehicle, its blade lanes in rows
  * (HS_BL_NROWS x HS_FL_LANES_ONE doubles, 64-byte aligned: bind_one);
- * blades: each blade's aerodynamics, lane_in, hs_be_lanes_eval, hs_be_loads_eval and get
- * below for the vehicle's blades (zero when the rotor aerodynamics is switched
+ * blades: each blade's aerodynamics (below) for the vehicle's blades (zero when the rotor aerodynamics is switched
  * off: hs_main_rotor_aero_on);
  * end: the rotor's aerodynamic sums, gravity forces, torque and power. */
 void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in,
@@ -97,14 +96,13 @@ int hs_main_rotor_aero_on(const hs_model_t *m);
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);
 
-/* The lane inputs of blade k of w (after the inflow), the HS_BE_STATIONS
- * lanes of blade b of L; its loads, from the blade lanes' HS_BL_AERO rows
- * once hs_be_loads_eval has made them: a blade's aerodynamics is lane_in,
- * hs_be_lanes_eval, hs_be_loads_eval (blade b's stations for the lane's
- * blade), get, for one vehicle's blades (hs_main_rotor_blades) or for those
- * of a block of vehicles (the vector path, model.c). */
-void hs_blade_aero_lane_in(const hs_model_t *m, const hs_rotor_work_t *w, int k,
-                           hs_be_lanes_t *L, int b);
+/* The blade lanes' inflow rows (HS_BL_INFLOW: Omega R, lambda_0, lambda_1 of
+ * each blade, Eq. 65) from w->env, as hs_main_rotor_inflow leaves them; blade
+ * k's loads from its HS_BL_AERO rows.  A blade's aerodynamics: the inflow
+ * rows, the blade-element lanes (hs_be_lanes_eval and hs_be_loads_eval, one
+ * vehicle's blades: hs_main_rotor_blades; hs_be_blades_eval, those of a block
+ * of vehicles: the vector path, model.c), get. */
+void hs_main_rotor_inflow_rows(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_blade_aero_get(const hs_rotor_work_t *w, int k, hs_blade_aero_t *a);
 
 /* Where the vector path wants one vehicle's coupled system (7 + 2 N_b

@@ -177,17 +177,10 @@ const hs_derived_t *hs_model_derived(const hs_model_t *m) { return m ? &m->d : N
 int hs_model_nx(const hs_model_t *m) { return m ? m->d.nx : 0; }
 const hs_envelope_t *hs_model_envelope(const hs_model_t *m) { return m ? &m->opt.envelope : NULL; }
 
-static int all_finite(const double *v, int n)
-{
-    for (int i = 0; i < n; ++i)
-        if (!isfinite(v[i])) return 0;
-    return 1;
-}
-
 static int input_finite(const hs_input_t *in)
 {
-    return all_finite(in->controls, HS_NU) && all_finite(in->wind_E, 3)
-        && all_finite(in->force_b, 3) && all_finite(in->moment_b, 3);
+    return hs_all_finite(in->controls, HS_NU) && hs_all_finite(in->wind_E, 3)
+        && hs_all_finite(in->force_b, 3) && hs_all_finite(in->moment_b, 3);
 }
 
 /* Every double of the loads finite (the ints are counts and flags); keep in
@@ -199,20 +192,20 @@ static int loads_finite(const hs_loads_t *L)
                              L->M_TR, L->F_fus, L->M_fus, L->F_HT, L->M_HT, L->F_VT, L->M_VT,
                              L->F_ground, L->M_ground, L->momentum_b, L->angmom_b};
     for (size_t i = 0; i < sizeof vec3s / sizeof vec3s[0]; ++i)
-        if (!all_finite(vec3s[i], 3)) return 0;
+        if (!hs_all_finite(vec3s[i], 3)) return 0;
     const double s[] = {L->thrust, L->torque, L->power, L->C_T, L->mu, L->mu_z, L->beta_0,
                         L->beta_1c, L->beta_1s, L->k_ground, L->P_shaft, L->Omega_dot,
                         L->thrust_TR, L->power_TR, L->sink_rate, L->kinetic_energy,
                         L->spring_energy, L->torque_shaft};
-    if (!all_finite(s, (int)(sizeof s / sizeof s[0])) || !all_finite(L->accel_b, 6)
-        || !all_finite(L->controls, HS_NU))
+    if (!hs_all_finite(s, (int)(sizeof s / sizeof s[0])) || !hs_all_finite(L->accel_b, 6)
+        || !hs_all_finite(L->controls, HS_NU))
         return 0;
     for (int k = 0; k < L->n_b; ++k) {
         const hs_blade_loads_t *b = &L->blade[k];
         const double v[] = {b->psi, b->theta, b->Q_beta_aero, b->Q_zeta_aero, b->Q_beta_grav,
                             b->Q_zeta_grav, b->beta_ddot, b->zeta_ddot};
-        if (!all_finite(v, (int)(sizeof v / sizeof v[0])) || !all_finite(b->F_aero, 3)
-            || !all_finite(b->M_aero_hub, 3))
+        if (!hs_all_finite(v, (int)(sizeof v / sizeof v[0])) || !hs_all_finite(b->F_aero, 3)
+            || !hs_all_finite(b->M_aero_hub, 3))
             return 0;
     }
     return 1;
@@ -228,7 +221,7 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
                     double *xdot, hs_loads_t *loads)
 {
     if (m == NULL || x == NULL || in == NULL || xdot == NULL) return HS_EINVAL;
-    if (!isfinite(t) || !all_finite(x, m->d.nx) || !input_finite(in)) return HS_ENONFINITE;
+    if (!isfinite(t) || !hs_all_finite(x, m->d.nx) || !input_finite(in)) return HS_ENONFINITE;
     if (x[HS_OMEGA] < 0.0) return HS_EDOMAIN;   /* a rotor turning backwards: not modelled */
     int st = evaluate(m, t, x, in, xdot, loads);
     if (st == HS_ENONFINITE) st = HS_EDIVERGED;
@@ -274,7 +267,7 @@ static int eval_begin(const hs_model_t *m, const double *x, const hs_input_t *in
         int st = hs_rigid_body_derivative(&m->p, &m->d, x, &att, in->force_b, in->moment_b, xdot);
         if (st == HS_OK && !(comp & HS_COMP_RIGID_BODY))
             for (int j = HS_U; j <= HS_R; ++j) xdot[j] = 0.0;
-        if (st == HS_OK && !all_finite(xdot, nx)) st = HS_EDIVERGED;
+        if (st == HS_OK && !hs_all_finite(xdot, nx)) st = HS_EDIVERGED;
         return st;
     }
 
@@ -387,7 +380,7 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
             loads->saturated[i] = sat[i];
         }
     }
-    if (!all_finite(xdot, nx)) return HS_EDIVERGED;
+    if (!hs_all_finite(xdot, nx)) return HS_EDIVERGED;
     return HS_OK;
 }
 
@@ -415,8 +408,6 @@ struct hs_block_work {
     hs_fl_lanes_t F;                          /* the blades' flap-lag terms, in rows */
     _Alignas(64) double rows[HS_BL_NROWS * HS_FL_LANES_CAP];   /* the blade lanes (lanes.h) */
     double q[4][HS_FL_LANES_CAP];             /* the blades' generalized loads (hs_cb_lanes_t) */
-    hs_be_lanes_t L;                          /* the blade elements' lanes, in be_store */
-    _Alignas(64) double be_store[HS_BE_NARRAYS * HS_BE_LANES_MAX];
     hs_lu_lanes_t S;
     hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
@@ -474,17 +465,14 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
 {
 #define bw (*bwp)
     eval_work_t *e = bw.e;
-    hs_be_lanes_t *L = &bw.L;
-    hs_be_lanes_bind(L, bw.be_store, HS_BE_LANES_MAX);
     hs_lu_lanes_t *S = &bw.S;
     int done[HS_LANE_VEHICLES] = {0}, slot[HS_LANE_VEHICLES];
     const int aero_on = hs_main_rotor_aero_on(m), nb = m->p.N_b;
-    L->n = 0;
     for (int v = 0; v < nv; ++v) {
         /* the checks of hs_model_evaluate */
         int st = HS_OK;
         done[v] = 1;
-        if (!all_finite(x[v], m->d.nx) || !input_finite(in[v])) st = HS_ENONFINITE;
+        if (!hs_all_finite(x[v], m->d.nx) || !input_finite(in[v])) st = HS_ENONFINITE;
         else if (x[v][HS_OMEGA] < 0.0) st = HS_EDOMAIN;
         else if ((st = eval_begin(m, x[v], in[v], xdot[v], NULL, &e[v], &done[v])) == HS_ENONFINITE)
             st = HS_EDIVERGED;   /* computed, not an input: as hs_model_evaluate */
@@ -520,27 +508,16 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         int st = hs_main_rotor_inflow(m, x[v], &e[v].w);
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
         status[v] = st;   /* a vehicle that fails keeps its lanes, unused */
-        if (st != HS_OK) continue;
-        if (aero_on)   /* blade lane l's stations: blade l of the blade-element lanes */
-            for (int k = 0; k < nb; ++k) hs_blade_aero_lane_in(m, &e[v].w, k, L, k * na + slot[v]);
-        else
-            hs_main_rotor_blades(m, &e[v].w);
+        if (st != HS_OK) {   /* its inflow rows: no induced velocity, finite loads */
+            for (int k = 0; k < nb; ++k)
+                for (int i = 0; i < 3; ++i) bw.rows[(HS_BL_INFLOW + i) * HS_FL_LANES_CAP + k * na + slot[v]] = 0.0;
+            continue;
+        }
+        if (!aero_on) hs_main_rotor_blades(m, &e[v].w);
     }
-    if (aero_on) {
-        /* the blades of a vehicle that failed: no air velocity, no force */
-        for (int v = 0; v < nv; ++v)
-            if (slot[v] >= 0 && status[v] != HS_OK)
-                for (int k = 0; k < nb; ++k) {
-                    const int l0 = HS_BE_STATIONS * (k * na + slot[v]);
-                    double *arr[9] = {L->U0x, L->U0z, L->U1x, L->U1z, L->Uzx, L->Uzz, L->ORv,
-                                      L->lam0, L->lam1};
-                    for (int a = 0; a < 9; ++a)
-                        for (int l = l0; l < l0 + HS_BE_STATIONS; ++l) arr[a][l] = 0.0;
-                }
-        L->n = HS_BE_STATIONS * na * nb;
-        hs_be_lanes_eval(m, kernel, L);
-        hs_be_loads_eval(m, kernel, bw.rows, HS_FL_LANES_CAP, 0, 1, na * nb, L->fx, L->fz);
-    }
+    /* the blades' aerodynamics, all of the block's together (hs_main_rotor_inflow
+     * has filled their inflow rows) */
+    if (aero_on) hs_be_blades_eval(m, kernel, bw.rows, HS_FL_LANES_CAP, na * nb);
     /* the blades' flap-lag terms (generated code), all of the block's
      * together, on their lanes */
     hs_fl_lanes_t *F = &bw.F;
@@ -613,7 +590,7 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         double z[HS_NZ_MAX];
         for (int i = 0; i < n; ++i) z[i] = S->b[(size_t)i * HS_LANE_VEHICLES + l];
         hs_main_rotor_apply(m, &e[v].w, z, xdot[v]);
-        if (!all_finite(xdot[v], m->d.nx)) status[v] = HS_EDIVERGED;
+        if (!hs_all_finite(xdot[v], m->d.nx)) status[v] = HS_EDIVERGED;
     }
 #undef bw
 }
@@ -637,17 +614,17 @@ int hs_blade_kinematics(const hs_model_t *m, const double *x, const hs_input_t *
 {
     if (m == NULL || x == NULL || in == NULL || out == NULL) return HS_EINVAL;
     if (k < 0 || k >= m->p.N_b) return HS_EINVAL;
-    if (!all_finite(x, m->d.nx) || !input_finite(in)) return HS_ENONFINITE;
+    if (!hs_all_finite(x, m->d.nx) || !input_finite(in)) return HS_ENONFINITE;
     double pos[HS_NU], xd[HS_NU];
     int sat[HS_NU];
     hs_actuators(&m->p, (m->opt.components & HS_COMP_ACTUATORS) != 0, x, in->controls, pos, xd, sat);
     hs_main_rotor_kinematics(m, x, in, pos, k, out);
     const double *v[] = {out->T_bl, out->P0, out->P1, out->Pd0, out->Pd1, out->V0, out->V1,
                          out->dbeta1, out->dzeta0, out->dzeta1};
-    if (!all_finite(out->T_bl, 9)) return HS_EDIVERGED;
+    if (!hs_all_finite(out->T_bl, 9)) return HS_EDIVERGED;
     for (size_t i = 1; i < sizeof v / sizeof v[0]; ++i)
-        if (!all_finite(v[i], 3)) return HS_EDIVERGED;
+        if (!hs_all_finite(v[i], 3)) return HS_EDIVERGED;
     const double s[] = {out->psi, out->theta, out->beta, out->zeta, out->beta_dot, out->zeta_dot};
-    if (!all_finite(s, 6)) return HS_EDIVERGED;
+    if (!hs_all_finite(s, 6)) return HS_EDIVERGED;
     return HS_OK;
 }

@@ -4,6 +4,8 @@
 
 #include "helisim.h"
 
+#include <float.h>
+#include <math.h>
 #include <stdint.h>
 #include "empennage.h"
 #include "ground.h"
@@ -51,6 +53,15 @@ struct hs_model {
     hs_tail_surface_t ht, vt;    /* horizontal and vertical tails */
     hs_ground_params_t ground;   /* skid contact */
 };
+
+/* 1 if v[0..n) are all finite, else 0: without an early exit, so that the
+ * compiler vectorises it (the checks run on every state and derivative). */
+static inline int hs_all_finite(const double *v, int n)
+{
+    int ok = 1;
+    for (int i = 0; i < n; ++i) ok &= fabs(v[i]) <= DBL_MAX;   /* NaN: false */
+    return ok;
+}
 
 /* hs_derivative and hs_loads in one call (loads may be NULL). */
 int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_input_t *in,

@@ -334,10 +334,11 @@ MUTATIONS: tuple[Mutation, ...] = (
              "    }\n    in->engine_failed = j->engine_failed ? (j->engine_failed[0] != 0) : 0;",
              "every vehicle gets vehicle 0's engine-failure flag", T_BATCH),
     # ------------------------------------------------- vector kernel (batch default)
-    Mutation("vec-lane-blade", "csrc/model.c",
-             "hs_blade_aero_lane_in(m, &e[v].w, k, L, k * na + slot[v]);",
-             "hs_blade_aero_lane_in(m, &e[v].w, k, L, slot[v]);",
-             "every blade of a vehicle puts its stations in blade 0's blade-element lanes",
+    Mutation("vec-lane-blade", "csrc/blade_element_lanes.inc",
+             "HS_BL_KIN + 6, HS_BL_KIN + 8,   /* Uz = T_bl^T z_HB */",
+             "HS_BL_KIN + 6, HS_BL_KIN + 7,   /* Uz = T_bl^T z_HB */",
+             "the batch's blade elements (station by station across the blades) take the "
+             "induced velocity's direction in the blade frame from the wrong entry of T_bl",
              T_BATCH),
     Mutation("vec-fl-lane-two-blades", "csrc/model.c",
              "hs_main_rotor_lanes(m, kernel, na, xs, ws, na * nb);",

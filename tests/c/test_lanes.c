@@ -455,6 +455,62 @@ int main(void)
                 }
                 ++bl_runs;
             }
+        /* the blades station by station across them (hs_be_blades_eval, the
+         * batch's layout) against the blades one by one (hs_be_lanes_eval with
+         * each blade's inputs replicated over its stations, then
+         * hs_be_loads_eval): the same bits, every kernel, 40 blades and 37
+         * (padding lanes), air speeds from 3 cm/s to 300 m/s (Reynolds numbers
+         * below, inside and above the table), every angle-of-attack quadrant */
+        enum { NBS = NB * HS_BE_STATIONS };
+        static _Alignas(64) double bb_store[HS_BE_NARRAYS * NBS];
+        static double bb_air[NB][4], bb_inf[NB][3];
+        for (int l = 0; l < NB; ++l) {
+            const double sc = pow(10.0, 4.0 * uniform() - 1.5);
+            for (int a = 0; a < 4; ++a) bb_air[l][a] = sc * (2.0 * uniform() - 1.0) / (a < 2 ? 1.0 : 0.7);
+            bb_inf[l][0] = 60.0 + 70.0 * uniform();
+            bb_inf[l][1] = 0.1 * (2.0 * uniform() - 1.0);
+            bb_inf[l][2] = 0.05 * (2.0 * uniform() - 1.0);
+        }
+        int bb_same = 1, bb_runs = 0;
+        for (int kk = 0; kk < 3 && lm != NULL; ++kk)
+            for (int nn = NB - 3; nn <= NB; nn += 3) {
+                if (!hs_kernel_available(kernels[kk])) continue;
+                double *rows = bk_store[kk][0];
+                const size_t ld = lds[0];
+                for (int l = 0; l < nn; ++l) {
+                    for (int r = 0; r < HS_BL_WIND + 3; ++r) rows[(size_t)r * ld + (size_t)l] = bk_in[l][r];
+                    for (int r = 0; r < 36; ++r) rows[(size_t)(HS_BL_KIN + r) * ld + (size_t)l] = bk_ref[l][r];
+                    for (int a = 0; a < 4; ++a) rows[(size_t)(HS_BL_AIR + a) * ld + (size_t)l] = bb_air[l][a];
+                    for (int a = 0; a < 3; ++a) rows[(size_t)(HS_BL_INFLOW + a) * ld + (size_t)l] = bb_inf[l][a];
+                }
+                hs_be_lanes_t L;
+                hs_be_lanes_bind(&L, bb_store, NBS);
+                for (int l = 0; l < nn; ++l) {
+                    const double in[9] = {bb_air[l][0], bb_air[l][1], bb_air[l][2], bb_air[l][3],
+                                          bk_ref[l][6], bk_ref[l][8], bb_inf[l][0], bb_inf[l][1],
+                                          bb_inf[l][2]};
+                    double *a[9] = {L.U0x, L.U0z, L.U1x, L.U1z, L.Uzx, L.Uzz, L.ORv, L.lam0, L.lam1};
+                    for (int st = 0; st < HS_BE_STATIONS; ++st)
+                        for (int i = 0; i < 9; ++i) a[i][l * HS_BE_STATIONS + st] = in[i];
+                }
+                L.n = nn * HS_BE_STATIONS;
+                hs_be_lanes_eval(lm, kernels[kk], &L);
+                hs_be_loads_eval(lm, kernels[kk], rows, ld, 0, 1, nn, L.fx, L.fz);
+                static double bb_ref[NB][10];
+                for (int l = 0; l < nn; ++l)
+                    for (int r = 0; r < 10; ++r) bb_ref[l][r] = rows[(size_t)(HS_BL_AERO + r) * ld + (size_t)l];
+                for (int r = 0; r < 10; ++r)
+                    for (int l = 0; l < nn; ++l) rows[(size_t)(HS_BL_AERO + r) * ld + (size_t)l] = NAN;
+                hs_be_blades_eval(lm, kernels[kk], rows, ld, nn);
+                for (int l = 0; l < nn; ++l)
+                    for (int r = 0; r < 10; ++r) {
+                        const double got = rows[(size_t)(HS_BL_AERO + r) * ld + (size_t)l];
+                        bb_same &= memcmp(&got, &bb_ref[l][r], sizeof got) == 0;
+                    }
+                ++bb_runs;
+            }
+        CHECK(bb_runs >= 2 && bb_same,
+              "blade elements station by station == blade by blade, bit for bit, every kernel");
         hs_model_free(lm);
         /* a force of ~100 N/m turned by an orthonormal T_bl: rounding, 1e-15 of it */
         CHECK(bl_runs >= 4 && bl_same && bl_span < 1e-14,
