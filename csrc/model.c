@@ -415,8 +415,8 @@ struct hs_block_work {
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
  * done, as hs_tail_rotor computes them (bit for bit): each vehicle's inflow
- * solve one step at a time, the induced-inflow evaluations of all of them
- * together (hs_lambda_emp_lanes).  tr_status[v] receives hs_tail_rotor's
+ * solve one step at a time, the solves' starts (hs_tail_rotor_starts) and
+ * induced-inflow evaluations (hs_lambda_emp_lanes) of all of them together.  tr_status[v] receives hs_tail_rotor's
  * status. */
 static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *bw, int nv,
                               const double *const *x, const hs_input_t *const *in,
@@ -425,6 +425,7 @@ static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *
     hs_tr_solve_t *s = bw->trs;
     for (int v = 0; v < nv; ++v) {
         s[v].pending = 0;
+        s[v].wants_start = 0;
         s[v].final = 1;
         if (status[v] != HS_OK || done[v]) continue;
         double V_air[3];
@@ -433,6 +434,11 @@ static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *
         tr_status[v] = hs_tail_rotor_begin(&m->p, x[v][HS_OMEGA], V_air, omega,
                                            bw->e[v].pos[HS_THETA_TR], HS_TR_MAX_ITER, HS_TR_TOL,
                                            &s[v], &bw->tro[v]);
+    }
+    {   /* the starts of the solves, all together */
+        hs_tr_solve_t *sp[HS_LANE_VEHICLES];
+        for (int v = 0; v < nv; ++v) sp[v] = &s[v];
+        hs_tail_rotor_starts(nv, sp);
     }
     for (;;) {
         double mu[HS_LANE_VEHICLES], mu_z[HS_LANE_VEHICLES], C[HS_LANE_VEHICLES];

@@ -12,6 +12,8 @@
 #include "tail_rotor.h"
 #include "inflow.h"
 
+#include <float.h>
+
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
@@ -134,6 +136,7 @@ int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_ai
                         hs_tr_solve_t *s, hs_tail_rotor_out_t *out)
 {
     s->pending = TR_DONE;
+    s->wants_start = 0;
     s->final = 1;   /* until the solve is set up: out is the result */
     if (p == NULL || V_air_b == NULL || omega_b == NULL || out == NULL || max_iter < 1
         || !(tol > 0.0)) {
@@ -259,41 +262,97 @@ int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_ai
      * regula-falsi step needs it (NAN until then) */
     s->lo = 0.0; s->hi = cN; s->r_lo = -cN; s->r_hi = NAN;
     if (s->hi < s->lo) { s->lo = cN; s->hi = 0.0; s->r_lo = NAN; s->r_hi = -cN; }
-    /* start: the exact hover root of 2 lam|lam| = c (N - lam t1), as C */
-    {
-        const double cn = s->c * t1;
-        const double l0 = (-cn + sqrt(cn * cn + 8.0 * s->c * fabs(s->N))) / 4.0;
-        s->C = (s->N > 0.0) ? 2.0 * l0 * l0 : -2.0 * l0 * l0;
-        /* then momentum theory at the rotor's own flow, 2 lam V = c (N - lam t1),
-         * V = |(mu, lam + mu_climb)| (mu_climb = -mu_z), by Newton steps from the
-         * hover root: Johnson's inflow is momentum theory outside the vortex-ring
-         * state, where this start leaves little to do; kept only while the slope
-         * stays positive (a fold in descent: the hover start) */
-        double l = s->N > 0.0 ? l0 : -l0;
-        int ok = 1;
-        for (int i = 0; i < 5 && ok; ++i) {
-            const double u = l - mu_z, V = sqrt(mu2 + u * u);
-            const double g = 2.0 * l * V - s->c * (s->N - l * t1);
-            const double dg = 2.0 * V + (V > 0.0 ? 2.0 * l * u / V : 0.0) + cn;
-            ok = dg > 0.0 && isfinite(g);
-            if (!ok) break;
-            const double step = g / dg;
-            l -= step;
+    /* the start: hs_tail_rotor_starts, for many tail rotors at once (the caller) */
+    s->wants_start = 1;
+    return s->status = HS_OK;
+}
+
+/* The starts C0[l] of n <= HS_TR_START_LANES solves from their c, t1, N,
+ * mu2, mu_z: branch-free loops over the lanes (flags as doubles, values chosen
+ * with selects) that the compiler vectorises, their divisions and square roots
+ * overlapping; each lane does the operations of a one-lane loop and stops
+ * where that loop would, so every n gives the same bits. */
+static void tr_start_lanes(int n, const double *restrict c, const double *restrict t1,
+                           const double *restrict N, const double *restrict mu2,
+                           const double *restrict mu_z, double *restrict C0)
+{
+    _Alignas(64) double lam[HS_TR_START_LANES], act[HS_TR_START_LANES], ok[HS_TR_START_LANES];
+    /* the exact hover root of 2 lam |lam| = c (N - lam t1), as C */
+    for (int l = 0; l < n; ++l) {
+        const double cn = c[l] * t1[l];
+        const double l0 = (-cn + sqrt(cn * cn + 8.0 * c[l] * fabs(N[l]))) / 4.0;
+        C0[l] = N[l] > 0.0 ? 2.0 * l0 * l0 : -2.0 * l0 * l0;
+        lam[l] = N[l] > 0.0 ? l0 : -l0;
+        act[l] = 1.0;
+        ok[l] = 1.0;
+    }
+    /* then momentum theory at the rotor's own flow, 2 lam V = c (N - lam t1),
+     * V = |(mu, lam + mu_climb)| (mu_climb = -mu_z), by Newton steps from the
+     * hover root: Johnson's inflow is momentum theory outside the vortex-ring
+     * state, where this start leaves little to do; kept only while the slope
+     * stays positive (a fold in descent: the hover start) */
+    for (int i = 0; i < 5; ++i) {
+        double any = 0.0;
+        for (int l = 0; l < n; ++l) {
+            const double lv = lam[l], u = lv - mu_z[l], V = sqrt(mu2[l] + u * u);
+            const double g = 2.0 * lv * V - c[l] * (N[l] - lv * t1[l]);
+            const double Vs = V > 0.0 ? V : 1.0, dv = 2.0 * lv * u / Vs;
+            const double dg = 2.0 * V + (V > 0.0 ? dv : 0.0) + c[l] * t1[l];
+            const int okn = dg > 0.0 && fabs(g) <= DBL_MAX;
+            const double step = g / (okn ? dg : 1.0), lnew = lv - step;
             /* quadratic convergence: a step below 1e-6 leaves an error of order
              * its square, 1e-12 of lambda, far below the solve's tolerance */
-            if (fabs(step) <= 1e-6 * fabs(l)) break;
+            const int conv = fabs(step) <= 1e-6 * fabs(lnew);
+            const int a = act[l] != 0.0;
+            ok[l] = (a && !okn) ? 0.0 : ok[l];
+            lam[l] = (a && okn) ? lnew : lv;
+            act[l] = (a && okn && !conv) ? 1.0 : 0.0;
+            any = act[l] != 0.0 ? 1.0 : any;
         }
-        if (ok && isfinite(l)) s->C = s->c * (s->N - l * t1);
-        if (!(s->C > s->lo && s->C < s->hi)) s->C = 0.5 * (s->lo + s->hi);
+        if (any == 0.0) break;
     }
-    s->it = 1;
-    tr_request(s, TR_ITER, s->C);
-    return s->status = HS_OK;
+    for (int l = 0; l < n; ++l) {
+        const double Cm = c[l] * (N[l] - lam[l] * t1[l]);
+        C0[l] = (ok[l] != 0.0 && fabs(lam[l]) <= DBL_MAX) ? Cm : C0[l];
+    }
+}
+
+void hs_tail_rotor_starts(int n, hs_tr_solve_t *const *s)
+{
+    for (int i0 = 0; i0 < n;) {
+        double c[HS_TR_START_LANES], t1[HS_TR_START_LANES], N[HS_TR_START_LANES];
+        double mu2[HS_TR_START_LANES], mu_z[HS_TR_START_LANES], C0[HS_TR_START_LANES];
+        hs_tr_solve_t *who[HS_TR_START_LANES];
+        int nq = 0;
+        for (; i0 < n && nq < HS_TR_START_LANES; ++i0) {
+            hs_tr_solve_t *si = s[i0];
+            if (!si->wants_start) continue;
+            c[nq] = si->c;
+            t1[nq] = si->t1;
+            N[nq] = si->N;
+            mu2[nq] = si->mu2;
+            mu_z[nq] = si->mu_z;
+            who[nq++] = si;
+        }
+        if (nq > 0) tr_start_lanes(nq, c, t1, N, mu2, mu_z, C0);
+        for (int j = 0; j < nq; ++j) {
+            hs_tr_solve_t *sj = who[j];
+            sj->wants_start = 0;
+            sj->C = C0[j];
+            if (!(sj->C > sj->lo && sj->C < sj->hi)) sj->C = 0.5 * (sj->lo + sj->hi);
+            sj->it = 1;
+            tr_request(sj, TR_ITER, sj->C);
+        }
+    }
 }
 
 int hs_tail_rotor_end(const hs_params_t *p, const hs_tr_solve_t *s, hs_tail_rotor_out_t *out)
 {
     if (s->final) return s->status;   /* out was filled by hs_tail_rotor_begin */
+    if (s->wants_start) {             /* never started: hs_tail_rotor_start not called */
+        zero_out(out);
+        return HS_EINVAL;
+    }
     const double a = s->a, sigma = s->sigma, B = s->B, A = s->A, R = s->R, G = s->G;
     const double lam = s->lam;
     const double r[3] = {p->x_TR, p->y_TR, p->z_TR};
@@ -340,6 +399,8 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
     const int st = hs_tail_rotor_begin(p, Omega_MR, V_air_b, omega_b, theta_TR, max_iter, tol,
                                        &s, out);
     if (s.final) return st;
+    hs_tr_solve_t *sp = &s;
+    hs_tail_rotor_starts(1, &sp);
     /* induced inflow of thrust coefficient C: Johnson's empirical model (inflow.h),
      * whose "climb" velocity is the hub's motion along the thrust, -mu_z */
     while (s.pending != TR_DONE)

@@ -162,16 +162,26 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
                      const double omega_b[3], double theta_TR, int max_iter, double tol,
                      hs_tail_rotor_out_t *out);
 
-/* The same computation in three steps, so that a caller can evaluate the
- * induced inflow of many tail rotors together (the batch's vector path):
+/* The same computation in steps, so that a caller can evaluate the starts
+ * and the induced inflow of many tail rotors together (the batch's vector
+ * path):
  *   st = hs_tail_rotor_begin(..., &s, out);       checks and set-up
+ *   hs_tail_rotor_starts(1, &sp);                  the start (sp = &s)
  *   while (s.pending)                              one lambda_i a step:
  *       hs_tail_rotor_advance(&s, hs_inflow_lambda_emp(s.mu_xy, -s.mu_z, s.C_req));
  *   st = hs_tail_rotor_end(p, &s, out);            the loads
  * (when s.final is set after begin, out is already the result and st its
- * status; end then returns that status and leaves out alone).  This is
- * hs_tail_rotor_ex: the same arithmetic, the same bits. */
+ * status; end then returns that status and leaves out alone; a solve that
+ * wanted its start and never got it ends in HS_EINVAL).  This is
+ * hs_tail_rotor_ex: the same arithmetic, the same bits.
+ * hs_tail_rotor_starts: the starts of those of s[0..n) that want one
+ * (s[i]->wants_start), HS_TR_START_LANES at a time: momentum theory at the
+ * rotor's own flow, 2 lambda V = c (N - lambda t1), V = |(mu, lambda - mu_z)|,
+ * by Newton steps from the exact hover root (the start where a step fails),
+ * the same bits whatever n. */
+#define HS_TR_START_LANES 16
 typedef struct hs_tr_solve {
+    int wants_start;   /* 1 after begin until hs_tail_rotor_start */
     int pending;       /* nonzero while the solve waits for lambda_i at C_req */
     double C_req;      /* thrust coefficient of the requested evaluation */
     double mu_xy, mu_z;   /* its arguments: hs_inflow_lambda_emp(mu_xy, -mu_z, C_req) */
@@ -188,6 +198,7 @@ typedef struct hs_tr_solve {
 int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
                         const double omega_b[3], double theta_TR, int max_iter, double tol,
                         hs_tr_solve_t *s, hs_tail_rotor_out_t *out);
+void hs_tail_rotor_starts(int n, hs_tr_solve_t *const *s);
 void hs_tail_rotor_advance(hs_tr_solve_t *s, double lambda_i);
 int hs_tail_rotor_end(const hs_params_t *p, const hs_tr_solve_t *s, hs_tail_rotor_out_t *out);
 

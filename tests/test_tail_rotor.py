@@ -44,6 +44,8 @@ MAX_ITER = 50          # HS_TR_MAX_ITER
 
 HARNESS = r"""
 #include <stddef.h>
+#include <stdlib.h>
+#include "inflow.h"
 #include "tail_rotor.h"
 size_t t_params_size(void) { return sizeof(hs_params_t); }
 /* one row of NOUT doubles per case */
@@ -62,6 +64,34 @@ void t_batch(const hs_params_t *p, long n, const double *Om, const double *V,
         q[10] = r.lambda_TR; q[11] = r.mu_xy; q[12] = r.mu_z; q[13] = r.Omega_TR;
         q[14] = r.theta_eff; q[15] = r.iterations; q[16] = r.converged; q[17] = st;
     }
+}
+/* the same cases through the steps (tail_rotor.h), every start in one
+ * hs_tail_rotor_starts call (HS_TR_START_LANES at a time); no_start: the
+ * starts skipped, each solve ended as it is */
+void t_batch_steps(const hs_params_t *p, long n, const double *Om, const double *V,
+                   const double *w, const double *th, int no_start, double *o)
+{
+    hs_tr_solve_t *s = malloc((size_t)n * sizeof *s);
+    hs_tr_solve_t **sp = calloc((size_t)n, sizeof *sp);
+    hs_tail_rotor_out_t *r = malloc((size_t)n * sizeof *r);
+    int *st = malloc((size_t)n * sizeof *st);
+    for (long i = 0; i < n; ++i) {
+        st[i] = hs_tail_rotor_begin(p, Om[i], V + 3 * i, w + 3 * i, th[i], HS_TR_MAX_ITER,
+                                    HS_TR_TOL, &s[i], &r[i]);
+        sp[i] = &s[i];
+    }
+    if (!no_start) hs_tail_rotor_starts((int)n, sp);
+    for (long i = 0; i < n; ++i) {
+        while (s[i].pending)
+            hs_tail_rotor_advance(&s[i], hs_inflow_lambda_emp(s[i].mu_xy, -s[i].mu_z, s[i].C_req));
+        st[i] = hs_tail_rotor_end(p, &s[i], &r[i]);
+        double *q = o + NOUT * i;
+        for (int k = 0; k < 3; ++k) { q[k] = r[i].F_b[k]; q[3 + k] = r[i].M_b[k]; }
+        q[6] = r[i].thrust; q[7] = r[i].torque; q[8] = r[i].power; q[9] = r[i].lambda_dw;
+        q[10] = r[i].lambda_TR; q[11] = r[i].mu_xy; q[12] = r[i].mu_z; q[13] = r[i].Omega_TR;
+        q[14] = r[i].theta_eff; q[15] = r[i].iterations; q[16] = r[i].converged; q[17] = st[i];
+    }
+    free(s); free(sp); free(r); free(st);
 }
 """
 NOUT = 18
@@ -96,6 +126,8 @@ def lib(tmp_path_factory):
     L.t_batch.argtypes = [ctypes.c_void_p, ctypes.c_long, dp, dp, dp, dp, ctypes.c_int,
                           ctypes.c_double, dp]
     L.t_batch.restype = None
+    L.t_batch_steps.argtypes = [ctypes.c_void_p, ctypes.c_long, dp, dp, dp, dp, ctypes.c_int, dp]
+    L.t_batch_steps.restype = None
     L.hs_tail_rotor.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_void_p,
                                 ctypes.c_void_p, ctypes.c_double, ctypes.c_void_p]
     L.hs_tail_rotor.restype = ctypes.c_int
@@ -299,6 +331,39 @@ def test_dense_grid_converges_and_is_finite(lib, gamma):
     # start is Johnson's root to the tolerance (one evaluation; measured: 95.8 % of
     # the grid, mean 1.22, at most 13)
     assert np.median(r["iterations"]) == 1 and np.mean(r["iterations"]) < 1.5
+
+
+def test_steps_with_the_starts_together_equal_the_single_call_bit_for_bit(lib):
+    """The batch's path (tail_rotor.h): hs_tail_rotor_begin for every case, the
+    momentum-theory starts of all of them in one hs_tail_rotor_starts call (16
+    lanes at a time, their Newton steps together, each lane stopping where the
+    one-case loop stops), then each solve: the same bits as hs_tail_rotor case by
+    case, on the grid's first 4000 cases (hover, reverse and oblique flow, the
+    vortex-ring state), with yaw rates and a stopped rotor mixed in.  A solve
+    whose start was never given ends in HS_EINVAL, not in a silent result."""
+    P = Params(lib)
+    V, th = _grid_cases(P)
+    V, th = np.ascontiguousarray(V[:4000]), np.ascontiguousarray(th[:4000])
+    n = V.shape[0]
+    rng = np.random.default_rng(7)
+    w = np.ascontiguousarray(rng.uniform(-3.0, 3.0, (n, 3)))
+    Om = np.full(n, P["Omega_nom"])
+    Om[::97] = 0.0   # stopped rotor: no solve (final after begin)
+    one = run(lib, P, V, w=w, theta=th, Om=Om)
+    dp = ctypes.POINTER(ctypes.c_double)
+    for no_start in (0, 1):
+        out = np.zeros((n, NOUT))
+        lib.t_batch_steps(P.buf, n, Om.ctypes.data_as(dp), V.ctypes.data_as(dp),
+                          w.ctypes.data_as(dp), th.ctypes.data_as(dp), no_start,
+                          out.ctypes.data_as(dp))
+        if no_start == 0:
+            for i, k in enumerate(COLS):
+                assert one[k].tobytes() == out[:, i].tobytes(), k
+        else:
+            solved = (Om > 0.0) & (out[:, COLS.index("status")] != HS_OK)
+            assert np.all(out[Om > 0.0, COLS.index("status")] == HS_EINVAL)
+            assert solved.sum() == (Om > 0.0).sum()
+            assert np.all(out[Om == 0.0, COLS.index("status")] == HS_OK)
 
 
 def test_momentum_theory_in_the_normal_working_state(lib):

@@ -262,10 +262,15 @@ MUTATIONS: tuple[Mutation, ...] = (
              T_INFLOW),
     # ---------------------------------------------------------------- tail rotor
     Mutation("tr-start-climb-sign", "csrc/tail_rotor.c",
-             "const double u = l - mu_z, V = sqrt(mu2 + u * u);",
-             "const double u = l + mu_z, V = sqrt(mu2 + u * u);",
+             "const double lv = lam[l], u = lv - mu_z[l], V = sqrt(mu2[l] + u * u);",
+             "const double lv = lam[l], u = lv + mu_z[l], V = sqrt(mu2[l] + u * u);",
              "the inflow solve's momentum-theory start with the climb velocity's sign flipped "
              "(the same root, in more iterations)", T_TR),
+    Mutation("tr-starts-first-lane", "csrc/tail_rotor.c",
+             "        if (any == 0.0) break;",
+             "        if (act[0] == 0.0) break;",
+             "the tail rotors' starts, many together, stop their Newton steps when the first "
+             "lane's has converged (the others' starts then depend on their neighbours)", T_TR),
     Mutation("bk-lag-rate", "csrc/blade_kinematics_lanes.inc",
              "Pd0[i] = Om * dpsi0[i] + zd * dz0[i];",
              "Pd0[i] = Om * dpsi0[i] + bd * dz0[i];",
