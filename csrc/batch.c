@@ -231,12 +231,13 @@ static void batch_stop_workers(hs_batch_t *b)
     b->started = 0;
 }
 
-/* AUTO for a batch: the widest vector kernel from one block of vehicles up;
- * below that a block would run mostly empty lanes, slower than the scalar
- * kernel (bench_batch.py: N = 1 at 0.4-0.7x). */
+/* AUTO for a batch: the widest vector kernel from HS_BATCH_VECTOR_MIN
+ * vehicles (half a block) up; below that a block would run mostly empty
+ * lanes, slower than the scalar kernel (bench_batch.py: N = 1 at 0.4-0.7x;
+ * N = 16 in a block of 32: 1.45x). */
 static int batch_auto_kernel(int n)
 {
-    return n >= HS_LANE_VEHICLES ? hs_kernel_resolve(HS_KERNEL_AUTO) : HS_KERNEL_SCALAR;
+    return n >= HS_BATCH_VECTOR_MIN ? hs_kernel_resolve(HS_KERNEL_AUTO) : HS_KERNEL_SCALAR;
 }
 
 /* Free what hs_batch_create allocated for b (not the pool's arguments), and b. */

@@ -93,7 +93,7 @@ typedef struct hs_fl_lanes {
 /* The row stride of the batch's blocks: HS_LANE_VEHICLES x HS_MAX_BLADES (lanes.h)
  * blades, padded by one cache line so that a lane's entries of consecutive
  * rows spread over the L1 cache's sets */
-#define HS_FL_LANES_CAP 136
+#define HS_FL_LANES_CAP 264
 /* ... and that of one vehicle's blades (HS_MAX_BLADES, main_rotor.c) */
 #define HS_FL_LANES_ONE 8
 

@@ -39,8 +39,7 @@
 
 #define HS_LANES_MAX (HS_LANE_VEHICLES * HS_MAX_BLADES)   /* blades of a block, a multiple of 8 */
 _Static_assert(HS_LANES_MAX <= HS_FL_LANES_CAP, "the flap-lag lanes hold a block's blades");
-_Static_assert(HS_BE_LANES_MAX % 8 == 0 && (HS_MAX_BLADES * HS_BE_STATIONS) % 8 == 0,
-               "blade-element lanes come in whole vectors of 8");
+_Static_assert(HS_BE_LANES_MAX % 8 == 0, "blade-element lanes come in whole vectors of 8");
 
 /* The blade-element lanes: one lane a station of a blade, HS_BE_STATIONS
  * lanes a blade (hs_model_t.be_*: the station of lane l is l mod

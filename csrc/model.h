@@ -17,12 +17,16 @@ typedef struct hs_quadrature {
     double xr[5];               /* (Delta_e + r) / R_rot: radial station for Eq. 65 */
 } hs_quadrature_t;
 
-/* Vehicles evaluated together by the vector path (integrate.c, model.c). */
-#define HS_LANE_VEHICLES 16
+/* Vehicles evaluated together by the vector path (integrate.c, model.c),
+ * HS_BATCH_BLOCK of the public header: 32 gave 8 % more throughput than 16
+ * and the same as 64 (1024 vehicles, one thread, AVX-512: the kernels' fixed
+ * costs a call spread over more vehicles) */
+#define HS_LANE_VEHICLES HS_BATCH_BLOCK
 /* Blade-element stations of a blade: 5 lift and 5 drag (Gauss-Legendre) */
 #define HS_BE_STATIONS 10
-/* Blade-element lanes of a block of vehicles (lanes.h), a multiple of 8 */
-#define HS_BE_LANES_MAX (HS_LANE_VEHICLES * HS_MAX_BLADES * HS_BE_STATIONS)
+/* Blade-element lanes of one vehicle's blades (lanes.h, hs_be_lanes_t: one
+ * lane a station of a blade), a multiple of 8 */
+#define HS_BE_LANES_MAX (HS_MAX_BLADES * HS_BE_STATIONS)
 
 struct hs_model {
     hs_params_t p;      /* validated parameters, read-only after creation */
@@ -39,9 +43,11 @@ struct hs_model {
                               * hs_kernel_resolve(HS_KERNEL_AUTO); every kernel
                               * gives the same bits (lanes.h) */
     /* the blade-element lanes' station constants (lanes.h), lane l's station
-     * l mod HS_BE_STATIONS: span r [m], r/R, cos and sin of the twist, lift
-     * (1) or drag (0), the offset of its table (af.cl or af.cd) from af.cl;
-     * and the quadrature weight [m] (main_rotor.c) */
+     * l mod HS_BE_STATIONS (one vehicle's blades, hs_be_lanes_t; the first
+     * HS_BE_STATIONS are the stations' own, for hs_be_blades_eval): span r
+     * [m], r/R, cos and sin of the twist, lift (1) or drag (0), the offset of
+     * its table (af.cl or af.cd) from af.cl; and the quadrature weight [m]
+     * (main_rotor.c) */
     double be_r[HS_BE_LANES_MAX], be_xr[HS_BE_LANES_MAX];
     double be_ct[HS_BE_LANES_MAX], be_st[HS_BE_LANES_MAX], be_lift[HS_BE_LANES_MAX];
     int32_t be_off[HS_BE_LANES_MAX];

@@ -93,8 +93,8 @@ class Batch:
     kernel : str, optional
         How :meth:`step` evaluates the model (see :attr:`kernel`):
         ``"auto"`` (default) the widest vector kernel this CPU runs, for a
-        batch of 16 vehicles or more (one block; fewer run ``"scalar"``, as
-        a block of mostly empty lanes is slower),
+        batch of 16 vehicles or more (half a block of 32; fewer run
+        ``"scalar"``, as a block of mostly empty lanes is slower),
         ``"avx512"``, ``"avx2"``, ``"baseline"`` (x86-64 SSE2; ``"portable"``
         on other CPUs) or ``"scalar"``.  :func:`available_kernels` lists them.
 

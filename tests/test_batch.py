@@ -3,7 +3,7 @@
 With the scalar kernel every vehicle of a batch is stepped by hs_step, the
 function behind Helicopter.step, so those comparisons are exact (bit for bit):
 any difference would mean the batch mixes vehicles up, uses another integrator
-or lets threads interfere.  The vector kernels evaluate blocks of 16 vehicles
+or lets threads interfere.  The vector kernels evaluate blocks of 32 vehicles
 together with the same lane kernels that the single-vehicle derivative runs on
 its own blades (blade elements, sines and cosines) and lane versions of its
 solves that repeat its operations in its order (the coupled solve, the tail
@@ -24,9 +24,9 @@ from helisim.batch import available_kernels
 
 KERNELS = available_kernels()
 VECTOR_KERNELS = [k for k in KERNELS if k != "scalar"]
-# The block of vehicles the vector path evaluates together (HS_LANE_VEHICLES in
-# csrc/lanes.h): the tests put vehicles on both sides of a block edge.
-BLOCK = 16
+# The block of vehicles the vector path evaluates together (HS_BATCH_BLOCK of
+# the C header): the tests put vehicles on both sides of a block edge.
+BLOCK = hs._core.BATCH_BLOCK
 
 
 @pytest.fixture(scope="module")

@@ -111,10 +111,11 @@ FL_FIELDS = (["A11", "A12", "A21", "A22", "B12", "B21", "F1", "F2"]
 INERTIA_FIELDS = ([f"L0[{i}]" for i in range(6)]
                   + [f"Lacc[{k}][{i}]" for k in range(7) for i in range(6)]
                   + [f"Lb[{i}]" for i in range(6)] + [f"Lz[{i}]" for i in range(6)])
-# blades evaluated together: HS_LANE_VEHICLES x HS_MAX_BLADES (lanes.h) = 128, padded by one
+# blades evaluated together: HS_LANE_VEHICLES x HS_MAX_BLADES (lanes.h) = 256, padded by one
 # cache line so that a lane's entries of consecutive rows spread over the L1 cache's sets (a
-# 1 KiB row stride puts all 120 rows into 4 of its 64 sets; measured 7 % more batch throughput)
-FL_LANES_CAP = 136
+# row stride of a power of two puts all 120 rows into a few of its 64 sets; measured 7 % more
+# batch throughput with 16 vehicles a block)
+FL_LANES_CAP = 264
 FL_LANES_ONE = 8     # one vehicle's blades, a whole AVX-512 vector: HS_MAX_BLADES (helisim.h)
 
 # ------------------------------------------------------------------ symbols

@@ -738,9 +738,9 @@ int hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
  * state entry that made it fail, -1 when none is named).
  * Two paths (hs_batch_set_kernel): with HS_KERNEL_SCALAR each vehicle is
  * advanced by hs_step() itself, so a batch of N gives, bit for bit, what N
- * hs_step() calls give.  The vector kernels (the default for 16 vehicles or
- * more, HS_KERNEL_AUTO) run the same RK4 with the same envelope checks on
- * blocks of 16 vehicles in lock step and evaluate together, vectorised
+ * hs_step() calls give.  The vector kernels (the default for
+ * HS_BATCH_VECTOR_MIN vehicles or more, HS_KERNEL_AUTO) run the same RK4 with
+ * the same envelope checks on blocks of HS_BATCH_BLOCK vehicles in lock step and evaluate together, vectorised
  * across the vehicles, the main rotor's blade-element stations and the
  * sines and cosines of the blades' angles (the lane kernels that hs_step
  * runs on one vehicle's blades), the tail rotors' induced inflow and the
@@ -755,6 +755,13 @@ int hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
  * allocates nor touches global state.  One hs_batch_step() call at a time per
  * batch (different batches may run concurrently, also on one model). */
 typedef struct hs_batch hs_batch_t;
+
+/* The vector kernels' block: vehicles evaluated together; and the batch size
+ * from which HS_KERNEL_AUTO picks them (a block at least half full: below
+ * that the mostly empty lanes cost more than the scalar path; measured,
+ * README "Performance"). */
+#define HS_BATCH_BLOCK 32
+#define HS_BATCH_VECTOR_MIN 16
 
 /* Create a batch of n >= 1 vehicles on model m (which must outlive it) with
  * `threads` worker threads in all (threads <= 0: the number of online

@@ -2135,6 +2135,8 @@ static int core_exec(PyObject *m)
     if (add_steal(m, "BLADE_STATE_NAMES", bl) < 0) return -1;
     PyObject *cn = Py_BuildValue("(ssss)", CONTROL_NAMES[0], CONTROL_NAMES[1], CONTROL_NAMES[2], CONTROL_NAMES[3]);
     if (add_steal(m, "CONTROL_NAMES", cn) < 0) return -1;
+    if (add_int(m, "BATCH_BLOCK", HS_BATCH_BLOCK) < 0
+        || add_int(m, "BATCH_VECTOR_MIN", HS_BATCH_VECTOR_MIN) < 0) return -1;
     if (add_int(m, "COMP_ROTOR_DYNAMICS", HS_COMP_ROTOR_DYNAMICS) < 0
         || add_int(m, "COMP_ROTOR_AERO", HS_COMP_ROTOR_AERO) < 0
         || add_int(m, "COMP_ROTOR_LOADS", HS_COMP_ROTOR_LOADS) < 0

@@ -154,8 +154,8 @@ int main(void)
         hs_batch_t *b = NULL;
         CHECK(hs_batch_create(m, NV, thread_counts[c], &b) == HS_OK && b != NULL, "create");
         if (b == NULL) continue;
-        CHECK(hs_batch_kernel(b) == (NV >= 16 ? kernels[nk - 1] : HS_KERNEL_SCALAR),
-              "a new batch: auto (the widest kernel from 16 vehicles up)");
+        CHECK(hs_batch_kernel(b) == (NV >= HS_BATCH_VECTOR_MIN ? kernels[nk - 1] : HS_KERNEL_SCALAR),
+              "a new batch: auto (the widest kernel from HS_BATCH_VECTOR_MIN vehicles up)");
         CHECK(hs_batch_set_kernel(b, kernel) == HS_OK && hs_batch_kernel(b) == kernel, "set kernel");
         CHECK(hs_batch_n(b) == NV && hs_batch_nx(b) == nx, "sizes");
         CHECK(hs_batch_threads(b) == thread_counts[c], "thread count kept");

@@ -461,8 +461,7 @@ int main(void)
          * hs_be_loads_eval): the same bits, every kernel, 40 blades and 37
          * (padding lanes), air speeds from 3 cm/s to 300 m/s (Reynolds numbers
          * below, inside and above the table), every angle-of-attack quadrant */
-        enum { NBS = NB * HS_BE_STATIONS };
-        static _Alignas(64) double bb_store[HS_BE_NARRAYS * NBS];
+        static _Alignas(64) double bb_store[HS_BE_NARRAYS * HS_BE_LANES_MAX];
         static double bb_air[NB][4], bb_inf[NB][3];
         for (int l = 0; l < NB; ++l) {
             const double sc = pow(10.0, 4.0 * uniform() - 1.5);
@@ -483,19 +482,25 @@ int main(void)
                     for (int a = 0; a < 4; ++a) rows[(size_t)(HS_BL_AIR + a) * ld + (size_t)l] = bb_air[l][a];
                     for (int a = 0; a < 3; ++a) rows[(size_t)(HS_BL_INFLOW + a) * ld + (size_t)l] = bb_inf[l][a];
                 }
-                hs_be_lanes_t L;
-                hs_be_lanes_bind(&L, bb_store, NBS);
-                for (int l = 0; l < nn; ++l) {
-                    const double in[9] = {bb_air[l][0], bb_air[l][1], bb_air[l][2], bb_air[l][3],
-                                          bk_ref[l][6], bk_ref[l][8], bb_inf[l][0], bb_inf[l][1],
-                                          bb_inf[l][2]};
-                    double *a[9] = {L.U0x, L.U0z, L.U1x, L.U1z, L.Uzx, L.Uzz, L.ORv, L.lam0, L.lam1};
-                    for (int st = 0; st < HS_BE_STATIONS; ++st)
-                        for (int i = 0; i < 9; ++i) a[i][l * HS_BE_STATIONS + st] = in[i];
+                /* the reference: HS_MAX_BLADES blades at a time (one vehicle's at most) */
+                for (int g0 = 0; g0 < nn; g0 += HS_MAX_BLADES) {
+                    const int ng = nn - g0 < HS_MAX_BLADES ? nn - g0 : HS_MAX_BLADES;
+                    hs_be_lanes_t L;
+                    hs_be_lanes_bind(&L, bb_store, HS_BE_LANES_MAX);
+                    for (int b = 0; b < ng; ++b) {
+                        const int l = g0 + b;
+                        const double in[9] = {bb_air[l][0], bb_air[l][1], bb_air[l][2],
+                                              bb_air[l][3], bk_ref[l][6], bk_ref[l][8],
+                                              bb_inf[l][0], bb_inf[l][1], bb_inf[l][2]};
+                        double *a[9] = {L.U0x, L.U0z, L.U1x, L.U1z, L.Uzx, L.Uzz, L.ORv, L.lam0,
+                                        L.lam1};
+                        for (int st = 0; st < HS_BE_STATIONS; ++st)
+                            for (int i = 0; i < 9; ++i) a[i][b * HS_BE_STATIONS + st] = in[i];
+                    }
+                    L.n = ng * HS_BE_STATIONS;
+                    hs_be_lanes_eval(lm, kernels[kk], &L);
+                    hs_be_loads_eval(lm, kernels[kk], rows, ld, (size_t)g0, 1, ng, L.fx, L.fz);
                 }
-                L.n = nn * HS_BE_STATIONS;
-                hs_be_lanes_eval(lm, kernels[kk], &L);
-                hs_be_loads_eval(lm, kernels[kk], rows, ld, 0, 1, nn, L.fx, L.fz);
                 static double bb_ref[NB][10];
                 for (int l = 0; l < nn; ++l)
                     for (int r = 0; r < 10; ++r) bb_ref[l][r] = rows[(size_t)(HS_BL_AERO + r) * ld + (size_t)l];
