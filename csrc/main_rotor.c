@@ -128,7 +128,7 @@ static double blade_pitch(const hs_params_t *p, const double *u, double psi, dou
 
 double hs_blade_azimuth(const hs_model_t *m, const double *x, int k)
 {
-    return x[HS_PSI_ROTOR] + 2.0 * PI * (double)k / (double)m->p.N_b;
+    return x[HS_PSI_ROTOR] + m->psi_blade[k];
 }
 
 void hs_blade_angles(const hs_model_t *m, const double *x, const double controls[HS_NU], int k,
@@ -161,22 +161,35 @@ void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *
     double *const rows = w[0]->rows;
     const size_t ld = w[0]->ld;
     /* the flap-lag inputs (accelerations zero: the unknowns of the coupled
-     * solve, entering through the generated coefficients), the wind */
+     * solve, entering through the generated coefficients), the wind: the
+     * rows that are the same for every blade of the model (its constants,
+     * the hub, the zero accelerations) row by row over all the lanes, the
+     * others blade by blade */
+    {
+        const double *rH = w[0]->env.r_H;   /* C_shaft r_H: the model's */
+        const double same[17] = {p->e_P, p->e_L, p->e_F, p->M_bl, m->d.C0, m->d.I_beta,
+                                 (double)p->Gamma, rH[0], rH[1], rH[2],
+                                 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        for (int i = 0; i < 17; ++i) {
+            double *restrict row = rows + (size_t)(i < 10 ? i : 13 + i) * ld;
+            const double val = same[i];
+            for (int l = 0; l < nl; ++l) row[l] = val;
+        }
+    }
     for (int v = 0; v < nv; ++v) {
         const hs_rotor_work_t *wv = w[v];
         const hs_rotor_env_t *env = &wv->env;
         const double *xv = x[v];
         for (int k = 0; k < nb; ++k) {
             const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
-            const double in[30] = {p->e_P, p->e_L, p->e_F, p->M_bl, m->d.C0, m->d.I_beta,
-                                   (double)p->Gamma, env->r_H[0], env->r_H[1], env->r_H[2],
-                                   hs_blade_azimuth(m, xv, k), 0.0, 0.0, 0.0,   /* angles below */
+            const double in[13] = {hs_blade_azimuth(m, xv, k),   /* row 10; angles below */
                                    xv[o + HS_BL_BETA_DOT], xv[o + HS_BL_ZETA_DOT],
                                    env->V_b[0], env->V_b[1], env->V_b[2],
                                    env->omega[0], env->omega[1], env->omega[2], env->Omega,
-                                   0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-            for (int r = 0; r < 30; ++r) BR(wv, r, k) = in[r];
-            for (int i = 0; i < 3; ++i) BR(wv, HS_BL_WIND + i, k) = env->wind_HB[i];
+                                   env->wind_HB[0], env->wind_HB[1], env->wind_HB[2]};
+            BR(wv, 10, k) = in[0];
+            for (int r = 14; r < 23; ++r) BR(wv, r, k) = in[r - 13];
+            for (int i = 0; i < 3; ++i) BR(wv, HS_BL_WIND + i, k) = in[10 + i];
         }
     }
     /* the sines and cosines: of the azimuth, then of the pitch (which takes
@@ -223,6 +236,8 @@ enum { KIN_T = 0, KIN_P0 = 9, KIN_P1 = 12, KIN_DBETA1 = 27, KIN_DZETA0 = 30, KIN
 void hs_main_rotor_init(hs_model_t *m)
 {
     m->be_kernel = hs_kernel_resolve(HS_KERNEL_AUTO);
+    for (int k = 0; k < HS_MAX_BLADES; ++k)
+        m->psi_blade[k] = 2.0 * PI * (double)k / (double)m->p.N_b;
     const double c = cos(m->p.gamma_s), s = sin(m->p.gamma_s);
     const double C[9] = {c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c};
     memcpy(m->C_shaft, C, sizeof C);

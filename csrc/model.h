@@ -4,9 +4,8 @@
 
 #include "helisim.h"
 
-#include <float.h>
-#include <math.h>
 #include <stdint.h>
+#include <string.h>
 #include "empennage.h"
 #include "ground.h"
 
@@ -39,6 +38,7 @@ struct hs_model {
     double C_shaft[9];       /* body axes -> F_HB, Ry(gamma_s) (main_rotor.c) */
     double c_body_HB[3];     /* d.c_body in F_HB: C_shaft c_body (main_rotor.c) */
     double I_body_HB[9];     /* d.inertia_body in F_HB: C_shaft I C_shaft^T */
+    double psi_blade[HS_MAX_BLADES];   /* blade k's azimuth from blade 0's, 2 pi k / N_b */
     int be_kernel;           /* the lanes kernel of one vehicle's blade elements:
                               * hs_kernel_resolve(HS_KERNEL_AUTO); every kernel
                               * gives the same bits (lanes.h) */
@@ -60,13 +60,20 @@ struct hs_model {
     hs_ground_params_t ground;   /* skid contact */
 };
 
-/* 1 if v[0..n) are all finite, else 0: without an early exit, so that the
- * compiler vectorises it (the checks run on every state and derivative). */
+/* 1 if v[0..n) are all finite, else 0 (the checks run on every state and
+ * derivative): on the bits, without an early exit or a compare, so that the
+ * compiler vectorises it (SSE2 included): a double is infinite or NaN when
+ * its exponent field is all ones, and exactly then adding 1 to that field
+ * carries into the sign bit. */
 static inline int hs_all_finite(const double *v, int n)
 {
-    int ok = 1;
-    for (int i = 0; i < n; ++i) ok &= fabs(v[i]) <= DBL_MAX;   /* NaN: false */
-    return ok;
+    uint64_t carry = 0;
+    for (int i = 0; i < n; ++i) {
+        uint64_t u;
+        memcpy(&u, v + i, sizeof u);
+        carry |= (u & UINT64_C(0x7FF0000000000000)) + UINT64_C(0x0010000000000000);
+    }
+    return (carry >> 63) == 0;
 }
 
 /* hs_derivative and hs_loads in one call (loads may be NULL). */
