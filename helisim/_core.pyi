@@ -177,6 +177,10 @@ def available_kernels() -> list[str]: ...
 FIXED_STATE_NAMES: Final[tuple[str, ...]]
 BLADE_STATE_NAMES: Final[tuple[str, ...]]
 CONTROL_NAMES: Final[tuple[str, ...]]
+#: Vehicles the vector kernels evaluate together (C HS_BATCH_BLOCK), and the
+#: batch size from which ``kernel="auto"`` picks them (HS_BATCH_VECTOR_MIN).
+BATCH_BLOCK: Final[int]
+BATCH_VECTOR_MIN: Final[int]
 COMP_ROTOR_DYNAMICS: Final[int]
 COMP_ROTOR_AERO: Final[int]
 COMP_ROTOR_LOADS: Final[int]
