@@ -514,9 +514,11 @@ double hs_inflow_lambda_emp(double mu, double mu_z, double C_T)
     return C_T / (2.0 * hs_inflow_vt_eff(mu, mu_z, C_T));
 }
 
-int hs_inflow_pp_rhs(const double lambda[3], double mu, double mu_z,
-                     double C_T, double C_L, double C_M, double k_ge,
-                     int vt_model, double dlam_dtau[3])
+/* hs_inflow_pp_rhs with V_T,eff given (vt_given: the Johnson models' VT =
+ * hs_inflow_vt_eff(|mu|, mu_z, C_T), computed by the caller) or not */
+static int pp_rhs(const double lambda[3], double mu, double mu_z, double C_T, double C_L,
+                  double C_M, double k_ge, int vt_model, int vt_given, double vt,
+                  double dlam_dtau[3])
 {
     if (dlam_dtau == NULL)
         return HS_EINVAL;
@@ -555,7 +557,7 @@ int hs_inflow_pp_rhs(const double lambda[3], double mu, double mu_z,
         VM = hs_inflow_vm(m, lam, l0, VT);
         f0 = C_T - (VT / k_ge) * y0;         /* G_eff = 1 / k_ge, paper Eq. 64 */
     } else {
-        VT = hs_inflow_vt_eff(m, mu_z, C_T);
+        VT = vt_given ? vt : hs_inflow_vt_eff(m, mu_z, C_T);
         VM = hs_inflow_vm(m, lam, l0, VT);
         if (vt_model == HS_INFLOW_VT_JOHNSON)
             f0 = C_T - (VT / k_ge) * y0;
@@ -576,6 +578,13 @@ int hs_inflow_pp_rhs(const double lambda[3], double mu, double mu_z,
     dlam_dtau[1] = r1;
     dlam_dtau[2] = r2;
     return HS_OK;
+}
+
+int hs_inflow_pp_rhs(const double lambda[3], double mu, double mu_z,
+                     double C_T, double C_L, double C_M, double k_ge,
+                     int vt_model, double dlam_dtau[3])
+{
+    return pp_rhs(lambda, mu, mu_z, C_T, C_L, C_M, k_ge, vt_model, 0, 0.0, dlam_dtau);
 }
 
 /*
@@ -656,7 +665,7 @@ double hs_inflow_ground_effect(double z_over_R, double V_over_vi)
 /* ============================================ dynamic inflow of the rotor */
 int hs_inflow_dynamic_rates(const double lam_hub[3], double mu_x, double mu_y, double mu_z,
                             double C_T, double Cs_hub, double Cc_hub, int Gamma, double k_ge,
-                            double Omega, double dlam_hub_dt[3])
+                            double Omega, double V_T, double dlam_hub_dt[3])
 {
     if (lam_hub == NULL || dlam_hub_dt == NULL) return HS_EINVAL;
     /* states and loading harmonics into TPP wind axes (the rotations of
@@ -669,7 +678,7 @@ int hs_inflow_dynamic_rates(const double lam_hub[3], double mu_x, double mu_y, d
     /* forcing (C_T, -C_L, -C_M) with -C_L = Cs_w, -C_M = Cc_w (see the header) */
     const double mu = sqrt(mu_x * mu_x + mu_y * mu_y);
     double d[3];
-    int st = hs_inflow_pp_rhs(lam_w, mu, mu_z, C_T, -Cs_w, -Cc_w, k_ge, HS_INFLOW_VT_JOHNSON_MF, d);
+    int st = pp_rhs(lam_w, mu, mu_z, C_T, -Cs_w, -Cc_w, k_ge, HS_INFLOW_VT_JOHNSON_MF, 1, V_T, d);
     if (st != HS_OK) return st;
     /* back to hub axes; d/dt = Omega d/dtau (paper Eq. 62) */
     const double ds = d[1] * c0 + d[2] * s0, dc = d[2] * c0 - d[1] * s0;

@@ -207,10 +207,12 @@ double hs_inflow_ground_effect(double z_over_R, double V_over_vi);
  * is neglected.  (mu_x, mu_y): in-plane hub velocity relative to the air over
  * Omega R (hub axes); mu_z: climb positive; C_T and the first-harmonic loading
  * moments Cs_hub = sum (r/R) sin(psi) dC_T, Cc_hub = sum (r/R) cos(psi) dC_T in hub
- * azimuth (instantaneous, from the blades); k_ge: hs_inflow_ground_effect. */
+ * azimuth (instantaneous, from the blades); k_ge: hs_inflow_ground_effect;
+ * V_T = hs_inflow_vt_eff(sqrt(mu_x^2 + mu_y^2), mu_z, C_T), the caller's (which
+ * evaluates many rotors' together: hs_vt_eff_lanes, hs_main_rotor_vt). */
 int hs_inflow_dynamic_rates(const double lam_hub[3], double mu_x, double mu_y, double mu_z,
                             double C_T, double Cs_hub, double Cc_hub, int Gamma, double k_ge,
-                            double Omega, double dlam_hub_dt[3]);
+                            double Omega, double V_T, double dlam_hub_dt[3]);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,5 @@
-/* inflow_lanes.inc - hs_inflow_lambda_emp for many arguments at once, the
+/* inflow_lanes.inc - hs_inflow_vt_eff and hs_inflow_lambda_emp for many
+ * arguments at once (the main rotors' and the tail rotors' induced inflow), the
  * body included by lanes.c once per instruction set with
  *   HS_KATTR  the function attribute (a target() attribute, or empty)
  *   HS_KSUF   the suffix of this variant's function names
@@ -18,8 +19,8 @@
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
 #define HS_KFN(f) HS_KCAT(f, HS_KSUF)
 
-static HS_KATTR void HS_KFN(lambda_emp_lanes)(int n, const double *mu, const double *mu_z,
-                                              const double *C, double *lam)
+static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double *mu_z,
+                                          const double *C, double *vtout)
 {
     /* flags combined with & and |, values chosen with selects: the loops have
      * no branch and vectorise */
@@ -138,13 +139,19 @@ static HS_KATTR void HS_KFN(lambda_emp_lanes)(int n, const double *mu, const dou
         /* lanes still iterating after 200 steps: mt_root returns x */
         for (int l = 0; l < n; ++l) v[l] = act[l] != 0.0 ? x[l] : v[l];
     }
-    for (int l = 0; l < n; ++l) {
-        /* hs_inflow_vt_eff: lh / J floored; hs_inflow_lambda_emp: C / (2 V_T,eff) */
-        const double vt = fmax(lh[l] / v[l], HS_INFLOW_V_MIN);
-        lam[l] = C[l] / (2.0 * vt);
-    }
+    for (int l = 0; l < n; ++l)   /* hs_inflow_vt_eff: lh / J floored */
+        vtout[l] = fmax(lh[l] / v[l], HS_INFLOW_V_MIN);
     for (int l = 0; l < n; ++l)
-        if (!fast[l]) lam[l] = hs_inflow_lambda_emp(mu[l], mu_z[l], C[l]);
+        if (!fast[l]) vtout[l] = hs_inflow_vt_eff(mu[l], mu_z[l], C[l]);
+}
+
+/* hs_inflow_lambda_emp: C / (2 V_T,eff) */
+static HS_KATTR void HS_KFN(lambda_emp_lanes)(int n, const double *mu, const double *mu_z,
+                                              const double *C, double *lam)
+{
+    if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;
+    HS_KFN(vt_eff_lanes)(n, mu, mu_z, C, lam);
+    for (int l = 0; l < n; ++l) lam[l] = C[l] / (2.0 * lam[l]);
 }
 
 #undef HS_KFN

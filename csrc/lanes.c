@@ -192,6 +192,25 @@ void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z
     }
 }
 
+void hs_vt_eff_lanes(int kernel, int n, const double *mu, const double *mu_z, const double *C,
+                     double *vt)
+{
+    if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;   /* the kernels' scratch */
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        vt_eff_lanes_avx512(n, mu, mu_z, C, vt);
+        return;
+    case HS_KERNEL_AVX2:
+        vt_eff_lanes_avx2(n, mu, mu_z, C, vt);
+        return;
+#endif
+    default:
+        vt_eff_lanes_generic(n, mu, mu_z, C, vt);
+        return;
+    }
+}
+
 void hs_sincos_lanes(int kernel, int n, const double *x, double *s, double *c)
 {
     switch (kernel) {

@@ -88,6 +88,12 @@ void hs_be_lanes_eval(const hs_model_t *m, int kernel, hs_be_lanes_t *L);
 void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z,
                          const double *C, double *lam);
 
+/* vt[l] = hs_inflow_vt_eff(mu[l], mu_z[l], C[l]) for l < n <= HS_LANE_VEHICLES,
+ * bit for bit, with kernel (resolved, not SCALAR): the main rotors'
+ * dynamic inflow (hs_main_rotor_vt). */
+void hs_vt_eff_lanes(int kernel, int n, const double *mu, const double *mu_z, const double *C,
+                     double *vt);
+
 /* s[l], c[l] = sin x[l], cos x[l] for l < n (any n), within 2 ulp of libm
  * (measured; trig_lanes.inc), the same bits with every kernel (resolved, not
  * SCALAR). */

@@ -567,6 +567,34 @@ void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w)
     w->P_req = w->torque * w->env.Omega;
 }
 
+void hs_main_rotor_vt(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *const *w)
+{
+    const hs_params_t *p = &m->p;
+    const unsigned comp = m->opt.components;
+    if (!(comp & HS_COMP_ROTOR_AERO) || m->opt.inflow != HS_INFLOW_DYNAMIC) return;
+    /* the arguments as hs_main_rotor_eval and hs_inflow_dynamic_rates form them */
+    for (int v0 = 0; v0 < nv; v0 += HS_LANE_VEHICLES) {
+        double mu[HS_LANE_VEHICLES], mu_z[HS_LANE_VEHICLES], C[HS_LANE_VEHICLES];
+        double vt[HS_LANE_VEHICLES];
+        hs_rotor_work_t *who[HS_LANE_VEHICLES];
+        int n = 0;
+        for (int v = v0; v < nv && v < v0 + HS_LANE_VEHICLES; ++v) {
+            hs_rotor_work_t *wv = w[v];
+            const double ORv = wv->ORv;
+            wv->vt = NAN;
+            if (!(ORv > 0.0)) continue;
+            const double norm = p->rho * PI * p->R_rot * p->R_rot * ORv * ORv;
+            const double mu_x = wv->Vh[0] / ORv, mu_y = wv->Vh[1] / ORv;
+            mu[n] = sqrt(mu_x * mu_x + mu_y * mu_y);
+            mu_z[n] = wv->mu_z;
+            C[n] = -wv->Fa[2] / norm;
+            who[n++] = wv;
+        }
+        if (n > 0) hs_vt_eff_lanes(kernel, n, mu, mu_z, C, vt);
+        for (int j = 0; j < n; ++j) who[j]->vt = vt[j];
+    }
+}
+
 /* Unknowns of the coupled solve, in this order: the body accelerations
  * (udot, vdot, wdot, pdot, qdot, rdot), the rotor acceleration Omega_dot, then
  * (beta_ddot, zeta_ddot) of each blade. */
@@ -716,7 +744,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             k_ge = hs_inflow_ground_effect(height / p->R_rot, mu / li);
         }
         st = hs_inflow_dynamic_rates(env.lambda, Vh[0] / ORv, Vh[1] / ORv, mu_z, -Fa[2] / norm,
-                                     Ts / norm, Tc / norm, p->Gamma, k_ge, env.Omega,
+                                     Ts / norm, Tc / norm, p->Gamma, k_ge, env.Omega, w->vt,
                                      xdot + HS_LAMBDA_0);
         if (st != HS_OK) return st;
     }

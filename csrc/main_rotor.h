@@ -56,6 +56,7 @@ typedef struct hs_rotor_work {
     double Vh[3];                  /* hub velocity relative to the air, F_HB */
     double ORv, mu, mu_z;          /* Omega R, advance ratio, axial inflow ratio */
     double torque, P_req;          /* aerodynamic torque opposing rotation, power (Eq. 72) */
+    double vt;                     /* the dynamic inflow's V_T,eff (hs_main_rotor_vt) */
     int iters;                     /* quasi-steady inflow iterations */
 } hs_rotor_work_t;
 
@@ -95,6 +96,13 @@ void hs_blade_angles(const hs_model_t *m, const double *x, const double controls
 int hs_main_rotor_aero_on(const hs_model_t *m);
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);
+
+/* After end, before phase 2: the dynamic inflow's total velocity w[v]->vt
+ * (Johnson's V_T,eff of the rotor's thrust and flow, hs_inflow_vt_eff) of nv
+ * rotors, HS_LANE_VEHICLES at a time by hs_vt_eff_lanes with kernel
+ * (resolved, not SCALAR): one vehicle's derivative calls it with nv = 1, the
+ * vector path with its block.  Nothing without dynamic inflow. */
+void hs_main_rotor_vt(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *const *w);
 
 /* The blade lanes' inflow rows (HS_BL_INFLOW: Omega R, lambda_0, lambda_1 of
  * each blade, Eq. 65) from w->env, as hs_main_rotor_inflow leaves them; blade

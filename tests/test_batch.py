@@ -480,7 +480,8 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, monkeypatch, cc, opt):
     """tests/c/test_lanes.c: the vector kernels' own atan2 and log, the only arithmetic
     in which they differ from the scalar path, within a few ulp of libm's; their
     linear solve equal to hs_bordered_solve bit for bit on systems that pivot; their
-    induced inflow (the tail rotors') equal to hs_inflow_lambda_emp bit for bit; the blade
+    induced inflow (the tail rotors') equal to hs_inflow_lambda_emp bit for bit and their
+    V_T,eff (the main rotors' dynamic inflow) to hs_inflow_vt_eff; the blade
     kinematics lanes the same bits at every row stride and with every kernel (at -O2
     GCC 12 fused the rotations' products into FMA instructions in the AVX-512 variant:
     blade_kinematics_lanes.inc), their frame orthonormal; the blade loads lanes likewise;
@@ -504,7 +505,7 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, monkeypatch, cc, opt):
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
-    assert m is not None and int(m.group(1)) == 24 and int(m.group(2)) == 0, proc.stdout
+    assert m is not None and int(m.group(1)) == 25 and int(m.group(2)) == 0, proc.stdout
 
 
 def test_c_batch_program(c_batch_exe):

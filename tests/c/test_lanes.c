@@ -174,7 +174,7 @@ int main(void)
     }
     /* the lanes' induced inflow: mu, mu_z, C drawn so that Johnson's normalised
      * speeds Vx = mu / lambda_h, Vz = mu_z / lambda_h cover every regime */
-    int inflow_same = 1, n_fast = 0, n_other = 0;
+    int inflow_same = 1, vt_same = 1, n_fast = 0, n_other = 0;
     for (int kk = 0; kk < 3; ++kk) {
         if (!hs_kernel_available(kernels[kk])) continue;
         for (int rep = 0; rep < 4000; ++rep) {
@@ -204,10 +204,16 @@ int main(void)
                 const double ref = hs_inflow_lambda_emp(mu[l], mz[l], C[l]);
                 inflow_same &= memcmp(&ref, &lam[l], sizeof ref) == 0;
             }
+            hs_vt_eff_lanes(kernels[kk], n, mu, mz, C, lam);
+            for (int l = 0; l < n; ++l) {
+                const double ref = hs_inflow_vt_eff(mu[l], mz[l], C[l]);
+                vt_same &= memcmp(&ref, &lam[l], sizeof ref) == 0;
+            }
         }
     }
     CHECK(n_fast > 10000 && n_other > 10000, "the inflow cases cover the lanes' and the other regimes");
     CHECK(inflow_same, "lanes' inflow == hs_inflow_lambda_emp bit for bit, every kernel");
+    CHECK(vt_same, "lanes' V_T,eff == hs_inflow_vt_eff bit for bit, every kernel");
     /* the lanes' sine and cosine */
     double worst_sc = 0.0;
     int sc_same_kernels = 1, sc_specials = 1;
