@@ -13,6 +13,8 @@
 #include "flaplag_gen.h"
 #include "inflow.h"
 
+#include <math.h>
+
 static double now(void)
 {
     struct timespec ts;
@@ -201,8 +203,10 @@ int main(int argc, char **argv)
     double lam[3] = {0.03, 0.001, 0.005}, dl[3];
     t0 = now();
     for (long i = 0; i < n; ++i) {
-        hs_inflow_dynamic_rates(lam, 0.05 + 1e-6 * (double)(i & 1023), 0.01, -0.02, 0.0019, 1e-5,
-                                2e-5, -1, 1.0, 141.37, dl);
+        const double mu_x = 0.05 + 1e-6 * (double)(i & 1023), mu_y = 0.01;
+        const double V_T = hs_inflow_vt_eff(sqrt(mu_x * mu_x + mu_y * mu_y), -0.02, 0.0019);
+        hs_inflow_dynamic_rates(lam, mu_x, mu_y, -0.02, 0.0019, 1e-5, 2e-5, -1, 1.0, 141.37, V_T,
+                                dl);
         sink += dl[0];
     }
     const double inflow_ns = 1e9 * (now() - t0) / (double)n;

@@ -21,6 +21,12 @@
 #ifndef HS_LU_LANES_MIN
 #define HS_LU_LANES_MIN 8
 #endif
+/* below this many arguments the inflow lanes call the scalar functions, whose
+ * bits they reproduce (one vehicle's main rotor, the last few tail-rotor
+ * solves of a block) */
+#ifndef HS_INFLOW_LANES_MIN
+#define HS_INFLOW_LANES_MIN 4
+#endif
 
 #include <math.h>
 #include <stdint.h>
@@ -177,6 +183,10 @@ void hs_fl_lanes_eval(int kernel, hs_fl_lanes_t *L)
 void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z,
                          const double *C, double *lam)
 {
+    if (n < HS_INFLOW_LANES_MIN) {
+        for (int l = 0; l < n; ++l) lam[l] = hs_inflow_lambda_emp(mu[l], mu_z[l], C[l]);
+        return;
+    }
     switch (kernel) {
 #if HS_X86_DISPATCH
     case HS_KERNEL_AVX512:
@@ -196,6 +206,10 @@ void hs_vt_eff_lanes(int kernel, int n, const double *mu, const double *mu_z, co
                      double *vt)
 {
     if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;   /* the kernels' scratch */
+    if (n < HS_INFLOW_LANES_MIN) {
+        for (int l = 0; l < n; ++l) vt[l] = hs_inflow_vt_eff(mu[l], mu_z[l], C[l]);
+        return;
+    }
     switch (kernel) {
 #if HS_X86_DISPATCH
     case HS_KERNEL_AVX512:
