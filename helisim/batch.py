@@ -102,13 +102,14 @@ class Batch:
     -----
     Kernels.  ``"scalar"`` steps each vehicle with the single-vehicle RK4, so
     that vehicle ``i`` matches :meth:`helisim.Helicopter.step` bit for bit.
-    The vector kernels run the same RK4 and envelope checks on groups of 16
+    The vector kernels run the same RK4 and envelope checks on groups of 32
     vehicles in lock step, evaluating together in SIMD registers the main
     rotor's blade-element stations of all their blades, the sines and
     cosines of the blades' angles, the blades' flap-lag terms and their
     shares of the coupled linear systems (with the lane kernels that the
     single-vehicle derivative runs on its own blades), the Johnson inflow of
-    the tail rotors' inflow solves and the coupled linear solves (lane
+    the main rotors' dynamic inflow and of the tail rotors' inflow solves,
+    those solves' starts and the coupled linear solves (lane
     versions of the single-vehicle code, its operations in its order): they
     give :meth:`helisim.Helicopter.step`'s results bit for bit too
     (``tests/test_batch.py``), with every instruction set.  On every kernel a vehicle's result is

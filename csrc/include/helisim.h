@@ -804,9 +804,9 @@ int hs_kernel_resolve(int kernel);
 const char *hs_kernel_name(int kernel);
 
 /* Choose the kernel of b's later steps (batches start with AUTO, resolved).
- * For a batch, AUTO is the widest vector kernel when it has at least 16
- * vehicles (one block), else SCALAR (a block would run mostly empty lanes,
- * which is slower).  HS_EINVAL for b NULL or a kernel that is unknown or not
+ * For a batch, AUTO is the widest vector kernel when it has at least
+ * HS_BATCH_VECTOR_MIN vehicles (half a block), else SCALAR (a block would run
+ * mostly empty lanes, which is slower).  HS_EINVAL for b NULL or a kernel that is unknown or not
  * available here. */
 int hs_batch_set_kernel(hs_batch_t *b, int kernel);
 /* The resolved kernel in use (never AUTO). */
@@ -845,8 +845,8 @@ int hs_batch_map(hs_batch_t *b, int count, void (*fn)(void *ctx, int i), void *c
  * receive vehicle i's average and status (a stopped vehicle is skipped and
  * keeps its status).  Vehicle statuses and times are not changed.  With the
  * scalar kernel each vehicle goes through hs_periodic_average itself (bit for
- * bit); with a vector kernel the held-body RK4 of groups of 16 runs on the
- * vector path (the same bits). */
+ * bit); with a vector kernel the held-body RK4 of groups of HS_BATCH_BLOCK
+ * runs on the vector path (the same bits). */
 int hs_batch_periodic_average(hs_batch_t *b, const double *controls, const double *wind_E,
                               const int *engine_failed, int settle_revs, int hold_omega,
                               hs_average_t *avg, int *status);
