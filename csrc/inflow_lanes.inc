@@ -62,7 +62,9 @@ static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double 
         for (int l = 0; l < n; ++l) {
             const double vx = Vx[l], vz = Vz[l];
             double lol = 0.0;
-            double hil = fmax(1.0, 1.0 - vz);
+            /* fmax(1.0, 1.0 - vz) as a select (a call to fmax kept the loop
+             * scalar): the same value, 1.0 for a NaN */
+            double hil = (1.0 - vz) > 1.0 ? 1.0 - vz : 1.0;
             const double disc = vz * vz - 8.0 * vx * vx;
             const int64_t three = (vz < 0.0) & (disc > 0.0);
             const double sq = sqrt(three ? disc : 0.0);
@@ -140,7 +142,7 @@ static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double 
         for (int l = 0; l < n; ++l) v[l] = act[l] != 0.0 ? x[l] : v[l];
     }
     for (int l = 0; l < n; ++l)   /* hs_inflow_vt_eff: lh / J floored */
-        vtout[l] = fmax(lh[l] / v[l], HS_INFLOW_V_MIN);
+        vtout[l] = lh[l] / v[l] > HS_INFLOW_V_MIN ? lh[l] / v[l] : HS_INFLOW_V_MIN;   /* fmax */
     for (int l = 0; l < n; ++l)
         if (!fast[l]) vtout[l] = hs_inflow_vt_eff(mu[l], mu_z[l], C[l]);
 }
