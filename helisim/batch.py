@@ -119,7 +119,7 @@ class Batch:
     Every state starts at zero: set them through :attr:`state` (a writable
     view), :meth:`reset` or :meth:`from_trim`.  Memory: ``nx`` doubles of
     state plus a time, a status and a failing-state index per vehicle
-    (:attr:`bytes_per_vehicle`), plus a scratch of about 400 kB per thread for
+    (:attr:`bytes_per_vehicle`), plus a scratch of about 590 kB per thread for
     the vector kernels.  One :meth:`step` at a time per batch: a call
     from a second Python thread while one runs raises ``RuntimeError``.
     """
