@@ -572,7 +572,7 @@ void hs_main_rotor_vt(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *
     const hs_params_t *p = &m->p;
     const unsigned comp = m->opt.components;
     if (!(comp & HS_COMP_ROTOR_AERO) || m->opt.inflow != HS_INFLOW_DYNAMIC) return;
-    /* the arguments as hs_main_rotor_eval and hs_inflow_dynamic_rates form them */
+    /* the forcing's arguments, for hs_main_rotor_eval too */
     for (int v0 = 0; v0 < nv; v0 += HS_LANE_VEHICLES) {
         double mu[HS_LANE_VEHICLES], mu_z[HS_LANE_VEHICLES], C[HS_LANE_VEHICLES];
         double vt[HS_LANE_VEHICLES];
@@ -583,11 +583,14 @@ void hs_main_rotor_vt(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *
             const double ORv = wv->ORv;
             wv->vt = NAN;
             if (!(ORv > 0.0)) continue;
-            const double norm = p->rho * PI * p->R_rot * p->R_rot * ORv * ORv;
-            const double mu_x = wv->Vh[0] / ORv, mu_y = wv->Vh[1] / ORv;
-            mu[n] = sqrt(mu_x * mu_x + mu_y * mu_y);
+            wv->dyn_norm = p->rho * PI * p->R_rot * p->R_rot * ORv * ORv;
+            wv->dyn_mu_x = wv->Vh[0] / ORv;
+            wv->dyn_mu_y = wv->Vh[1] / ORv;
+            wv->dyn_C_T = -wv->Fa[2] / wv->dyn_norm;
+            /* hs_inflow_dynamic_rates's advance ratio */
+            mu[n] = sqrt(wv->dyn_mu_x * wv->dyn_mu_x + wv->dyn_mu_y * wv->dyn_mu_y);
             mu_z[n] = wv->mu_z;
-            C[n] = -wv->Fa[2] / norm;
+            C[n] = wv->dyn_C_T;
             who[n++] = wv;
         }
         if (n > 0) hs_vt_eff_lanes(kernel, n, mu, mu_z, C, vt);
@@ -712,7 +715,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     const hs_rotor_env_t env = w->env;
     const hs_blade_aero_t *aero = w->aero;
     double (*Qg)[2] = w->Qg;
-    const double *Fa = w->Fa, *Ma_hub = w->Ma_hub, *Vh = w->Vh;
+    const double *Fa = w->Fa, *Ma_hub = w->Ma_hub;
     const double mu = w->mu, mu_z = w->mu_z, ORv = w->ORv;
     const double rH_b[3] = {p->x_H, p->y_H, p->z_H};   /* body axes */
     const double *rH = env.r_H;                          /* F_HB, as everything below */
@@ -729,8 +732,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     int st = HS_OK;
     /* dynamic inflow forced by the instantaneous blade loads (Eq. 62) */
     double k_ge = 1.0;
-    if (aero_on && dyn_inflow && ORv > 0.0) {
-        const double norm = p->rho * PI * p->R_rot * p->R_rot * ORv * ORv;
+    if (aero_on && dyn_inflow && ORv > 0.0) {   /* hs_main_rotor_vt has formed its arguments */
+        const double norm = w->dyn_norm;
         double Ts = 0.0, Tc = 0.0;
         for (int k = 0; k < nb; ++k) {
             Ts += aero[k].T_s;
@@ -743,7 +746,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             const double li = fabs(env.lambda[0]) > 1e-6 ? fabs(env.lambda[0]) : 1e-6;
             k_ge = hs_inflow_ground_effect(height / p->R_rot, mu / li);
         }
-        st = hs_inflow_dynamic_rates(env.lambda, Vh[0] / ORv, Vh[1] / ORv, mu_z, -Fa[2] / norm,
+        st = hs_inflow_dynamic_rates(env.lambda, w->dyn_mu_x, w->dyn_mu_y, mu_z, w->dyn_C_T,
                                      Ts / norm, Tc / norm, p->Gamma, k_ge, env.Omega, w->vt,
                                      xdot + HS_LAMBDA_0);
         if (st != HS_OK) return st;

@@ -56,7 +56,10 @@ typedef struct hs_rotor_work {
     double Vh[3];                  /* hub velocity relative to the air, F_HB */
     double ORv, mu, mu_z;          /* Omega R, advance ratio, axial inflow ratio */
     double torque, P_req;          /* aerodynamic torque opposing rotation, power (Eq. 72) */
-    double vt;                     /* the dynamic inflow's V_T,eff (hs_main_rotor_vt) */
+    /* the dynamic inflow's forcing (hs_main_rotor_vt): in-plane advance ratios
+     * in hub axes, C_T, its normalisation rho pi R^2 (Omega R)^2 [N], and
+     * Johnson's V_T,eff of them */
+    double dyn_mu_x, dyn_mu_y, dyn_C_T, dyn_norm, vt;
     int iters;                     /* quasi-steady inflow iterations */
 } hs_rotor_work_t;
 

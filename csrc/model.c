@@ -418,8 +418,8 @@ struct hs_block_work {
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
  * done, as hs_tail_rotor computes them (bit for bit): each vehicle's inflow
  * solve one step at a time, the solves' starts (hs_tail_rotor_starts) and
- * induced-inflow evaluations (hs_lambda_emp_lanes) of all of them together.  tr_status[v] receives hs_tail_rotor's
- * status. */
+ * induced-inflow evaluations (hs_lambda_emp_lanes) of all of them together.
+ * tr_status[v] receives hs_tail_rotor's status. */
 static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *bw, int nv,
                               const double *const *x, const hs_input_t *const *in,
                               const int *status, const int *done, int *tr_status)
