@@ -1,5 +1,5 @@
-/* inflow_lanes.inc - hs_inflow_vt_eff and hs_inflow_lambda_emp for many
- * arguments at once (the main rotors' and the tail rotors' induced inflow), the
+/* inflow_lanes.inc - hs_inflow_vt_eff for many arguments at once (the main
+ * rotors' V_T,eff and, through it, the tail rotors' lambda_emp), the
  * body included by lanes.c once per instruction set with
  *   HS_KATTR  the function attribute (a target() attribute, or empty)
  *   HS_KSUF   the suffix of this variant's function names
@@ -12,7 +12,7 @@
  * (their divisions overlap instead of waiting on one another), so the
  * result is that function's, bit for bit.  Any other lane (vortex-ring
  * state, windmill branch, Vx = 0, far field, zero thrust) is evaluated by
- * hs_inflow_lambda_emp itself.  Keep the two in step: tests/c/test_lanes.c
+ * hs_inflow_vt_eff itself.  Keep the two in step: tests/c/test_lanes.c
  * compares them bit for bit. */
 
 #define HS_KCAT2(a, b) a##b
@@ -145,15 +145,6 @@ static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double 
         vtout[l] = lh[l] / v[l] > HS_INFLOW_V_MIN ? lh[l] / v[l] : HS_INFLOW_V_MIN;   /* fmax */
     for (int l = 0; l < n; ++l)
         if (!fast[l]) vtout[l] = hs_inflow_vt_eff(mu[l], mu_z[l], C[l]);
-}
-
-/* hs_inflow_lambda_emp: C / (2 V_T,eff) */
-static HS_KATTR void HS_KFN(lambda_emp_lanes)(int n, const double *mu, const double *mu_z,
-                                              const double *C, double *lam)
-{
-    if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;
-    HS_KFN(vt_eff_lanes)(n, mu, mu_z, C, lam);
-    for (int l = 0; l < n; ++l) lam[l] = C[l] / (2.0 * lam[l]);
 }
 
 #undef HS_KFN

@@ -180,28 +180,6 @@ void hs_fl_lanes_eval(int kernel, hs_fl_lanes_t *L)
     }
 }
 
-void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z,
-                         const double *C, double *lam)
-{
-    if (n < HS_INFLOW_LANES_MIN) {
-        for (int l = 0; l < n; ++l) lam[l] = hs_inflow_lambda_emp(mu[l], mu_z[l], C[l]);
-        return;
-    }
-    switch (kernel) {
-#if HS_X86_DISPATCH
-    case HS_KERNEL_AVX512:
-        lambda_emp_lanes_avx512(n, mu, mu_z, C, lam);
-        return;
-    case HS_KERNEL_AVX2:
-        lambda_emp_lanes_avx2(n, mu, mu_z, C, lam);
-        return;
-#endif
-    default:
-        lambda_emp_lanes_generic(n, mu, mu_z, C, lam);
-        return;
-    }
-}
-
 void hs_vt_eff_lanes(int kernel, int n, const double *mu, const double *mu_z, const double *C,
                      double *vt)
 {
@@ -223,6 +201,15 @@ void hs_vt_eff_lanes(int kernel, int n, const double *mu, const double *mu_z, co
         vt_eff_lanes_generic(n, mu, mu_z, C, vt);
         return;
     }
+}
+
+/* hs_inflow_lambda_emp is C / (2 V_T,eff): the same expression on the lanes' V_T */
+void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z,
+                         const double *C, double *lam)
+{
+    if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;
+    hs_vt_eff_lanes(kernel, n, mu, mu_z, C, lam);
+    for (int l = 0; l < n; ++l) lam[l] = C[l] / (2.0 * lam[l]);
 }
 
 void hs_sincos_lanes(int kernel, int n, const double *x, double *s, double *c)
