@@ -67,7 +67,7 @@ void t_batch(const hs_params_t *p, long n, const double *Om, const double *V,
 }
 /* the same cases through the steps (tail_rotor.h), every start in one
  * hs_tail_rotor_starts call (HS_TR_START_LANES at a time); no_start: the
- * starts skipped, each solve ended as it is */
+ * starts left out, each solve ended as it is (HS_EINVAL) */
 void t_batch_steps(const hs_params_t *p, long n, const double *Om, const double *V,
                    const double *w, const double *th, int no_start, double *o)
 {
