@@ -34,77 +34,6 @@
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
 #define HS_KFN(f) HS_KCAT(f, HS_KSUF)
 
-/* log(x) for x > 0 normal (or +inf: about 709.8, which the Re clamp takes as
- * above the table): x = 2^e m with m in [sqrt(1/2), sqrt(2)),
- * log m = 2 atanh(s), s = (m - 1)/(m + 1), |s| <= 0.1716, by its Taylor series
- * to s^23 (the next term is below 1e-19 of the sum). */
-static inline HS_KATTR double HS_KFN(v_log)(double x)
-{
-    uint64_t u;
-    memcpy(&u, &x, sizeof u);
-    const int32_t hi = (int32_t)(uint32_t)(u >> 32);
-    const uint64_t mbits = (u & UINT64_C(0x000FFFFFFFFFFFFF)) | UINT64_C(0x3FF0000000000000);
-    double mm;
-    memcpy(&mm, &mbits, sizeof mm);
-    int32_t e = ((hi >> 20) & 0x7FF) - 1023;
-    const int big = mm > 1.4142135623730951;   /* sqrt(2) */
-    mm *= big ? 0.5 : 1.0;
-    e = big ? e + 1 : e;
-    const double s = (mm - 1.0) / (mm + 1.0), s2 = s * s;
-    /* p = sum_k s2^k / (2 k + 3), k = 0..10, by Estrin's scheme (a short
-     * dependency chain: the lanes' loop is latency bound for one vehicle) */
-    const double t2 = s2 * s2, t4 = t2 * t2, t8 = t4 * t4;
-    const double q0 = 1.0 / 3.0 + s2 * (1.0 / 5.0), q1 = 1.0 / 7.0 + s2 * (1.0 / 9.0);
-    const double q2 = 1.0 / 11.0 + s2 * (1.0 / 13.0), q3 = 1.0 / 15.0 + s2 * (1.0 / 17.0);
-    const double q4 = 1.0 / 19.0 + s2 * (1.0 / 21.0), q5 = 1.0 / 23.0;
-    const double r0 = q0 + t2 * q1, r1 = q2 + t2 * q3, r2 = q4 + t2 * q5;
-    const double p = (r0 + t4 * r1) + t8 * r2;
-    const double de = (double)e;
-    /* ln 2 in two parts: de * LN2_HI is exact for |e| < 2^11 */
-    const double LN2_HI = 6.93147180369123816490e-01, LN2_LO = 1.90821492927058770002e-10;
-    return de * LN2_HI + (de * LN2_LO + (2.0 * s + 2.0 * s * (s2 * p)));
-}
-
-/* atan2(y, x), all four quadrants, signed zeros as C's atan2 (x = y = 0
- * gives +-0 or +-pi; the caller masks that lane).  t, the ratio of the
- * smaller to the larger magnitude, is in [0, 1]; beyond tan(pi/8),
- * atan t = pi/4 + atan((t - 1)/(t + 1)), formed as one division of the
- * magnitudes' difference by their sum, leaves |a| <= tan(pi/8), where the
- * Taylor series of atan to a^39 leaves less than 2e-17 relative (the next
- * term), summed by Estrin's scheme.  One division and no square root. */
-static inline HS_KATTR double HS_KFN(v_atan2)(double y, double x)
-{
-    const double ax = fabs(x), ay = fabs(y);
-    const int swap = ay > ax;
-    const double num = swap ? ax : ay, den = swap ? ay : ax;   /* 0 <= num <= den */
-    const int big = num > 0.41421356237309503 * den;             /* tan(pi/8) */
-    const double nn = big ? num - den : num, dd = big ? num + den : den;
-    const double a = nn / (dd > 0.0 ? dd : 1.0);   /* dd = 0: nn = 0 */
-    const double a2 = a * a;
-    /* p = sum_k (-a2)^k / (2 k + 3), k = 0..18, by Estrin's scheme */
-    const double t = -a2, t2 = t * t, t4 = t2 * t2, t8 = t4 * t4, t16 = t8 * t8;
-    const double q0 = 1.0 / 3.0 + t * (1.0 / 5.0), q1 = 1.0 / 7.0 + t * (1.0 / 9.0);
-    const double q2 = 1.0 / 11.0 + t * (1.0 / 13.0), q3 = 1.0 / 15.0 + t * (1.0 / 17.0);
-    const double q4 = 1.0 / 19.0 + t * (1.0 / 21.0), q5 = 1.0 / 23.0 + t * (1.0 / 25.0);
-    const double q6 = 1.0 / 27.0 + t * (1.0 / 29.0), q7 = 1.0 / 31.0 + t * (1.0 / 33.0);
-    const double q8 = 1.0 / 35.0 + t * (1.0 / 37.0), q9 = 1.0 / 39.0;
-    const double r0 = q0 + t2 * q1, r1 = q2 + t2 * q3, r2 = q4 + t2 * q5, r3 = q6 + t2 * q7;
-    const double r4 = q8 + t2 * q9;
-    const double u0 = r0 + t4 * r1, u1 = r2 + t4 * r3;
-    const double p = (u0 + t8 * u1) + t16 * r4;
-    double r = a - a * (a2 * p);
-    /* pi/4 in two parts, the small one added first */
-    const double PIO4_HI = 7.85398163397448278999e-01, PIO4_LO = 3.06161699786838301793e-17;
-    const double r_big = PIO4_HI + (r + PIO4_LO);
-    r = big ? r_big : r;
-    const double PIO2 = 1.57079632679489661923, PI_ = 3.14159265358979323846;
-    const double r_swapped = PIO2 - r;
-    r = swap ? r_swapped : r;
-    const double r_left = PI_ - r;
-    r = copysign(1.0, x) < 0.0 ? r_left : r;   /* signbit(x), in a vectorisable form */
-    return copysign(r, y);
-}
-
 /* The lanes in chunks of BE_CHUNK (a multiple of 8): the per-station
  * scratch stays in L1 and on the stack */
 #ifndef HS_BE_CHUNK
@@ -168,7 +97,7 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
         cas[l] = vx * iV;
         sas[l] = vz * iV;
         V2s[l] = V2;
-        double alpha = HS_KFN(v_atan2)(vz, vx);
+        double alpha = hs_lm_atan2(vz, vx);
         const double alpha_wrapped = alpha - TWO_PI;
         alpha = alpha >= PI_ ? alpha_wrapped : alpha;   /* wrap_pi of atan2's range */
         double t = (alpha - alpha0) * idalpha;
@@ -180,7 +109,7 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
         fs[l] = t - (double)ii;
         const double re = V * re_per_V;
         res[l] = re;
-        lres[l] = HS_KFN(v_log)(re > 0.0 ? re : 1.0);
+        lres[l] = hs_lm_log(re > 0.0 ? re : 1.0);
         jr[l] = 0;
         l0s[l] = lre_tab[0];
         idls[l] = idl_tab[0];   /* 0 with one Re row */

@@ -3,19 +3,16 @@
  * See fuselage.h for the angles, the table layout and the interpolation rules.
  *
  * helisim/fuselage.py (FuselageTable.evaluate, FuselageTable.loads) implements
- * the same arithmetic in NumPy, operation for operation; keep the two in step.
+ * the same arithmetic in NumPy, operation for operation, but for the angles of
+ * the loads (NumPy's arctan2 there, the lanes' atan2 here); keep the two in
+ * step.  The loads' arithmetic is fuselage.h's hs_fuselage_lane, which the
+ * batch's vector kernels run for a block of vehicles (fuselage_lanes.inc).
  */
 #include "fuselage.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
-
-/* pi, 2 pi, pi/2 to double precision (M_PI is not part of C11); the three
- * doubles are exact multiples of each other (powers of two). */
-#define HS_FUS_PI 3.14159265358979323846
-#define HS_FUS_TWO_PI 6.28318530717958647693
-#define HS_FUS_HALF_PI 1.57079632679489661923
 
 /* Tolerances of hs_fuselage_check: grid ends within 1e-9 rad of the range ends
  * (far below any meaningful angle step, far above the rounding of
@@ -78,23 +75,6 @@ static double wrap_pi(double x)
     return a;
 }
 
-/* O(1) cell index i in [0, n-2] and fraction f on a uniform grid; x is clamped
- * to the grid (guards the ends against rounding of x0 and dx). */
-static int cell(double x, double x0, double dx, int n, double *f)
-{
-    const double tmax = (double)(n - 1);
-    double t = (x - x0) / dx;
-    if (!(t > 0.0))
-        t = 0.0;
-    if (t > tmax)
-        t = tmax;
-    int i = (int)t; /* t >= 0: truncation = floor */
-    if (i > n - 2)
-        i = n - 2;
-    *f = t - (double)i;
-    return i;
-}
-
 void hs_fuselage_coeffs(const hs_fuselage_table_t *t, double alpha, double beta, double c[6])
 {
     if (!isfinite(alpha) || !isfinite(beta)) {
@@ -115,58 +95,19 @@ void hs_fuselage_coeffs(const hs_fuselage_table_t *t, double alpha, double beta,
         a += HS_FUS_PI;
     }
     a = wrap_pi(a);
-
-    double f, g;
-    const int i = cell(a, t->alpha0, t->dalpha, t->n_alpha, &f);
-    const int j = cell(b, t->beta0, t->dbeta, t->n_beta, &g);
-    const size_t na = (size_t)t->n_alpha;
-    const size_t o0 = (size_t)j * na + (size_t)i;
-    const size_t o1 = o0 + na;
-    for (int k = 0; k < HS_FUS_NCOEF; ++k) {
-        const double *tab = t->c[k];
-        const double v0 = (1.0 - f) * tab[o0] + f * tab[o0 + 1];
-        const double v1 = (1.0 - f) * tab[o1] + f * tab[o1 + 1];
-        c[k] = (1.0 - g) * v0 + g * v1;
-    }
+    hs_fuselage_bilinear(hs_fuselage_grid(t), a, b, c, 1);
 }
 
 void hs_fuselage_loads(const hs_fuselage_table_t *t, double rho, double S_ref, double L_ref,
                        const double r_fus[3], const double V_air_b[3], const double omega_b[3],
                        double F_b[3], double M_b[3])
 {
-    const double *r = r_fus, *w = omega_b;
-    /* Eq. 81: velocity of the aerodynamic centre relative to the air. */
-    const double va[3] = {
-        V_air_b[0] + (w[1] * r[2] - w[2] * r[1]),
-        V_air_b[1] + (w[2] * r[0] - w[0] * r[2]),
-        V_air_b[2] + (w[0] * r[1] - w[1] * r[0]),
-    };
-    const double uw2 = va[0] * va[0] + va[2] * va[2];
-    const double v2 = uw2 + va[1] * va[1];
-    if (v2 == 0.0) { /* no airspeed (or below the square's underflow): no loads */
-        for (int k = 0; k < 3; ++k) {
-            F_b[k] = 0.0;
-            M_b[k] = 0.0;
-        }
-        return;
-    }
-    const double alpha = atan2(va[2], va[0]);
-    const double beta = atan2(va[1], sqrt(uw2)); /* = asin(v/|V|) */
-    double c[6];
-    hs_fuselage_coeffs(t, alpha, beta, c);
-
-    /* Eqs. 82-83 (moments about the aerodynamic centre), then about the CG. */
-    const double qs = 0.5 * rho * S_ref * v2;
-    const double qsl = qs * L_ref;
-    double F[3], Ma[3];
+    const double kq = 0.5 * rho * S_ref;
+    double out[6];
+    hs_fuselage_lane(hs_fuselage_grid(t), kq, L_ref, r_fus, V_air_b[0], V_air_b[1], V_air_b[2], omega_b[0],
+                     omega_b[1], omega_b[2], out, 1);
     for (int k = 0; k < 3; ++k) {
-        F[k] = qs * c[k];
-        Ma[k] = qsl * c[3 + k];
+        F_b[k] = out[k];
+        M_b[k] = out[3 + k];
     }
-    M_b[0] = Ma[0] + (r[1] * F[2] - r[2] * F[1]);
-    M_b[1] = Ma[1] + (r[2] * F[0] - r[0] * F[2]);
-    M_b[2] = Ma[2] + (r[0] * F[1] - r[1] * F[0]);
-    F_b[0] = F[0];
-    F_b[1] = F[1];
-    F_b[2] = F[2];
 }

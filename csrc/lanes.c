@@ -1,7 +1,8 @@
 /*
  * lanes.c - the vector kernels of the batch (see lanes.h): the blade-element
- * stations of many blades and the linear solves of many vehicles at once,
- * and the choice of the instruction set at run time.
+ * stations of many blades, the linear solves and fuselages of many vehicles
+ * at once (and the other lane kernels of lanes_variant.inc), and the choice
+ * of the instruction set at run time.
  *
  * The kernel bodies (blade_element_lanes.inc, dense_solve_lanes.inc) are
  * compiled once for the generic target of the build (on x86-64 the baseline,
@@ -11,8 +12,10 @@
  * CPU has.
  */
 #include "lanes.h"
+#include "lane_math.h"
 #include "flaplag_gen.h"
 #include "inflow.h"
+#include "fuselage.h"
 
 /* the generated flap-lag kernels, named per variant */
 #define HS_FLCAT2(a, b) a##b
@@ -314,5 +317,24 @@ void hs_be_blades_eval(const hs_model_t *m, int kernel, double *rows, size_t ld,
     }
 }
 
-double hs_be_atan2(double y, double x) { return v_atan2_generic(y, x); }
-double hs_be_log(double x) { return v_log_generic(x); }
+void hs_fuselage_lanes(int kernel, const hs_fuselage_table_t *t, double kq, double L_ref,
+                       const double r[3], int n, const double *V, const double *w, size_t ld,
+                       double *out)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        fus_lanes_avx512(t, kq, L_ref, r, n, V, w, ld, out);
+        return;
+    case HS_KERNEL_AVX2:
+        fus_lanes_avx2(t, kq, L_ref, r, n, V, w, ld, out);
+        return;
+#endif
+    default:
+        fus_lanes_generic(t, kq, L_ref, r, n, V, w, ld, out);
+        return;
+    }
+}
+
+double hs_be_atan2(double y, double x) { return hs_lm_atan2(y, x); }
+double hs_be_log(double x) { return hs_lm_log(x); }

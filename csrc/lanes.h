@@ -173,6 +173,16 @@ void hs_be_loads_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, 
  * padding, set to zero here. */
 void hs_be_blades_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, int n);
 
+/* The fuselage loads of n vehicles (fuselage.h, hs_fuselage_lane; the same
+ * bits as hs_fuselage_loads with every kernel): V_air_b and omega_b of
+ * vehicle l at V[i ld + l], w[i ld + l] (i = 0..2), F_b and M_b at
+ * out[k ld + l] (k = 0..5); kq = 0.5 rho S_ref (that product), L_ref, r the
+ * aerodynamic centre from the CG, body axes, SI units.  Kernel resolved, not
+ * SCALAR. */
+void hs_fuselage_lanes(int kernel, const hs_fuselage_table_t *t, double kq, double L_ref,
+                       const double r[3], int n, const double *V, const double *w, size_t ld,
+                       double *out);
+
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);
 double hs_be_log(double x);

@@ -16,3 +16,4 @@
 #include "trig_lanes.inc"
 #include "coupled_blades_lanes.inc"
 #include "blade_kinematics_lanes.inc"
+#include "fuselage_lanes.inc"

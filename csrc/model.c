@@ -288,10 +288,12 @@ static void air_velocity(const eval_work_t *e, const double *x, const hs_input_t
  * and hs_main_rotor_end has summed them.
  * defer != NULL (loads NULL): stop before the coupled solve, which the caller
  * makes (see hs_main_rotor_apply).  tr_pre != NULL: the tail rotor's loads
- * and status, computed by the caller (the vector path), else computed here. */
+ * and status, computed by the caller (the vector path), else computed here;
+ * fus_pre != NULL: the fuselage's F_b and M_b, the same way. */
 static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *in, double *xdot,
                        hs_loads_t *loads, eval_work_t *e, hs_rotor_system_t *defer,
-                       const hs_tail_rotor_out_t *tr_pre, int tr_pre_status)
+                       const hs_tail_rotor_out_t *tr_pre, int tr_pre_status,
+                       const double *fus_pre)
 {
     const int nx = m->d.nx;
     const unsigned comp = m->opt.components;
@@ -325,8 +327,16 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
     }
     double Ff[3] = {0, 0, 0}, Mf[3] = {0, 0, 0};
     if (comp & HS_COMP_FUSELAGE) {
-        const double r_fus[3] = {m->p.x_fus, m->p.y_fus, m->p.z_fus};
-        hs_fuselage_loads(&m->fus, m->p.rho, m->p.S_ref_fus, m->p.L_ref_fus, r_fus, V_air, omega, Ff, Mf);
+        if (fus_pre != NULL) {
+            for (int i = 0; i < 3; ++i) {
+                Ff[i] = fus_pre[i];
+                Mf[i] = fus_pre[3 + i];
+            }
+        } else {
+            const double r_fus[3] = {m->p.x_fus, m->p.y_fus, m->p.z_fus};
+            hs_fuselage_loads(&m->fus, m->p.rho, m->p.S_ref_fus, m->p.L_ref_fus, r_fus, V_air,
+                              omega, Ff, Mf);
+        }
     }
     double Fh[3] = {0, 0, 0}, Mh[3] = {0, 0, 0}, Fv[3] = {0, 0, 0}, Mv[3] = {0, 0, 0};
     if (comp & HS_COMP_EMPENNAGE) {
@@ -400,7 +410,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
     hs_main_rotor_end(m, &e.w);
     hs_rotor_work_t *wp = &e.w;
     hs_main_rotor_vt(m, m->be_kernel, 1, &wp);
-    return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK);
+    return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK, NULL);
 }
 
 /* The block's scratch: kept in one struct so that it can live in a
@@ -413,6 +423,8 @@ struct hs_block_work {
     hs_lu_lanes_t S;
     hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
+    double fus_in[6 * HS_LANE_VEHICLES];      /* V_air_b, omega_b of vehicle v at [i HS_LANE_VEHICLES + v] */
+    double fus_out[6 * HS_LANE_VEHICLES];     /* the fuselages' F_b, M_b, the same way */
 };
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
@@ -574,14 +586,37 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     const int tr_on = (m->opt.components & HS_COMP_TAIL_ROTOR) != 0;
     int tr_status[HS_LANE_VEHICLES];
     if (tr_on) block_tail_rotors(m, kernel, bwp, nv, x, in, status, done, tr_status);
+    /* the fuselages, all of the block's together (vehicle v in lane v; the
+     * lanes of vehicles that do not go on see still air: finite, unused) */
+    const int fus_on = (m->opt.components & HS_COMP_FUSELAGE) != 0;
+    if (fus_on) {
+        const size_t L = HS_LANE_VEHICLES;
+        for (int v = 0; v < nv; ++v) {
+            double V_air[3] = {0.0, 0.0, 0.0}, om[3] = {0.0, 0.0, 0.0};
+            if (slot[v] >= 0 && status[v] == HS_OK) {
+                air_velocity(&e[v], x[v], in[v], V_air);
+                for (int i = 0; i < 3; ++i) om[i] = x[v][HS_P + i];
+            }
+            for (int i = 0; i < 3; ++i) {
+                bw.fus_in[(size_t)i * L + (size_t)v] = V_air[i];
+                bw.fus_in[(size_t)(3 + i) * L + (size_t)v] = om[i];
+            }
+        }
+        const double r_fus[3] = {m->p.x_fus, m->p.y_fus, m->p.z_fus};
+        hs_fuselage_lanes(kernel, &m->fus, 0.5 * m->p.rho * m->p.S_ref_fus, m->p.L_ref_fus, r_fus,
+                          nv, bw.fus_in, bw.fus_in + 3 * L, L, bw.fus_out);
+    }
     /* the rest of each system */
     for (int v = 0; v < nv; ++v) {
         if (slot[v] < 0) continue;
         const int l = slot[v];
         if (status[v] == HS_OK) {
             hs_rotor_system_t sy = {0, 0, S->A + l, S->b + l, HS_LANE_VEHICLES};
+            double fus[6];
+            for (int k = 0; k < 6; ++k) fus[k] = bw.fus_out[(size_t)k * HS_LANE_VEHICLES + (size_t)v];
             int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
-                                 tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK);
+                                 tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK,
+                                 fus_on ? fus : NULL);
             if (st == HS_ENONFINITE) st = HS_EDIVERGED;
             status[v] = st;
         }

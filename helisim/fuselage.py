@@ -484,7 +484,9 @@ class FuselageTable:
         centre with respect to the CG [m], all (..., 3) in body axes.  The local
         velocity is V = v_air_b + omega_b x r_fus; F = q S_ref (cx, cy, cz),
         M = q S_ref L_ref (mx, my, mz) + r_fus x F, q = rho |V|^2 / 2; zero
-        loads at zero local airspeed.  Returns (F, M), each (..., 3).
+        loads at zero local airspeed.  Returns (F, M), each (..., 3).  The C
+        code takes the angles with its lane kernels' atan2 (csrc/lane_math.h,
+        within 4 ulp of NumPy's), so the two agree to rounding, not bit for bit.
         """
         r = np.asarray(r_fus, dtype=np.float64)
         v = np.asarray(v_air_b, dtype=np.float64)

@@ -2,7 +2,7 @@
  * test_lanes.c - the vector kernels' pieces (csrc/lanes.c) from C:
  * - the blade-element lanes (blade_element_lanes.inc), every kernel, against
  *   the sections evaluated one at a time with libm and hs_airfoil_eval;
- * - their own atan2 and log (blade_element_lanes.inc, generic variant)
+ * - their own atan2 and log (lane_math.h)
  *   against libm's, which are within an ulp of the exact values: every
  *   quadrant, signed zeros, both magnitude orders, near the octant and
  *   half-angle boundaries, and the Reynolds-number range the kernel takes the
@@ -20,7 +20,10 @@
  *   hs_inflow_lambda_emp), mixed in one call;
  * - the lanes' sine and cosine (trig_lanes.inc), every kernel, within 2 ulp
  *   of libm's over |x| <= 1.6e6 (random, tiny, near multiples of pi/2,
- *   signed zero) and as libm's beyond it and for inf and NaN.
+ *   signed zero) and as libm's beyond it and for inf and NaN;
+ * - the fuselage lanes (fuselage_lanes.inc), every kernel, against
+ *   hs_fuselage_loads bit for bit, and both against the loads from libm's
+ *   angles and hs_fuselage_coeffs.
  * Built and run by tests/test_batch.py; prints the worst errors in ulp of the
  * libm value and "N passed, N failed"; exits non-zero on any failure.
  */
@@ -34,6 +37,7 @@
 #include "model.h"
 #include "dense_solve.h"
 #include "inflow.h"
+#include "fuselage.h"
 
 #include "check.h"
 
@@ -534,6 +538,83 @@ int main(void)
     CHECK(block_swaps > 100, "the random blade blocks pivot");
     CHECK(same, "lanes' solve == hs_bordered_solve (and hs_dense_solve) bit for bit, every kernel");
     CHECK(singular_ok, "a singular lane flagged, its neighbours solved");
+    /* the fuselage lanes (fuselage_lanes.inc) against hs_fuselage_loads bit for
+     * bit, every kernel, 1 to 40 vehicles a call (chunks of 32); both against
+     * the loads from libm's angles and hs_fuselage_coeffs (Eqs. 81-83 written
+     * out here): random flight in every direction, reversed flow, pure
+     * sideslip, zero local airspeed, a NaN velocity */
+    {
+        const hs_fuselage_table_t *ft = hs_fuselage_bo105();
+        const double rho = 1.225, S = 0.252, Lf = 1.569, r[3] = {0.05, -0.01, 0.08};
+        const double kq = 0.5 * rho * S;
+        int fus_same = 1, fus_zero = 1, fus_nan = 1, fus_runs = 0;
+        double fus_worst = 0.0;
+        enum { NF = 40 };
+        for (int rep = 0; rep < 300; ++rep) {
+            const int n = 1 + rep % NF;
+            double V[3 * NF], w[3 * NF], out[6 * NF];
+            for (int l = 0; l < n; ++l) {
+                const int kind = (rep + l) % 7;
+                for (int i = 0; i < 3; ++i) {
+                    V[i * NF + l] = 30.0 * (2.0 * uniform() - 1.0);
+                    w[i * NF + l] = 2.0 * (2.0 * uniform() - 1.0);
+                }
+                if (kind == 1) { V[l] = -fabs(V[l]); }                       /* reversed flow */
+                if (kind == 2) { V[l] = 0.0; V[2 * NF + l] = 0.0; }          /* pure sideslip */
+                if (kind == 2) for (int i = 0; i < 3; ++i) w[i * NF + l] = 0.0;
+                if (kind == 3) {   /* V + omega x r = 0 exactly: no local airspeed */
+                    for (int i = 0; i < 3; ++i) { V[i * NF + l] = 0.0; w[i * NF + l] = 0.0; }
+                    V[NF + l] = -0.0;
+                }
+                if (kind == 4 && rep % 5 == 0) V[NF + l] = NAN;
+            }
+            for (int kk = 0; kk < 3; ++kk) {
+                if (!hs_kernel_available(kernels[kk])) continue;
+                ++fus_runs;
+                hs_fuselage_lanes(kernels[kk], ft, kq, Lf, r, n, V, w, NF, out);
+                for (int l = 0; l < n; ++l) {
+                    const double Vl[3] = {V[l], V[NF + l], V[2 * NF + l]};
+                    const double wl[3] = {w[l], w[NF + l], w[2 * NF + l]};
+                    double F[3], M[3];
+                    hs_fuselage_loads(ft, rho, S, Lf, r, Vl, wl, F, M);
+                    for (int i = 0; i < 3; ++i)
+                        fus_same &= memcmp(&F[i], &out[i * NF + l], sizeof F[i]) == 0
+                                    && memcmp(&M[i], &out[(3 + i) * NF + l], sizeof M[i]) == 0;
+                    if (isnan(Vl[1])) {
+                        for (int i = 0; i < 3; ++i) fus_nan &= isnan(F[i]) && isnan(M[i]);
+                        continue;
+                    }
+                    const double va[3] = {Vl[0] + (wl[1] * r[2] - wl[2] * r[1]),
+                                          Vl[1] + (wl[2] * r[0] - wl[0] * r[2]),
+                                          Vl[2] + (wl[0] * r[1] - wl[1] * r[0])};
+                    const double v2 = va[0] * va[0] + va[1] * va[1] + va[2] * va[2];
+                    if (v2 == 0.0) {
+                        for (int i = 0; i < 3; ++i)
+                            fus_zero &= F[i] == 0.0 && !signbit(F[i]) && M[i] == 0.0 && !signbit(M[i]);
+                        continue;
+                    }
+                    double c[6];
+                    hs_fuselage_coeffs(ft, atan2(va[2], va[0]),
+                                       atan2(va[1], sqrt(va[0] * va[0] + va[2] * va[2])), c);
+                    const double q = kq * v2, Fr[3] = {q * c[0], q * c[1], q * c[2]};
+                    const double Mr[3] = {q * Lf * c[3] + (r[1] * Fr[2] - r[2] * Fr[1]),
+                                          q * Lf * c[4] + (r[2] * Fr[0] - r[0] * Fr[2]),
+                                          q * Lf * c[5] + (r[0] * Fr[1] - r[1] * Fr[0])};
+                    for (int i = 0; i < 3; ++i) {
+                        const double e = fmax(fabs(F[i] - Fr[i]), fabs(M[i] - Mr[i])) / (q * (1.0 + Lf));
+                        if (e > fus_worst) fus_worst = e;
+                    }
+                }
+            }
+        }
+        printf("fuselage lanes: worst %.3g of q S (1 + L) against libm's angles\n", fus_worst);
+        /* the angles differ from libm's by a few ulp (about 1e-15 rad); the
+         * coefficients' slopes are O(1) a radian: 1e-13 leaves room for the
+         * rounding of the products and no room for a wrong cell or angle */
+        CHECK(fus_runs >= 600 && fus_same, "fuselage lanes == hs_fuselage_loads bit for bit, every kernel");
+        CHECK(fus_worst <= 1e-13 && fus_zero && fus_nan,
+              "fuselage loads == libm's angles and hs_fuselage_coeffs; +0 without airspeed, NaN in NaN out");
+    }
     printf("%d passed, %d failed\n", passed, failed);
     return failed != 0;
 }
