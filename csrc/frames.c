@@ -1,6 +1,7 @@
 /* frames.c - frame transformations of the paper (Eqs. 4-5). */
 #include "helisim.h"
 #include "frames.h"
+#include "lane_math.h"
 
 #include <math.h>
 
@@ -13,10 +14,23 @@ static void T_ob_sc(double cf, double sf, double ct, double st, double cp, doubl
     T[6] = -st;     T[7] = ct * sf;                T[8] = ct * cf;
 }
 
+/* the sines and cosines of the Euler angles, sc = (sin phi, cos phi, sin
+ * theta, cos theta, sin psi, cos psi): the lanes' (lane_math.h), so that the
+ * batch's vector kernels, which take them for a block of vehicles at once
+ * (hs_sincos_lanes), give the same bits */
+static void euler_sc(double phi, double theta, double psi, double sc[6])
+{
+    hs_lm_sincos(phi, &sc[0], &sc[1]);
+    hs_lm_sincos(theta, &sc[2], &sc[3]);
+    hs_lm_sincos(psi, &sc[4], &sc[5]);
+}
+
 void hs_T_ob(double phi, double theta, double psi, double T[9])
 {
     if (T == NULL) return;
-    T_ob_sc(cos(phi), sin(phi), cos(theta), sin(theta), cos(psi), sin(psi), T);
+    double sc[6];
+    euler_sc(phi, theta, psi, sc);
+    T_ob_sc(sc[1], sc[0], sc[3], sc[2], sc[5], sc[4], T);
 }
 
 /* Below this |cos(theta)| the Euler rates of Eq. 4 are not representable
@@ -25,9 +39,15 @@ void hs_T_ob(double phi, double theta, double psi, double T[9])
 
 void hs_attitude(double phi, double theta, double psi, hs_attitude_t *a)
 {
-    const double cf = cos(phi), sf = sin(phi);
-    const double ct = cos(theta), st = sin(theta);
-    T_ob_sc(cf, sf, ct, st, cos(psi), sin(psi), a->T);
+    double sc[6];
+    euler_sc(phi, theta, psi, sc);
+    hs_attitude_sc(sc, a);
+}
+
+void hs_attitude_sc(const double sc[6], hs_attitude_t *a)
+{
+    const double sf = sc[0], cf = sc[1], st = sc[2], ct = sc[3];
+    T_ob_sc(cf, sf, ct, st, sc[5], sc[4], a->T);
     a->euler_ok = !(fabs(ct) < HS_GIMBAL_COS_MIN);
     if (!a->euler_ok) {
         for (int i = 0; i < 9; ++i) a->E[i] = 0.0;

@@ -37,5 +37,9 @@ typedef struct hs_attitude {
 } hs_attitude_t;
 
 void hs_attitude(double phi, double theta, double psi, hs_attitude_t *a);
+/* The same from sc = (sin phi, cos phi, sin theta, cos theta, sin psi,
+ * cos psi), as hs_attitude takes them (lane_math.h's hs_lm_sincos: hs_T_ob
+ * and hs_attitude use them, and the batch's hs_sincos_lanes gives their bits). */
+void hs_attitude_sc(const double sc[6], hs_attitude_t *a);
 
 #endif

@@ -461,11 +461,12 @@ static void hub_to_cg(const hs_model_t *m, const double F_HB[3], const double M_
 }
 
 void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in,
-                       const double controls[HS_NU], hs_rotor_work_t *w)
+                       const double controls[HS_NU], const double *att_sc, hs_rotor_work_t *w)
 {
     /* the rotor's view of the vehicle state: body motion, wind and gravity in F_HB */
     hs_rotor_env_t *env = &w->env;
-    hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
+    if (att_sc != NULL) hs_attitude_sc(att_sc, &w->att);
+    else hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
     const double *T = w->att.T;
     memset(env, 0, sizeof *env);
     env->Omega = x[HS_OMEGA];
@@ -487,7 +488,7 @@ void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_inp
 {
     _Alignas(64) double rows[HS_BL_NROWS * HS_FL_LANES_ONE];
     hs_rotor_work_t w;
-    hs_main_rotor_env(m, x, in, controls, &w);
+    hs_main_rotor_env(m, x, in, controls, NULL, &w);
     hs_main_rotor_bind_one(rows, &w);
     hs_rotor_work_t *wp = &w;
     hs_main_rotor_lanes(m, m->be_kernel, 1, &x, &wp, m->p.N_b);
@@ -532,7 +533,7 @@ int hs_main_rotor_inflow(const hs_model_t *m, const double *x, hs_rotor_work_t *
 int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
                         const double controls[HS_NU], double *rows, hs_rotor_work_t *w)
 {
-    hs_main_rotor_env(m, x, in, controls, w);
+    hs_main_rotor_env(m, x, in, controls, NULL, w);
     hs_main_rotor_bind_one(rows, w);
     hs_rotor_work_t *wp = w;
     hs_main_rotor_lanes(m, m->be_kernel, 1, &x, &wp, m->p.N_b);

@@ -78,9 +78,11 @@ typedef struct hs_rotor_work {
  * (HS_BL_NROWS x HS_FL_LANES_ONE doubles, 64-byte aligned: bind_one);
  * blades: each blade's aerodynamics (below) for the vehicle's blades (zero when the rotor aerodynamics is switched
  * off: hs_main_rotor_aero_on);
- * end: the rotor's aerodynamic sums, gravity forces, torque and power. */
+ * end: the rotor's aerodynamic sums, gravity forces, torque and power.
+ * env's att_sc: the Euler angles' sines and cosines as hs_attitude_sc takes
+ * them (the batch's, for a block at once), or NULL: env takes them. */
 void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *in,
-                       const double controls[HS_NU], hs_rotor_work_t *w);
+                       const double controls[HS_NU], const double *att_sc, hs_rotor_work_t *w);
 void hs_main_rotor_bind_one(double *rows, hs_rotor_work_t *w);
 void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *const *x,
                          hs_rotor_work_t *const *w, int nl);

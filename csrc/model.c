@@ -425,6 +425,8 @@ struct hs_block_work {
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
     double fus_in[6 * HS_LANE_VEHICLES];      /* V_air_b, omega_b of vehicle v at [i HS_LANE_VEHICLES + v] */
     double fus_out[6 * HS_LANE_VEHICLES];     /* the fuselages' F_b, M_b, the same way */
+    double att_in[3 * HS_LANE_VEHICLES];      /* phi, theta, psi of the j-th vehicle going on at 3 j */
+    double att_s[3 * HS_LANE_VEHICLES], att_c[3 * HS_LANE_VEHICLES];   /* their sines, cosines */
 };
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
@@ -505,7 +507,16 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     for (int v = 0; v < nv; ++v) {
         slot[v] = (status[v] == HS_OK && !done[v]) ? na++ : -1;
         if (slot[v] < 0) continue;
-        hs_main_rotor_env(m, x[v], in[v], e[v].pos, &e[v].w);
+        for (int i = 0; i < 3; ++i) bw.att_in[3 * slot[v] + i] = x[v][HS_PHI + i];
+    }
+    /* the Euler angles' sines and cosines of all of them together */
+    hs_sincos_lanes(kernel, 3 * na, bw.att_in, bw.att_s, bw.att_c);
+    for (int v = 0; v < nv; ++v) {
+        if (slot[v] < 0) continue;
+        const int j = 3 * slot[v];
+        const double sc[6] = {bw.att_s[j], bw.att_c[j], bw.att_s[j + 1], bw.att_c[j + 1],
+                              bw.att_s[j + 2], bw.att_c[j + 2]};
+        hs_main_rotor_env(m, x[v], in[v], e[v].pos, sc, &e[v].w);
     }
     if (na == 0) return;
     {
