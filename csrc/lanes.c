@@ -252,6 +252,26 @@ void hs_cb_lanes_eval(int kernel, int one_vehicle, const hs_cb_lanes_t *c)
     }
 }
 
+void hs_cbody_lanes_eval(int kernel, int one_vehicle, const hs_cbody_lanes_t *c)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        if (one_vehicle) cbody_one_avx512(c);
+        else cbody_lanes_avx512(c);
+        return;
+    case HS_KERNEL_AVX2:
+        if (one_vehicle) cbody_one_avx2(c);
+        else cbody_lanes_avx2(c);
+        return;
+#endif
+    default:
+        if (one_vehicle) cbody_one_generic(c);
+        else cbody_lanes_generic(c);
+        return;
+    }
+}
+
 void hs_bk_lanes_eval(int kernel, double *rows, size_t ld, int n)
 {
     switch (kernel) {

@@ -131,6 +131,44 @@ typedef struct hs_cb_lanes {
  * inferred from na (a block of one vehicle has the block's strides). */
 void hs_cb_lanes_eval(int kernel, int one_vehicle, const hs_cb_lanes_t *c);
 
+/* The body's share of the same systems (coupled_body_lanes.inc), added to
+ * the blades' (hs_cb_lanes_eval first), then the rows replaced by known
+ * accelerations: what hs_main_rotor_eval adds for one vehicle, entry by
+ * entry in its order.  Vehicle j's inputs at in[r ldi + j], r = HS_CBI_*
+ * (body axes of the hub frame F_HB, SI units): body rates omega, velocity
+ * V, gravity g [m/s^2], the other components' force F_o and moment M_o
+ * about the CG, the rotor's aerodynamic force F_a and hub moment, the
+ * aerodynamic torque, the drive torque Q_drive [N m], Omega [rad/s],
+ * omega_free (nonzero: the rotor speed is free, else governed: the row held
+ * at Omega_dot = 0) and, for a held body (held != 0), its six given
+ * accelerations.  Blade k's kinematics rows P0, P1 (HS_BL_KIN + 9 ..) at
+ * kin[r ld + k kst + j] (kin: row HS_BL_KIN + 9 of the blade lanes, at the
+ * first vehicle's lane); the constants as hs_main_rotor_eval's: m_B, c_B,
+ * I_B of the body without its blades, the vehicle's mass, I_hub, Gamma,
+ * M_bl, C0 and r_H (F_HB).  A and z as hs_cb_lanes_t's.  rot_row (one
+ * vehicle, else NULL): the rotor row's n entries and its right-hand side
+ * less Q_drive (at [n]) before the replacement, for the loads. */
+enum { HS_CBI_OM = 0, HS_CBI_V = 3, HS_CBI_G = 6, HS_CBI_FO = 9, HS_CBI_MO = 12,
+       HS_CBI_FA = 15, HS_CBI_MAH = 18, HS_CBI_TORQUE = 21, HS_CBI_QDRIVE = 22,
+       HS_CBI_OMEGA = 23, HS_CBI_FREE = 24, HS_CBI_AB = 25, HS_CBI_N = 31 };
+#define HS_CB_Z_OMEGA 6   /* the rotor-azimuth row and unknown */
+typedef struct hs_cbody_lanes {
+    int na, nb, loads_on, held;
+    double mB, mass, I_hub, G, M_bl, C0, cB[3], IB[9], rH[3];
+    const double *in;
+    size_t ldi;
+    const double *kin;
+    size_t ld, kst;
+    double *A, *z;
+    size_t sA;
+    double *rot_row;
+} hs_cbody_lanes_t;
+
+/* The above with kernel (resolved, not SCALAR): the same bits with every
+ * kernel and every na.  one_vehicle != 0: na = 1, ldi = 1, the blade lanes
+ * of one vehicle (ld = HS_FL_LANES_ONE, kst = 1), sA = 1. */
+void hs_cbody_lanes_eval(int kernel, int one_vehicle, const hs_cbody_lanes_t *c);
+
 /* The blade lanes: the flap-lag lanes' rows (flaplag_gen.h: the inputs in
  * rows 0-29, the sines and cosines of the blade angles in 30-37, the
  * outputs in 38-119) and the rows below, in one store of HS_BL_NROWS rows,

@@ -15,5 +15,6 @@
 #include "inflow_lanes.inc"
 #include "trig_lanes.inc"
 #include "coupled_blades_lanes.inc"
+#include "coupled_body_lanes.inc"
 #include "blade_kinematics_lanes.inc"
 #include "fuselage_lanes.inc"

@@ -681,6 +681,29 @@ static void vehicle_momentum(const hs_model_t *m, const double *x, const hs_roto
     (void)x;
 }
 
+void hs_main_rotor_cbody(const hs_model_t *m, const double rH[3], hs_cbody_lanes_t *c)
+{
+    const hs_params_t *p = &m->p;
+    const unsigned comp = m->opt.components;
+    const int body_free = (comp & HS_COMP_RIGID_BODY) != 0;
+    const int loads_on = (comp & HS_COMP_ROTOR_LOADS) != 0;
+    c->nb = p->N_b;
+    c->loads_on = loads_on;
+    c->held = !body_free || !loads_on;
+    c->mB = m->d.mass_body;
+    c->mass = p->mass;
+    c->I_hub = p->I_hub;
+    c->G = (double)p->Gamma;
+    c->M_bl = p->M_bl;
+    c->C0 = m->d.C0;
+    for (int i = 0; i < 3; ++i) {
+        c->cB[i] = m->c_body_HB[i];
+        c->rH[i] = rH[i];
+    }
+    for (int i = 0; i < 9; ++i) c->IB[i] = m->I_body_HB[i];
+    c->rot_row = NULL;
+}
+
 void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot)
 {
     const int nb = m->p.N_b;
@@ -766,14 +789,9 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
      * every element.  The matrix is the vehicle's mass matrix, symmetric up to the
      * rows replaced below by known accelerations. */
     const int n = 7 + 2 * nb;
+    /* the caller's strided storage when it solves (the vector path: the
+     * blades' and the bodies' shares are its lane kernels'), else A_own and z */
     double A_own[HS_NZ_MAX * HS_NZ_MAX], z[HS_NZ_MAX];
-    /* the system goes straight into the caller's strided storage when it
-     * solves (the blades' shares already in it), else into A_own and z */
-    double *const A = defer != NULL ? defer->A : A_own;
-    double *const zp = defer != NULL ? defer->z : z;
-    const size_t sA = defer != NULL ? defer->stride : 1;
-#define AA(i, j) A[(size_t)((i) * n + (j)) * sA]
-#define ZZ(i) zp[(size_t)(i) * sA]
     hs_blade_inertia_t bis[HS_MAX_BLADES];   /* kept for the loads */
     if (defer == NULL) {
         memset(A_own, 0, (size_t)(n * n) * sizeof *A_own);
@@ -798,97 +816,59 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
                 hs_fl_lanes_get(&FL, k, &fo, &bis[k]);
             }
     }
-    const double mB = d->mass_body;
-    double wV[3], wwc[3], wc[3], IBw[3], wIBw[3], cwV[3];
-    hs_cross(om, V, wV);
-    hs_cross(om, cB, wc);
-    hs_cross(om, wc, wwc);
-    hs_mat3_vec(IB, om, IBw);
-    hs_cross(om, IBw, wIBw);
-    hs_cross(cB, wV, cwV);
-    /* the body's own entries, added to the blades' */
+    /* the body's share (coupled_body_lanes.inc, after the blades'): its inputs,
+     * this vehicle's column of the block's (defer: the caller evaluates all of
+     * them together) or a column of its own */
+    double in_own[HS_CBI_N];
+    double *const bin = defer != NULL ? defer->in : in_own;
+    const size_t si = defer != NULL ? defer->in_stride : 1;
+#define BI(r) bin[(size_t)(r) * si]
     for (int i = 0; i < 3; ++i) {
-        const double e[3] = {i == 0, i == 1, i == 2};
-        double ec[3];
-        hs_cross(e, cB, ec);                  /* column i of omega_dot x c_B */
-        AA(i, i) += mB;
-        for (int j = 0; j < 3; ++j) {
-            AA(j, 3 + i) += mB * ec[j];
-            AA(3 + j, i) += -mB * ec[j];      /* c_B x e_i = -(e_i x c_B) */
-            AA(3 + i, 3 + j) += IB[3 * i + j];
-        }
-        ZZ(i) += Fo[i] + p->mass * g[i] - mB * (wV[i] + wwc[i]);
-        ZZ(3 + i) += Mo[i] - wIBw[i] - mB * cwV[i];
+        BI(HS_CBI_OM + i) = om[i];
+        BI(HS_CBI_V + i) = V[i];
+        BI(HS_CBI_G + i) = g[i];
+        BI(HS_CBI_FO + i) = Fo[i];
+        BI(HS_CBI_MO + i) = Mo[i];
+        BI(HS_CBI_FA + i) = Fa[i];
+        BI(HS_CBI_MAH + i) = Ma_hub[i];
     }
-    if (loads_on)
-        for (int i = 0; i < 3; ++i) {
-            double t[3];
-            hs_cross(rH, Fa, t);
-            ZZ(i) += Fa[i];
-            ZZ(3 + i) += Ma_hub[i] + t[i];
-        }
-    /* rotor azimuth: aerodynamic torque (Q_psi = -torque), drive, weight; the hub's
-     * relative angular momentum -Gamma I_hub Omega z_HB (its share at Omega = 0 is in
-     * the body's inertia) */
-    ZZ(Z_OMEGA) += -w->torque + Q_drive;
-    AA(Z_OMEGA, Z_OMEGA) += p->I_hub;
-    AA(Z_OMEGA, 5) += -G * p->I_hub;
-    AA(5, Z_OMEGA) += -G * p->I_hub;
-    ZZ(3) -= om[1] * (-G * p->I_hub * env.Omega);
-    ZZ(4) += om[0] * (-G * p->I_hub * env.Omega);
-    /* weight: the first moment of the whole vehicle about O (S), and of each
-     * blade about the hub for the rotor azimuth */
-    double S[3];
-    for (int i = 0; i < 3; ++i) S[i] = mB * cB[i];
-    for (int k = 0; k < nb; ++k) {
-        double Sh[3], Sg[3];
-        double P0[3], P1[3];
-        blade_vec(w, KIN_P0, k, P0);
-        blade_vec(w, KIN_P1, k, P1);
-        for (int i = 0; i < 3; ++i) {
-            Sh[i] = p->M_bl * P0[i] + d->C0 * P1[i];
-            S[i] += Sh[i] + p->M_bl * rH[i];
-        }
-        hs_cross(Sh, g, Sg);
-        ZZ(Z_OMEGA) += -G * Sg[2];
-    }
-    {
-        double Sg[3];
-        hs_cross(S, g, Sg);
-        for (int i = 0; i < 3; ++i) ZZ(3 + i) += Sg[i];
-    }
-    /* the rotor row before it is replaced: the drive torque it takes, for the loads */
-    double rot_row[HS_NZ_MAX] = {0.0};
-    const double rot_rhs = ZZ(Z_OMEGA) - Q_drive;
-    if (loads != NULL)
-        for (int j = 0; j < n; ++j) rot_row[j] = AA(Z_OMEGA, j);
-    /* rows replaced by known accelerations */
-    if (!omega_free) {   /* governed: the relative rotor speed is held */
-        for (int j = 0; j < n; ++j) AA(Z_OMEGA, j) = 0.0;
-        AA(Z_OMEGA, Z_OMEGA) = 1.0;
-        ZZ(Z_OMEGA) = 0.0;
-    }
-    if (!body_free || !loads_on) {   /* held body, or a body that does not feel the rotor */
+    BI(HS_CBI_TORQUE) = w->torque;
+    BI(HS_CBI_QDRIVE) = Q_drive;
+    BI(HS_CBI_OMEGA) = env.Omega;
+    BI(HS_CBI_FREE) = omega_free ? 1.0 : 0.0;
+    {   /* a held body, or a body that does not feel the rotor: its accelerations */
         double ab[6] = {0, 0, 0, 0, 0, 0};
-        if (body_free) {   /* the Table-1 rigid body's accelerations, turned into F_HB */
+        if (body_free && !loads_on) {   /* the Table-1 rigid body's, turned into F_HB */
             const double lin[3] = {xdot[HS_U], xdot[HS_V], xdot[HS_W]};
             const double ang[3] = {xdot[HS_P], xdot[HS_Q], xdot[HS_R]};
             hs_mat3_vec(C, lin, ab);
             hs_mat3_vec(C, ang, ab + 3);
         }
-        for (int i = 0; i < 6; ++i) {
-            for (int j = 0; j < n; ++j) AA(i, j) = 0.0;
-            AA(i, i) = 1.0;
-            ZZ(i) = ab[i];
-        }
+        for (int i = 0; i < 6; ++i) BI(HS_CBI_AB + i) = ab[i];
     }
-#undef AA
-#undef ZZ
-    if (defer != NULL) {   /* the caller solves (the vector path) and calls hs_main_rotor_apply */
+#undef BI
+    if (defer != NULL) {   /* the caller adds the body's shares, solves and calls hs_main_rotor_apply */
         defer->n = n;
         defer->n0 = 7;
         return HS_OK;
     }
+    double rot_row[HS_NZ_MAX + 1];   /* the rotor row before it is replaced, for the loads */
+    {
+        hs_cbody_lanes_t cy;
+        hs_main_rotor_cbody(m, rH, &cy);
+        cy.na = 1;
+        cy.in = in_own;
+        cy.ldi = 1;
+        cy.kin = w->rows + (size_t)(HS_BL_KIN + KIN_P0) * HS_FL_LANES_ONE;
+        cy.ld = HS_FL_LANES_ONE;
+        cy.kst = 1;
+        cy.A = A_own;
+        cy.z = z;
+        cy.sA = 1;
+        cy.rot_row = loads != NULL ? rot_row : NULL;
+        hs_cbody_lanes_eval(m->be_kernel, 1, &cy);
+    }
+    const double rot_rhs = rot_row[n];
     st = hs_bordered_solve(7, nb, A_own, z);   /* the blades' rows: 2 x 2 blocks */
     if (st != HS_OK) return st;
     hs_main_rotor_apply(m, w, z, xdot);
@@ -900,6 +880,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         /* blade inertial reaction of the motion relative to the body,
          * -int (P'' + 2 omega x P') dm = -int (a - a_rigid) dm, at the solution */
         double Fin[3] = {0, 0, 0}, Min_hub[3] = {0, 0, 0};
+        double wV[3];
+        hs_cross(om, V, wV);
         const double aO[3] = {z[0] + wV[0], z[1] + wV[1], z[2] + wV[2]};
         const double omd[3] = {z[3], z[4], z[5]};
         for (int k = 0; k < nb; ++k) {

@@ -126,7 +126,14 @@ typedef struct hs_rotor_system {
     int n, n0;   /* size, border (hs_bordered_solve: the blades' 2 x 2 blocks follow) */
     double *A, *z;
     size_t stride;
+    double *in;        /* the body's share's inputs, in[r in_stride] (hs_cbody_lanes_t's) */
+    size_t in_stride;
 } hs_rotor_system_t;
+
+/* hs_cbody_lanes_t's constants (everything but the lanes, the inputs and the
+ * system): the model's, rH the hub in F_HB [m]. */
+struct hs_cbody_lanes;
+void hs_main_rotor_cbody(const hs_model_t *m, const double rH[3], struct hs_cbody_lanes *c);
 
 /* Phase 2: the dynamic inflow rates and the accelerations of the whole vehicle
  * in one linear solve: body accelerations, rotor acceleration Omega_dot and the
@@ -143,9 +150,10 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 /* The vector path's split of hs_main_rotor_eval: with defer != NULL (and
  * loads NULL) it stops before the solve and leaves the system A z = b in
  * defer (A and z at stride `stride`; on entry zero but for the blades'
- * shares, hs_cb_lanes_eval's, to which it adds the rest); the caller solves
- * it (z receives the accelerations) and hs_main_rotor_apply writes them into
- * xdot, as hs_main_rotor_eval would. */
+ * shares, hs_cb_lanes_eval's) and the body's share's inputs at defer->in;
+ * the caller adds the body's shares (hs_cbody_lanes_eval, hs_main_rotor_cbody),
+ * solves the system (z receives the accelerations) and hs_main_rotor_apply
+ * writes them into xdot, as hs_main_rotor_eval would. */
 void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot);
 
 /* Blade k's generalized loads after its aerodynamics (hs_main_rotor_end):

@@ -427,6 +427,7 @@ struct hs_block_work {
     double fus_out[6 * HS_LANE_VEHICLES];     /* the fuselages' F_b, M_b, the same way */
     double att_in[3 * HS_LANE_VEHICLES];      /* phi, theta, psi of the j-th vehicle going on at 3 j */
     double att_s[3 * HS_LANE_VEHICLES], att_c[3 * HS_LANE_VEHICLES];   /* their sines, cosines */
+    double cbi[HS_CBI_N * HS_LANE_VEHICLES];   /* the bodies' shares' inputs, lane j the j-th going on */
 };
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
@@ -519,6 +520,8 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         hs_main_rotor_env(m, x[v], in[v], e[v].pos, sc, &e[v].w);
     }
     if (na == 0) return;
+    int first_on = 0;   /* a vehicle that goes on: its r_H (C_shaft r_H, every vehicle's) */
+    while (slot[first_on] < 0) ++first_on;
     {
         const double *xs[HS_LANE_VEHICLES];
         hs_rotor_work_t *ws[HS_LANE_VEHICLES];
@@ -582,12 +585,7 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     memset(S->A, 0, (size_t)(nz * nz) * HS_LANE_VEHICLES * sizeof *S->A);
     memset(S->b, 0, (size_t)nz * HS_LANE_VEHICLES * sizeof *S->b);
     {
-        const double *rH = e[0].w.env.r_H;   /* C_shaft r_H: the model's, every vehicle's */
-        for (int v = 0; v < nv; ++v)
-            if (slot[v] >= 0) {
-                rH = e[v].w.env.r_H;
-                break;
-            }
+        const double *rH = e[first_on].w.env.r_H;   /* C_shaft r_H: the model's, every vehicle's */
         const hs_cb_lanes_t cl = {na, nb, (m->opt.components & HS_COMP_ROTOR_DYNAMICS) != 0,
                                   (double)m->p.Gamma, {rH[0], rH[1], rH[2]}, F->fl,
                                   F->inertia, bw.q[0], F->ld, S->A, S->b,
@@ -617,12 +615,15 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         hs_fuselage_lanes(kernel, &m->fus, 0.5 * m->p.rho * m->p.S_ref_fus, m->p.L_ref_fus, r_fus,
                           nv, bw.fus_in, bw.fus_in + 3 * L, L, bw.fus_out);
     }
-    /* the rest of each system */
+    /* the rest of each system: each vehicle's loads and the inputs of its
+     * body's share (lane l of bw.cbi; zeros for a vehicle that stops: finite,
+     * unused) */
     for (int v = 0; v < nv; ++v) {
         if (slot[v] < 0) continue;
         const int l = slot[v];
         if (status[v] == HS_OK) {
-            hs_rotor_system_t sy = {0, 0, S->A + l, S->b + l, HS_LANE_VEHICLES};
+            hs_rotor_system_t sy = {0, 0, S->A + l, S->b + l, HS_LANE_VEHICLES, bw.cbi + l,
+                                    HS_LANE_VEHICLES};
             double fus[6];
             for (int k = 0; k < 6; ++k) fus[k] = bw.fus_out[(size_t)k * HS_LANE_VEHICLES + (size_t)v];
             int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
@@ -631,6 +632,26 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
             if (st == HS_ENONFINITE) st = HS_EDIVERGED;
             status[v] = st;
         }
+        if (status[v] != HS_OK)
+            for (int r = 0; r < HS_CBI_N; ++r) bw.cbi[(size_t)r * HS_LANE_VEHICLES + (size_t)l] = 0.0;
+    }
+    {   /* the bodies' shares, all of them together (after the blades') */
+        hs_cbody_lanes_t cy;
+        hs_main_rotor_cbody(m, e[first_on].w.env.r_H, &cy);
+        cy.na = na;
+        cy.in = bw.cbi;
+        cy.ldi = HS_LANE_VEHICLES;
+        cy.kin = bw.rows + (size_t)(HS_BL_KIN + 9) * HS_FL_LANES_CAP;   /* P0, then P1 */
+        cy.ld = HS_FL_LANES_CAP;
+        cy.kst = (size_t)na;
+        cy.A = S->A;
+        cy.z = S->b;
+        cy.sA = HS_LANE_VEHICLES;
+        hs_cbody_lanes_eval(kernel, 0, &cy);
+    }
+    for (int v = 0; v < nv; ++v) {
+        if (slot[v] < 0) continue;
+        const int l = slot[v];
         if (status[v] != HS_OK) {   /* lane l: the identity, regular and finite, result unused */
             for (int i = 0; i < nz * nz; ++i)
                 S->A[(size_t)i * HS_LANE_VEHICLES + l] = (i % (nz + 1) == 0) ? 1.0 : 0.0;
