@@ -113,7 +113,7 @@ HS_LM_INLINE int hs_lm_sincos_poly(double x, double *s, double *c)
     const double ROUND = 0x1.8p52;   /* (y + ROUND) - ROUND: y rounded to an integer */
     const int in_range = fabs(x) <= HS_LM_SINCOS_LIM;   /* false for NaN */
     const double xr = in_range ? x : 0.0;
-    const double kd = (xr * TWO_OVER_PI + ROUND) - ROUND;
+    const double kr = xr * TWO_OVER_PI + ROUND, kd = kr - ROUND;
     const double r = ((xr - kd * P1) - kd * P2) - kd * P3;
     const double z = r * r;
     double ps = 1.0 / 355687428096000.0;       /* 1/17! */
@@ -135,8 +135,12 @@ HS_LM_INLINE int hs_lm_sincos_poly(double x, double *s, double *c)
     pc = pc * z - 1.0 / 720.0;                 /* 1/6! */
     pc = pc * z + 1.0 / 24.0;                  /* 1/4! */
     const double cr = (1.0 - 0.5 * z) + (z * z) * pc;
-    /* the quadrant: k mod 4 from kd's low bits (|kd| < 2^21, exact in int64) */
-    const int64_t q = (int64_t)kd & 3;
+    /* the quadrant: k mod 4 from the low bits of kr's significand (1.5 2^52 + k,
+     * |k| < 2^21: its last bits are k's two's complement), not from a
+     * conversion of kd to an integer, which AVX2 has no vector instruction for */
+    uint64_t kbits;
+    memcpy(&kbits, &kr, sizeof kbits);
+    const int64_t q = (int64_t)(kbits & 3u);
     const double sv = (q & 1) ? cr : sr, cv = (q & 1) ? sr : cr;
     *s = (q & 2) ? -sv : sv;
     *c = ((q + 1) & 2) ? -cv : cv;
