@@ -868,7 +868,6 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         cy.rot_row = loads != NULL ? rot_row : NULL;
         hs_cbody_lanes_eval(m->be_kernel, 1, &cy);
     }
-    const double rot_rhs = rot_row[n];
     st = hs_bordered_solve(7, nb, A_own, z);   /* the blades' rows: 2 x 2 blocks */
     if (st != HS_OK) return st;
     hs_main_rotor_apply(m, w, z, xdot);
@@ -916,7 +915,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         }
         vehicle_momentum(m, x, &env, cB, IB, kin, loads);
         /* the drive torque: Q_drive when free, what the governor supplies otherwise */
-        double q = -rot_rhs;
+        double q = -rot_row[n];   /* its right-hand side less Q_drive */
         for (int j = 0; j < n; ++j) q += rot_row[j] * z[j];
         loads->torque_shaft = q;
         for (int j = 0; j < 6; ++j) loads->accel_b[j] = xdot[BODY_ACC[j]];

@@ -423,7 +423,7 @@ struct hs_block_work {
     hs_lu_lanes_t S;
     hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
-    double fus_in[6 * HS_LANE_VEHICLES];      /* V_air_b, omega_b of vehicle v at [i HS_LANE_VEHICLES + v] */
+    double air[6 * HS_LANE_VEHICLES];         /* V_air_b, omega_b of vehicle v at [i HS_LANE_VEHICLES + v] */
     double fus_out[6 * HS_LANE_VEHICLES];     /* the fuselages' F_b, M_b, the same way */
     double att_in[3 * HS_LANE_VEHICLES];      /* phi, theta, psi of the j-th vehicle going on at 3 j */
     double att_s[3 * HS_LANE_VEHICLES], att_c[3 * HS_LANE_VEHICLES];   /* their sines, cosines */
@@ -431,23 +431,24 @@ struct hs_block_work {
 };
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
- * done, as hs_tail_rotor computes them (bit for bit): each vehicle's inflow
+ * done (their air velocity and body rates in bw->air, which the caller
+ * fills), as hs_tail_rotor computes them (bit for bit): each vehicle's inflow
  * solve one step at a time, the solves' starts (hs_tail_rotor_starts) and
  * induced-inflow evaluations (hs_lambda_emp_lanes) of all of them together.
  * tr_status[v] receives hs_tail_rotor's status. */
 static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *bw, int nv,
-                              const double *const *x, const hs_input_t *const *in,
-                              const int *status, const int *done, int *tr_status)
+                              const double *const *x, const int *status, const int *done,
+                              int *tr_status)
 {
     hs_tr_solve_t *s = bw->trs;
+    const size_t L = HS_LANE_VEHICLES;
     for (int v = 0; v < nv; ++v) {
         s[v].pending = 0;
         s[v].wants_start = 0;
         s[v].final = 1;
         if (status[v] != HS_OK || done[v]) continue;
-        double V_air[3];
-        air_velocity(&bw->e[v], x[v], in[v], V_air);
-        const double omega[3] = {x[v][HS_P], x[v][HS_Q], x[v][HS_R]};
+        const double *a = bw->air + v;   /* the caller's rows */
+        const double V_air[3] = {a[0], a[L], a[2 * L]}, omega[3] = {a[3 * L], a[4 * L], a[5 * L]};
         tr_status[v] = hs_tail_rotor_begin(&m->p, x[v][HS_OMEGA], V_air, omega,
                                            bw->e[v].pos[HS_THETA_TR], HS_TR_MAX_ITER, HS_TR_TOL,
                                            &s[v], &bw->tro[v]);
@@ -594,12 +595,12 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     }
     const int tr_on = (m->opt.components & HS_COMP_TAIL_ROTOR) != 0;
     int tr_status[HS_LANE_VEHICLES];
-    if (tr_on) block_tail_rotors(m, kernel, bwp, nv, x, in, status, done, tr_status);
-    /* the fuselages, all of the block's together (vehicle v in lane v; the
-     * lanes of vehicles that do not go on see still air: finite, unused) */
     const int fus_on = (m->opt.components & HS_COMP_FUSELAGE) != 0;
-    if (fus_on) {
-        const size_t L = HS_LANE_VEHICLES;
+    /* each vehicle's velocity relative to the air and body rates, once, for
+     * the tail rotors and the fuselages (vehicle v in lane v; the lanes of
+     * vehicles that do not go on see still air: finite, unused) */
+    const size_t L = HS_LANE_VEHICLES;
+    if (tr_on || fus_on)
         for (int v = 0; v < nv; ++v) {
             double V_air[3] = {0.0, 0.0, 0.0}, om[3] = {0.0, 0.0, 0.0};
             if (slot[v] >= 0 && status[v] == HS_OK) {
@@ -607,13 +608,16 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
                 for (int i = 0; i < 3; ++i) om[i] = x[v][HS_P + i];
             }
             for (int i = 0; i < 3; ++i) {
-                bw.fus_in[(size_t)i * L + (size_t)v] = V_air[i];
-                bw.fus_in[(size_t)(3 + i) * L + (size_t)v] = om[i];
+                bw.air[(size_t)i * L + (size_t)v] = V_air[i];
+                bw.air[(size_t)(3 + i) * L + (size_t)v] = om[i];
             }
         }
+    if (tr_on) block_tail_rotors(m, kernel, bwp, nv, x, status, done, tr_status);
+    /* the fuselages, all of the block's together */
+    if (fus_on) {
         const double r_fus[3] = {m->p.x_fus, m->p.y_fus, m->p.z_fus};
         hs_fuselage_lanes(kernel, &m->fus, 0.5 * m->p.rho * m->p.S_ref_fus, m->p.L_ref_fus, r_fus,
-                          nv, bw.fus_in, bw.fus_in + 3 * L, L, bw.fus_out);
+                          nv, bw.air, bw.air + 3 * L, L, bw.fus_out);
     }
     /* the rest of each system: each vehicle's loads and the inputs of its
      * body's share (lane l of bw.cbi; zeros for a vehicle that stops: finite,
