@@ -28,7 +28,11 @@
  * batch's blocks, whose blades fill the vectors: no replicated input, each
  * station's constants the same across a vector); the station sums of each
  * blade in the same order in both, so the same bits.  Reciprocals where a division by the same
- * number repeats (1/V, 1/dalpha, rho c / mu, 1/(log Re_{j+1} - log Re_j)). */
+ * number repeats (1/dalpha, rho c / mu, 1/(log Re_{j+1} - log Re_j)); the
+ * direction (cos a, sin a) = (vx, vz)/V enters the forces as q c c (vx, vz)/V
+ * = (rho/2) c c V (vx, vz), with no division (the divider is the blade
+ * elements' busiest unit: with atan2's and log's, a square root and two
+ * divisions an element remain). */
 
 #define HS_KCAT2(a, b) a##b
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
@@ -77,7 +81,7 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
      * a lane's table at offset be_off from cl */
     const double *restrict tab = af->cl;
     if (n % 8 != 0 || n > HS_BE_CHUNK) __builtin_unreachable();   /* whole vectors */
-    _Alignas(64) double V2s[HS_BE_CHUNK], cas[HS_BE_CHUNK], sas[HS_BE_CHUNK];
+    _Alignas(64) double V2s[HS_BE_CHUNK], Vs[HS_BE_CHUNK], vxs[HS_BE_CHUNK], vzs[HS_BE_CHUNK];
     _Alignas(64) double fs[HS_BE_CHUNK], res[HS_BE_CHUNK], lres[HS_BE_CHUNK];
     _Alignas(64) double l0s[HS_BE_CHUNK], idls[HS_BE_CHUNK];
     _Alignas(64) int32_t ia[HS_BE_CHUNK], jr[HS_BE_CHUNK];
@@ -93,9 +97,10 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
         const double Vz = U0z[l] + r * U1z[l] - vi * Uzz[l];
         const double vx = c_t * Vx - s_t * Vz, vz = s_t * Vx + c_t * Vz;
         const double V2 = vx * vx + vz * vz;
-        const double V = sqrt(V2 > 0.0 ? V2 : 1.0), iV = 1.0 / V;
-        cas[l] = vx * iV;
-        sas[l] = vz * iV;
+        const double V = sqrt(V2 > 0.0 ? V2 : 1.0);
+        vxs[l] = vx;
+        vzs[l] = vz;
+        Vs[l] = V;
         V2s[l] = V2;
         double alpha = hs_lm_atan2(vz, vx);
         const double alpha_wrapped = alpha - TWO_PI;
@@ -137,11 +142,12 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
         const double c = (1.0 - wre) * ((1.0 - f) * tab[o0] + f * tab[o0 + 1])
                        + wre * ((1.0 - f) * tab[o1] + f * tab[o1 + 1]);
         const double V2 = V2s[l];
-        const double qc = half_rho_c * V2 * c;
-        const double ca = cas[l], sa = sas[l];
+        /* q c c V: times (cos a, sin a) V = (vx, vz), the section's q c c (cos a, sin a) */
+        const double qcV = half_rho_c * Vs[l] * c;
+        const double vx = vxs[l], vz = vzs[l];
         /* lift normal to the relative velocity (cos a, 0, sin a), drag along it */
         const int lift = lifts[l * cs] != 0.0;
-        const double qsa = qc * sa, qca = -qc * ca, mqsa = -qc * sa;
+        const double qsa = qcV * vz, qca = -qcV * vx, mqsa = -qcV * vz;
         const double fs_x = lift ? qsa : qca;
         const double fs_z = lift ? qca : mqsa;
         const int ok = V2 > 0.0;

@@ -46,12 +46,11 @@ static const double J_VXM = HS_J05_VXM;
  * once Vx > 0.62 (checked numerically), so it is unambiguous on the blend. */
 static const double J_BLEND0 = 0.9;
 
-/* |(a, b)|: sqrt(a^2 + b^2) where neither square can overflow or underflow
- * (within an ulp of hypot, and several times cheaper), hypot elsewhere. */
+/* |(a, b)| (inflow.h: hypot's value, cheaper where it can be) */
 static inline double norm2(double a, double b)
 {
-    const double x = fabs(a), y = fabs(b), big = x > y ? x : y;
-    return (big < 1.0e150 && big > 1.0e-150) ? sqrt(x * x + y * y) : hypot(a, b);
+    int ok = 1;
+    return hs_inflow_norm2_e(1, a, b, &ok);
 }
 
 static double mt_h(double v, double Vx, double Vz)
@@ -390,10 +389,8 @@ double hs_inflow_johnson(double Vx, double Vz)
  * invertible (with signed lambda X > 1 and L1 becomes singular at X = 1.48). */
 double hs_inflow_wake_skew(double mu, double lambda)
 {
-    double m = fabs(mu), l = fabs(lambda);
-    double V = norm2(m, l);
-    double den = l + fmax(V, HS_INFLOW_V_MIN);
-    return m / den;
+    int ok = 1;
+    return hs_inflow_wake_skew_e(1, mu, lambda, &ok);
 }
 
 double hs_inflow_wake_angle(double mu, double lambda)
@@ -415,7 +412,7 @@ double hs_inflow_wake_angle(double mu, double lambda)
  * inflow larger on the downwind side, the classical result. */
 void hs_inflow_L1(double X, double L[9])
 {
-    double a = 15.0 * HS_PI / 64.0 * X;
+    double a = HS_INFLOW_L1_A * X;
     L[0] = 0.5;  L[1] = 0.0;                 L[2] = -a;
     L[3] = 0.0;  L[4] = 2.0 * (1.0 + X * X); L[5] = 0.0;
     L[6] = a;    L[7] = 0.0;                 L[8] = 2.0 * (1.0 - X * X);
@@ -430,15 +427,13 @@ void hs_inflow_M(double M[3])
 
 double hs_inflow_vt(double mu, double lambda)
 {
-    return fmax(norm2(mu, lambda), HS_INFLOW_V_MIN);
+    return hs_inflow_floor_e(norm2(mu, lambda));
 }
 
 /* [PH88]: V_M = (mu^2 + lambda (lambda + lambda_m)) / V_T, lambda_m = lambda_0. */
 double hs_inflow_vm(double mu, double lambda, double lambda_0, double V_T)
 {
-    double vt = fmax(V_T, HS_INFLOW_V_MIN);
-    double vm = (mu * mu + lambda * (lambda + lambda_0)) / vt;
-    return fmax(vm, vt);
+    return hs_inflow_vm_e(mu, lambda, lambda_0, V_T);
 }
 
 /*
@@ -475,7 +470,8 @@ double hs_inflow_vm(double mu, double lambda, double lambda_0, double V_T)
  */
 double hs_inflow_vm_harmonic(double V_M, double lambda_s, double lambda_c)
 {
-    return norm2(V_M, HS_INFLOW_K_CYC * norm2(lambda_s, lambda_c));
+    int ok = 1;
+    return hs_inflow_vm_harmonic_e(1, V_M, lambda_s, lambda_c, &ok);
 }
 
 /* Johnson embedding (MODEL_NOTES, "Use in Pitt-Peters", an inference): the
@@ -535,43 +531,14 @@ static int pp_rhs(const double lambda[3], double mu, double mu_z, double C_T, do
     if (!(k_ge > 0.0))
         return HS_EINVAL;
 
-    double l0 = lambda[0], ls = lambda[1], lc = lambda[2];
-    double m = fabs(mu);
-    double lam = mu_z + l0;                 /* total inflow through the disk */
-    double X = hs_inflow_wake_skew(m, lam);
-
-    /* y = L1^-1 lambda.  L1 decouples lambda_s; its (0, 2) block
-     * [[1/2, -a], [a, b]] has determinant D = b/2 + a^2 >= 0.542 for
-     * 0 <= X <= 1, so the inverse is always defined. */
-    double a = 15.0 * HS_PI / 64.0 * X;
-    double b = 2.0 * (1.0 - X * X);
-    double d2 = 2.0 * (1.0 + X * X);
-    double D = 0.5 * b + a * a;
-    double y0 = (b * l0 + a * lc) / D;
-    double ys = ls / d2;
-    double yc = (-a * l0 + 0.5 * lc) / D;
-
-    double VT, VM, f0;
-    if (vt_model == HS_INFLOW_VT_PETERS) {
-        VT = hs_inflow_vt(m, lam);
-        VM = hs_inflow_vm(m, lam, l0, VT);
-        f0 = C_T - (VT / k_ge) * y0;         /* G_eff = 1 / k_ge, paper Eq. 64 */
-    } else {
-        VT = vt_given ? vt : hs_inflow_vt_eff(m, mu_z, C_T);
-        VM = hs_inflow_vm(m, lam, l0, VT);
-        if (vt_model == HS_INFLOW_VT_JOHNSON)
-            f0 = C_T - (VT / k_ge) * y0;
-        else
-            f0 = VM * (k_ge * C_T / VT - y0);  /* row scaled by V_M / (G_eff V_T) */
-    }
-    /* harmonic rows: mass flux with the moment-induced part (low-thrust remedy) */
-    double VMh = hs_inflow_vm_harmonic(VM, ls, lc);
-    double fs = -C_L - VMh * ys;
-    double fc = -C_M - VMh * yc;
-
-    double r0 = f0 / HS_INFLOW_M11;
-    double r1 = fs / HS_INFLOW_M22;
-    double r2 = fc / HS_INFLOW_M33;
+    /* VT: Johnson's V_T,eff for the Johnson models (unused for Peters') */
+    const double VT = vt_model == HS_INFLOW_VT_PETERS ? 0.0
+                      : vt_given ? vt : hs_inflow_vt_eff(fabs(mu), mu_z, C_T);
+    double d[3];
+    int ok = 1;
+    hs_inflow_pp_e(1, lambda[0], lambda[1], lambda[2], mu, mu_z, C_T, C_L, C_M, k_ge, vt_model, VT,
+                   d, &ok);
+    const double r0 = d[0], r1 = d[1], r2 = d[2];
     if (!(isfinite(r0) && isfinite(r1) && isfinite(r2)))
         return HS_ENONFINITE;
     dlam_dtau[0] = r0;
@@ -668,22 +635,12 @@ int hs_inflow_dynamic_rates(const double lam_hub[3], double mu_x, double mu_y, d
                             double Omega, double V_T, double dlam_hub_dt[3])
 {
     if (lam_hub == NULL || dlam_hub_dt == NULL) return HS_EINVAL;
-    /* states and loading harmonics into TPP wind axes (the rotations of
-     * hs_inflow_hub_to_wind and hs_inflow_wind_to_hub, psi_0 found once) */
-    double c0, s0;
-    psi0_cs(mu_x, mu_y, Gamma, &c0, &s0);
-    double lam_w[3] = {lam_hub[0], lam_hub[1] * c0 - lam_hub[2] * s0,
-                       lam_hub[2] * c0 + lam_hub[1] * s0};
-    const double Cs_w = Cs_hub * c0 - Cc_hub * s0, Cc_w = Cc_hub * c0 + Cs_hub * s0;
-    /* forcing (C_T, -C_L, -C_M) with -C_L = Cs_w, -C_M = Cc_w (see the header) */
-    const double mu = sqrt(mu_x * mu_x + mu_y * mu_y);
-    double d[3];
-    int st = pp_rhs(lam_w, mu, mu_z, C_T, -Cs_w, -Cc_w, k_ge, HS_INFLOW_VT_JOHNSON_MF, 1, V_T, d);
+    double r[3];
+    int ok = 1;
+    const int st = hs_inflow_dynamic_rates_e(1, lam_hub[0], lam_hub[1], lam_hub[2], mu_x, mu_y,
+                                             mu_z, C_T, Cs_hub, Cc_hub, Gamma >= 0 ? 1.0 : -1.0,
+                                             k_ge, Omega, V_T, r, &ok);
     if (st != HS_OK) return st;
-    /* back to hub axes; d/dt = Omega d/dtau (paper Eq. 62) */
-    const double ds = d[1] * c0 + d[2] * s0, dc = d[2] * c0 - d[1] * s0;
-    dlam_hub_dt[0] = Omega * d[0];
-    dlam_hub_dt[1] = Omega * ds;
-    dlam_hub_dt[2] = Omega * dc;
+    for (int i = 0; i < 3; ++i) dlam_hub_dt[i] = r[i];
     return HS_OK;
 }

@@ -43,6 +43,8 @@
 
 #include "helisim.h"
 
+#include <math.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -209,10 +211,158 @@ double hs_inflow_ground_effect(double z_over_R, double V_over_vi);
  * moments Cs_hub = sum (r/R) sin(psi) dC_T, Cc_hub = sum (r/R) cos(psi) dC_T in hub
  * azimuth (instantaneous, from the blades); k_ge: hs_inflow_ground_effect;
  * V_T = hs_inflow_vt_eff(sqrt(mu_x^2 + mu_y^2), mu_z, C_T), the caller's (which
- * evaluates many rotors' together: hs_vt_eff_lanes, hs_main_rotor_vt). */
+ * evaluates many rotors' together: hs_vt_eff_lanes, hs_main_rotor_dyn_inflow). */
 int hs_inflow_dynamic_rates(const double lam_hub[3], double mu_x, double mu_y, double mu_z,
                             double C_T, double Cs_hub, double Cc_hub, int Gamma, double k_ge,
                             double Omega, double V_T, double dlam_hub_dt[3]);
+
+/* Pitt-Peters' L1 factor a = (15 pi / 64) X (Eq. 63, hs_inflow_L1) */
+#define HS_INFLOW_L1_A (15.0 * 3.14159265358979323846 / 64.0)
+
+/* ------------------------------------ the Pitt-Peters arithmetic, inline
+ * The functions above (hs_inflow_wake_skew, hs_inflow_vt, hs_inflow_vm,
+ * hs_inflow_vm_harmonic, hs_inflow_pp_rhs, hs_inflow_dynamic_rates) are these,
+ * with exact = 1; the vector path's lanes (inflow_lanes.inc,
+ * hs_dyn_inflow_lanes) run them with exact = 0: branch-free (selects between
+ * values computed unconditionally), no call, so that a loop over lanes
+ * vectorises, and the same operations, so the same bits, wherever *ok stays 1
+ * (where it drops to 0 the lane is redone with exact = 1). */
+#if defined(__GNUC__) || defined(__clang__)
+#define HS_INFLOW_INLINE static inline __attribute__((always_inline))
+#else
+#define HS_INFLOW_INLINE static inline
+#endif
+
+/* |(a, b)|: sqrt(a^2 + b^2) where neither square can overflow or underflow
+ * (within an ulp of hypot, and several times cheaper); elsewhere hypot
+ * (exact) or *ok = 0 (two zeros: sqrt's 0, hypot's value, in both). */
+HS_INFLOW_INLINE double hs_inflow_norm2_e(int exact, double a, double b, int *ok)
+{
+    const double x = fabs(a), y = fabs(b), big = x > y ? x : y;
+    const int in = (big < 1.0e150) & (big > 1.0e-150);
+    const double r = sqrt(x * x + y * y);
+    if (exact) return in ? r : hypot(a, b);
+    *ok &= in | (big == 0.0);
+    return r;
+}
+
+/* max(v, HS_INFLOW_V_MIN) as fmax gives it (NaN: the floor) */
+HS_INFLOW_INLINE double hs_inflow_floor_e(double v)
+{
+    return v > HS_INFLOW_V_MIN ? v : HS_INFLOW_V_MIN;
+}
+
+/* hs_inflow_wake_skew: X = tan(chi / 2) = |mu| / (|lambda| + max(V, V_min)) */
+HS_INFLOW_INLINE double hs_inflow_wake_skew_e(int exact, double mu, double lambda, int *ok)
+{
+    const double m = fabs(mu), l = fabs(lambda);
+    const double V = hs_inflow_norm2_e(exact, m, l, ok);
+    return m / (l + hs_inflow_floor_e(V));
+}
+
+/* hs_inflow_vm: V_M = (mu^2 + lambda (lambda + lambda_0)) / V_T, floored at V_T */
+HS_INFLOW_INLINE double hs_inflow_vm_e(double mu, double lambda, double lambda_0, double V_T)
+{
+    const double vt = hs_inflow_floor_e(V_T);
+    const double vm = (mu * mu + lambda * (lambda + lambda_0)) / vt;
+    return vm > vt ? vm : vt;   /* fmax: vm NaN gives vt */
+}
+
+/* hs_inflow_vm_harmonic: sqrt(V_M^2 + (K_cyc |(lambda_s, lambda_c)|)^2) */
+HS_INFLOW_INLINE double hs_inflow_vm_harmonic_e(int exact, double V_M, double ls, double lc,
+                                               int *ok)
+{
+    return hs_inflow_norm2_e(exact, V_M, HS_INFLOW_K_CYC * hs_inflow_norm2_e(exact, ls, lc, ok),
+                             ok);
+}
+
+/* hs_inflow_pp_rhs's rates d = M^-1 (forcing - V L1^-1 lambda) in TPP wind
+ * axes (Eq. 62), for finite arguments and k_ge > 0 (checked by the
+ * callers); vt_model HS_INFLOW_VT_*, VT_in its V_T,eff for the Johnson
+ * models (unused for Peters'). */
+HS_INFLOW_INLINE void hs_inflow_pp_e(int exact, double l0, double ls, double lc, double mu,
+                                     double mu_z, double C_T, double C_L, double C_M,
+                                     double k_ge, int vt_model, double VT_in, double d[3],
+                                     int *ok)
+{
+    const double m = fabs(mu);
+    const double lam = mu_z + l0;   /* total inflow through the disk */
+    const double X = hs_inflow_wake_skew_e(exact, m, lam, ok);
+    /* y = L1^-1 lambda.  L1 decouples lambda_s; its (0, 2) block
+     * [[1/2, -a], [a, b]] has determinant D = b/2 + a^2 >= 0.542 for
+     * 0 <= X <= 1, so the inverse is always defined. */
+    const double a = HS_INFLOW_L1_A * X;
+    const double b = 2.0 * (1.0 - X * X);
+    const double d2 = 2.0 * (1.0 + X * X);
+    const double D = 0.5 * b + a * a;
+    const double y0 = (b * l0 + a * lc) / D;
+    const double ys = ls / d2;
+    const double yc = (-a * l0 + 0.5 * lc) / D;
+    /* V_T: Peters' |(mu, lambda)| (hs_inflow_vt), or the Johnson models' */
+    const double VT_p = hs_inflow_floor_e(hs_inflow_norm2_e(exact, m, lam, ok));
+    const double VT = vt_model == HS_INFLOW_VT_PETERS ? VT_p : VT_in;
+    const double VM = hs_inflow_vm_e(m, lam, l0, VT);
+    /* G_eff = 1 / k_ge (Eq. 64); with Johnson's mass flow the row scaled by
+     * V_M / (G_eff V_T) */
+    const double f0_mf = VM * (k_ge * C_T / VT - y0), f0_t = C_T - (VT / k_ge) * y0;
+    const double f0 = vt_model == HS_INFLOW_VT_JOHNSON_MF ? f0_mf : f0_t;
+    /* harmonic rows: mass flux with the moment-induced part (low-thrust remedy) */
+    const double VMh = hs_inflow_vm_harmonic_e(exact, VM, ls, lc, ok);
+    const double fs = -C_L - VMh * ys;
+    const double fc = -C_M - VMh * yc;
+    d[0] = f0 / HS_INFLOW_M11;
+    d[1] = fs / HS_INFLOW_M22;
+    d[2] = fc / HS_INFLOW_M33;
+}
+
+/* |v| <= DBL_MAX: isfinite(v), in a vectorisable form */
+HS_INFLOW_INLINE int hs_inflow_finite_e(double v)
+{
+    return fabs(v) <= 1.7976931348623157e308;
+}
+
+/* hs_inflow_dynamic_rates (its documentation above) with g = +1 or -1 for
+ * Gamma >= 0 or < 0: its status (HS_OK, else HS_ENONFINITE for a non-finite
+ * argument or result, HS_EINVAL for k_ge <= 0) and, with HS_OK, the rates in
+ * out[]; with exact = 0, *ok = 0 also where a norm left sqrt's range. */
+HS_INFLOW_INLINE int hs_inflow_dynamic_rates_e(int exact, double l0h, double lsh, double lch,
+                                               double mu_x, double mu_y, double mu_z,
+                                               double C_T, double Cs_hub, double Cc_hub,
+                                               double g, double k_ge, double Omega,
+                                               double V_T, double out[3], int *ok)
+{
+    /* the azimuth psi_0 of the wind axes, cos and sin (hs_inflow_hub_to_wind;
+     * (1, 0) at hover and for a non-finite advance ratio, whose rates are
+     * non-finite anyway) */
+    const double mh = hs_inflow_norm2_e(exact, mu_x, mu_y, ok);
+    const int mpos = (mh > 0.0) & hs_inflow_finite_e(mh);
+    const double mhs = mpos ? mh : 1.0;
+    const double cx = mu_x / mhs, sx = -g * mu_y / mhs;
+    const double c0 = mpos ? cx : 1.0, s0 = mpos ? sx : 0.0;
+    /* states and loading harmonics into TPP wind axes; the forcing
+     * (C_T, -C_L, -C_M) with -C_L = Cs_w, -C_M = Cc_w (see above) */
+    const double l0 = l0h, ls = lsh * c0 - lch * s0, lc = lch * c0 + lsh * s0;
+    const double Cs_w = Cs_hub * c0 - Cc_hub * s0, Cc_w = Cc_hub * c0 + Cs_hub * s0;
+    const double C_L = -Cs_w, C_M = -Cc_w;
+    const double mu = sqrt(mu_x * mu_x + mu_y * mu_y);
+    const int fin = hs_inflow_finite_e(l0) & hs_inflow_finite_e(ls) & hs_inflow_finite_e(lc)
+                    & hs_inflow_finite_e(mu) & hs_inflow_finite_e(mu_z)
+                    & hs_inflow_finite_e(C_T) & hs_inflow_finite_e(C_L)
+                    & hs_inflow_finite_e(C_M) & hs_inflow_finite_e(k_ge);
+    double d[3];
+    hs_inflow_pp_e(exact, l0, ls, lc, mu, mu_z, C_T, C_L, C_M, k_ge, HS_INFLOW_VT_JOHNSON_MF, V_T,
+                   d, ok);
+    const int fin_d = hs_inflow_finite_e(d[0]) & hs_inflow_finite_e(d[1])
+                      & hs_inflow_finite_e(d[2]);
+    /* back to hub axes; d/dt = Omega d/dtau (paper Eq. 62) */
+    const double ds = d[1] * c0 + d[2] * s0, dc = d[2] * c0 - d[1] * s0;
+    out[0] = Omega * d[0];
+    out[1] = Omega * ds;
+    out[2] = Omega * dc;
+    const int kpos = k_ge > 0.0;
+    *ok &= fin & kpos & fin_d;
+    return !fin ? HS_ENONFINITE : !kpos ? HS_EINVAL : !fin_d ? HS_ENONFINITE : HS_OK;
+}
 
 #ifdef __cplusplus
 }

@@ -147,6 +147,28 @@ static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double 
         if (!fast[l]) vtout[l] = hs_inflow_vt_eff(mu[l], mu_z[l], C[l]);
 }
 
+/* hs_dyn_inflow_lanes (lanes.h): hs_inflow_dynamic_rates_e (inflow.h) lane by
+ * lane, its branch-free form (exact = 0) */
+static HS_KATTR void HS_KFN(dyn_inflow_lanes)(int n, double g, const double *restrict in,
+                                              double *restrict out, int *restrict ok)
+{
+    const size_t L = HS_LANE_VEHICLES;
+#define IN(r) in[(size_t)(r) * L + (size_t)l]
+    for (int l = 0; l < n; ++l) {
+        double r[3];
+        int okl = 1;
+        (void)hs_inflow_dynamic_rates_e(0, IN(HS_DYN_L0), IN(HS_DYN_LS), IN(HS_DYN_LC),
+                                        IN(HS_DYN_MUX), IN(HS_DYN_MUY), IN(HS_DYN_MUZ),
+                                        IN(HS_DYN_CT), IN(HS_DYN_CS), IN(HS_DYN_CC), g,
+                                        IN(HS_DYN_KGE), IN(HS_DYN_OMEGA), IN(HS_DYN_VT), r, &okl);
+        ok[l] = okl;
+        out[l] = r[0];
+        out[L + l] = r[1];
+        out[2 * L + l] = r[2];
+    }
+#undef IN
+}
+
 #undef HS_KFN
 #undef HS_KCAT
 #undef HS_KCAT2

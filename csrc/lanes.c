@@ -206,6 +206,24 @@ void hs_vt_eff_lanes(int kernel, int n, const double *mu, const double *mu_z, co
     }
 }
 
+void hs_dyn_inflow_lanes(int kernel, int n, double g, const double *in, double *out, int *ok)
+{
+    if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;   /* the rows' length */
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        dyn_inflow_lanes_avx512(n, g, in, out, ok);
+        return;
+    case HS_KERNEL_AVX2:
+        dyn_inflow_lanes_avx2(n, g, in, out, ok);
+        return;
+#endif
+    default:
+        dyn_inflow_lanes_generic(n, g, in, out, ok);
+        return;
+    }
+}
+
 /* hs_inflow_lambda_emp is C / (2 V_T,eff): the same expression on the lanes' V_T */
 void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z,
                          const double *C, double *lam)

@@ -90,9 +90,25 @@ void hs_lambda_emp_lanes(int kernel, int n, const double *mu, const double *mu_z
 
 /* vt[l] = hs_inflow_vt_eff(mu[l], mu_z[l], C[l]) for l < n <= HS_LANE_VEHICLES,
  * bit for bit, with kernel (resolved, not SCALAR): the main rotors'
- * dynamic inflow (hs_main_rotor_vt). */
+ * dynamic inflow (hs_main_rotor_dyn_inflow). */
 void hs_vt_eff_lanes(int kernel, int n, const double *mu, const double *mu_z, const double *C,
                      double *vt);
+
+/* The inflow states' rates of n <= HS_LANE_VEHICLES rotors' dynamic inflow
+ * (hs_main_rotor_dyn_inflow), each lane by hs_inflow_dynamic_rates_e
+ * (inflow.h: hs_inflow_dynamic_rates's arithmetic, the same bits) with
+ * kernel (resolved, not SCALAR): argument r of lane l at
+ * in[r HS_LANE_VEHICLES + l] (the rows below; g = +-1 the rotation
+ * direction), rate i at out[i HS_LANE_VEHICLES + l], ok[l] its flag (0: the
+ * caller calls hs_inflow_dynamic_rates for that lane). */
+enum {
+    HS_DYN_L0, HS_DYN_LS, HS_DYN_LC,       /* the inflow states, hub axes */
+    HS_DYN_MUX, HS_DYN_MUY, HS_DYN_MUZ,    /* advance ratios, climb positive */
+    HS_DYN_CT, HS_DYN_CS, HS_DYN_CC,       /* thrust and first-harmonic loading */
+    HS_DYN_KGE, HS_DYN_OMEGA, HS_DYN_VT,   /* ground effect k, rotor speed, V_T,eff */
+    HS_DYN_N
+};
+void hs_dyn_inflow_lanes(int kernel, int n, double g, const double *in, double *out, int *ok);
 
 /* s[l], c[l] = sin x[l], cos x[l] for l < n (any n), within 2 ulp of libm
  * (measured; trig_lanes.inc), the same bits with every kernel (resolved, not

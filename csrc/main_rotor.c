@@ -568,21 +568,26 @@ void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w)
     w->P_req = w->torque * w->env.Omega;
 }
 
-void hs_main_rotor_vt(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *const *w)
+void hs_main_rotor_dyn_inflow(const hs_model_t *m, int kernel, int nv, const double *const *x,
+                              hs_rotor_work_t *const *w)
 {
     const hs_params_t *p = &m->p;
     const unsigned comp = m->opt.components;
     if (!(comp & HS_COMP_ROTOR_AERO) || m->opt.inflow != HS_INFLOW_DYNAMIC) return;
-    /* the forcing's arguments, for hs_main_rotor_eval too */
+    const double rH_b[3] = {p->x_H, p->y_H, p->z_H};   /* body axes */
+    const size_t L = HS_LANE_VEHICLES;
     for (int v0 = 0; v0 < nv; v0 += HS_LANE_VEHICLES) {
         double mu[HS_LANE_VEHICLES], mu_z[HS_LANE_VEHICLES], C[HS_LANE_VEHICLES];
         double vt[HS_LANE_VEHICLES];
         hs_rotor_work_t *who[HS_LANE_VEHICLES];
+        const double *xw[HS_LANE_VEHICLES];
         int n = 0;
+        /* the forcing's arguments, for hs_main_rotor_eval too */
         for (int v = v0; v < nv && v < v0 + HS_LANE_VEHICLES; ++v) {
             hs_rotor_work_t *wv = w[v];
             const double ORv = wv->ORv;
             wv->vt = NAN;
+            wv->dlam_ok = 0;
             if (!(ORv > 0.0)) continue;
             wv->dyn_norm = p->rho * PI * p->R_rot * p->R_rot * ORv * ORv;
             wv->dyn_mu_x = wv->Vh[0] / ORv;
@@ -592,10 +597,46 @@ void hs_main_rotor_vt(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *
             mu[n] = sqrt(wv->dyn_mu_x * wv->dyn_mu_x + wv->dyn_mu_y * wv->dyn_mu_y);
             mu_z[n] = wv->mu_z;
             C[n] = wv->dyn_C_T;
+            xw[n] = x[v];
             who[n++] = wv;
         }
-        if (n > 0) hs_vt_eff_lanes(kernel, n, mu, mu_z, C, vt);
-        for (int j = 0; j < n; ++j) who[j]->vt = vt[j];
+        if (n == 0) continue;
+        hs_vt_eff_lanes(kernel, n, mu, mu_z, C, vt);
+        /* the dynamic inflow forced by the instantaneous blade loads (Eq. 62):
+         * its arguments in rows (lane j the j-th rotor), the rates of all together */
+        double in[HS_DYN_N * HS_LANE_VEHICLES], out[3 * HS_LANE_VEHICLES];
+        int ok[HS_LANE_VEHICLES];
+        for (int j = 0; j < n; ++j) {
+            hs_rotor_work_t *wv = who[j];
+            const hs_rotor_env_t *env = &wv->env;
+            wv->vt = vt[j];
+            double Ts = 0.0, Tc = 0.0;
+            for (int k = 0; k < p->N_b; ++k) {
+                Ts += wv->aero[k].T_s;
+                Tc += wv->aero[k].T_c;
+            }
+            wv->dyn_Cs = Ts / wv->dyn_norm;
+            wv->dyn_Cc = Tc / wv->dyn_norm;
+            double k_ge = 1.0;
+            if (comp & HS_COMP_GROUND_EFFECT) {
+                double rHo[3];
+                hs_mat3_vec(wv->att.T, rH_b, rHo);
+                const double height = -(xw[j][HS_X_Z] + rHo[2]);   /* hub above the ground (z = 0) */
+                const double li = fabs(env->lambda[0]) > 1e-6 ? fabs(env->lambda[0]) : 1e-6;
+                k_ge = hs_inflow_ground_effect(height / p->R_rot, wv->mu / li);
+            }
+            wv->k_ge = k_ge;
+            const double row[HS_DYN_N] = {env->lambda[0], env->lambda[1], env->lambda[2],
+                                          wv->dyn_mu_x, wv->dyn_mu_y, wv->mu_z, wv->dyn_C_T,
+                                          wv->dyn_Cs, wv->dyn_Cc, k_ge, env->Omega, wv->vt};
+            for (int r = 0; r < HS_DYN_N; ++r) in[(size_t)r * L + (size_t)j] = row[r];
+        }
+        hs_dyn_inflow_lanes(kernel, n, p->Gamma >= 0 ? 1.0 : -1.0, in, out, ok);
+        for (int j = 0; j < n; ++j) {
+            hs_rotor_work_t *wv = who[j];
+            wv->dlam_ok = ok[j];
+            for (int i = 0; i < 3; ++i) wv->dlam[i] = out[(size_t)i * L + (size_t)j];
+        }
     }
 }
 
@@ -741,7 +782,6 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     double (*Qg)[2] = w->Qg;
     const double *Fa = w->Fa, *Ma_hub = w->Ma_hub;
     const double mu = w->mu, mu_z = w->mu_z, ORv = w->ORv;
-    const double rH_b[3] = {p->x_H, p->y_H, p->z_H};   /* body axes */
     const double *rH = env.r_H;                          /* F_HB, as everything below */
     const double G = (double)p->Gamma;
     const double *V = env.V_b, *om = env.omega, *g = env.g_HB;
@@ -754,26 +794,20 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     hs_mat3_vec(C, M_other, Mo);
 
     int st = HS_OK;
-    /* dynamic inflow forced by the instantaneous blade loads (Eq. 62) */
+    /* dynamic inflow forced by the instantaneous blade loads (Eq. 62): the
+     * rates hs_main_rotor_dyn_inflow has computed, or the one-vehicle function
+     * of its arguments */
     double k_ge = 1.0;
-    if (aero_on && dyn_inflow && ORv > 0.0) {   /* hs_main_rotor_vt has formed its arguments */
-        const double norm = w->dyn_norm;
-        double Ts = 0.0, Tc = 0.0;
-        for (int k = 0; k < nb; ++k) {
-            Ts += aero[k].T_s;
-            Tc += aero[k].T_c;
+    if (aero_on && dyn_inflow && ORv > 0.0) {
+        k_ge = w->k_ge;
+        if (w->dlam_ok) {
+            for (int i = 0; i < 3; ++i) xdot[HS_LAMBDA_0 + i] = w->dlam[i];
+        } else {
+            st = hs_inflow_dynamic_rates(env.lambda, w->dyn_mu_x, w->dyn_mu_y, mu_z, w->dyn_C_T,
+                                         w->dyn_Cs, w->dyn_Cc, p->Gamma, k_ge, env.Omega, w->vt,
+                                         xdot + HS_LAMBDA_0);
+            if (st != HS_OK) return st;
         }
-        if (comp & HS_COMP_GROUND_EFFECT) {
-            double rHo[3];
-            hs_mat3_vec(w->att.T, rH_b, rHo);
-            const double height = -(x[HS_X_Z] + rHo[2]);   /* hub above the ground (z = 0) */
-            const double li = fabs(env.lambda[0]) > 1e-6 ? fabs(env.lambda[0]) : 1e-6;
-            k_ge = hs_inflow_ground_effect(height / p->R_rot, mu / li);
-        }
-        st = hs_inflow_dynamic_rates(env.lambda, w->dyn_mu_x, w->dyn_mu_y, mu_z, w->dyn_C_T,
-                                     Ts / norm, Tc / norm, p->Gamma, k_ge, env.Omega, w->vt,
-                                     xdot + HS_LAMBDA_0);
-        if (st != HS_OK) return st;
     }
 
     /* kinematic rates (Eqs. 1, 4) and, for a body that does not feel the rotor

@@ -56,10 +56,16 @@ typedef struct hs_rotor_work {
     double Vh[3];                  /* hub velocity relative to the air, F_HB */
     double ORv, mu, mu_z;          /* Omega R, advance ratio, axial inflow ratio */
     double torque, P_req;          /* aerodynamic torque opposing rotation, power (Eq. 72) */
-    /* the dynamic inflow's forcing (hs_main_rotor_vt): in-plane advance ratios
+    /* the dynamic inflow's forcing (hs_main_rotor_dyn_inflow): in-plane advance ratios
      * in hub axes, C_T, its normalisation rho pi R^2 (Omega R)^2 [N], and
      * Johnson's V_T,eff of them */
     double dyn_mu_x, dyn_mu_y, dyn_C_T, dyn_norm, vt;
+    /* its first-harmonic loading moments Cs, Cc (hs_inflow_dynamic_rates),
+     * the ground effect's k, and the inflow states' rates where
+     * hs_dyn_inflow_lanes computed them (dlam_ok; else hs_main_rotor_eval
+     * calls hs_inflow_dynamic_rates) */
+    double dyn_Cs, dyn_Cc, k_ge, dlam[3];
+    int dlam_ok;
     int iters;                     /* quasi-steady inflow iterations */
 } hs_rotor_work_t;
 
@@ -102,12 +108,15 @@ int hs_main_rotor_aero_on(const hs_model_t *m);
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);
 
-/* After end, before phase 2: the dynamic inflow's total velocity w[v]->vt
- * (Johnson's V_T,eff of the rotor's thrust and flow, hs_inflow_vt_eff) of nv
- * rotors, HS_LANE_VEHICLES at a time by hs_vt_eff_lanes with kernel
- * (resolved, not SCALAR): one vehicle's derivative calls it with nv = 1, the
- * vector path with its block.  Nothing without dynamic inflow. */
-void hs_main_rotor_vt(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *const *w);
+/* After end, before phase 2: the dynamic inflow of nv rotors (x[v]: their
+ * vehicles' states), HS_LANE_VEHICLES at a time with kernel (resolved, not
+ * SCALAR): the total velocity w[v]->vt (Johnson's V_T,eff of the rotor's
+ * thrust and flow, hs_inflow_vt_eff) by hs_vt_eff_lanes, the forcing and the
+ * ground effect, then the inflow states' rates by hs_dyn_inflow_lanes (where
+ * it can: w[v]->dlam_ok).  One vehicle's derivative calls it with nv = 1,
+ * the vector path with its block.  Nothing without dynamic inflow. */
+void hs_main_rotor_dyn_inflow(const hs_model_t *m, int kernel, int nv, const double *const *x,
+                              hs_rotor_work_t *const *w);
 
 /* The blade lanes' inflow rows (HS_BL_INFLOW: Omega R, lambda_0, lambda_1 of
  * each blade, Eq. 65) from w->env, as hs_main_rotor_inflow leaves them; blade

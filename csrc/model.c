@@ -409,7 +409,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
     hs_main_rotor_blades(m, &e.w);
     hs_main_rotor_end(m, &e.w);
     hs_rotor_work_t *wp = &e.w;
-    hs_main_rotor_vt(m, m->be_kernel, 1, &wp);
+    hs_main_rotor_dyn_inflow(m, m->be_kernel, 1, &x, &wp);
     return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK, NULL);
 }
 
@@ -573,12 +573,16 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         for (int k = 0; k < nb; ++k)
             hs_main_rotor_blade_q(m, &e[v].w, k, bw.q[0] + k * na + slot[v], HS_FL_LANES_CAP);
     }
-    {   /* the dynamic inflow's V_T of every vehicle that goes on, together */
+    {   /* the dynamic inflow of every vehicle that goes on, together */
         hs_rotor_work_t *ws[HS_LANE_VEHICLES];
+        const double *xw[HS_LANE_VEHICLES];
         int nw = 0;
         for (int v = 0; v < nv; ++v)
-            if (slot[v] >= 0 && status[v] == HS_OK) ws[nw++] = &e[v].w;
-        hs_main_rotor_vt(m, kernel, nw, ws);
+            if (slot[v] >= 0 && status[v] == HS_OK) {
+                xw[nw] = x[v];
+                ws[nw++] = &e[v].w;
+            }
+        hs_main_rotor_dyn_inflow(m, kernel, nw, xw, ws);
     }
     /* the blades' shares of the coupled systems, straight into the solver's
      * lanes (zeroed first: lane j is the j-th vehicle's) */

@@ -18,6 +18,9 @@
  *   lanes' own arithmetic), the vortex-ring state, windmill brake, zero
  *   in-plane speed, zero and negative thrust and the far field (handed to
  *   hs_inflow_lambda_emp), mixed in one call;
+ * - the lanes' dynamic-inflow rates (inflow_lanes.inc), every kernel, against
+ *   hs_inflow_dynamic_rates bit for bit, and that against its composition
+ *   from the public rotations and hs_inflow_pp_rhs;
  * - the lanes' sine and cosine (trig_lanes.inc), every kernel, within 2 ulp
  *   of libm's over |x| <= 1.6e6 (random, tiny, near multiples of pi/2,
  *   signed zero) and as libm's beyond it and for inf and NaN;
@@ -218,6 +221,74 @@ int main(void)
     CHECK(n_fast > 10000 && n_other > 10000, "the inflow cases cover the lanes' and the other regimes");
     CHECK(inflow_same, "lanes' inflow == hs_inflow_lambda_emp bit for bit, every kernel");
     CHECK(vt_same, "lanes' V_T,eff == hs_inflow_vt_eff bit for bit, every kernel");
+    /* the dynamic inflow's rates (hs_dyn_inflow_lanes), every kernel, against
+     * hs_inflow_dynamic_rates bit for bit, and that against its composition
+     * from the public pieces (hs_inflow_hub_to_wind, hs_inflow_pp_rhs,
+     * hs_inflow_wind_to_hub: the rotations' own code): hover (no in-plane
+     * flow), forward flight, descent, reverse thrust, and lanes the kernel
+     * hands back (ok = 0): a tiny advance ratio (hypot's range), a huge one
+     * (non-finite), k_ge = 0 (invalid) */
+    int dyn_same = 1, dyn_composed = 1, n_dyn_ok = 0, n_dyn_other = 0;
+    for (int kk = 0; kk < 3; ++kk) {
+        if (!hs_kernel_available(kernels[kk])) continue;
+        for (int rep = 0; rep < 2000; ++rep) {
+            enum { L = HS_LANE_VEHICLES };
+            double in[HS_DYN_N * L], out[3 * L];
+            int ok[L];
+            const int n = 1 + rep % L, Gamma = rep % 2 ? 1 : -1;
+            for (int l = 0; l < n; ++l) {
+                const int kind = (int)(uniform() * 16.0);
+                double mux = 0.3 * (2.0 * uniform() - 1.0), muy = 0.3 * (2.0 * uniform() - 1.0);
+                if (kind == 0) mux = muy = 0.0;
+                if (kind == 1) { mux *= 1e-160; muy *= 1e-160; }
+                if (kind == 2) mux *= 1e200;
+                const double muz = 0.1 * (2.0 * uniform() - 1.0);
+                const double CT = 0.008 * (2.0 * uniform() - 0.3);
+                const double v[HS_DYN_N] = {
+                    0.01 + 0.05 * uniform(), 0.01 * (2.0 * uniform() - 1.0),
+                    0.01 * (2.0 * uniform() - 1.0), mux, muy, muz, CT,
+                    1e-3 * (2.0 * uniform() - 1.0), 1e-3 * (2.0 * uniform() - 1.0),
+                    kind == 3 ? 0.0 : 0.7 + 0.3 * uniform(), 100.0 + 100.0 * uniform(),
+                    hs_inflow_vt_eff(sqrt(mux * mux + muy * muy), muz, CT)};
+                for (int r = 0; r < HS_DYN_N; ++r) in[r * L + l] = v[r];
+            }
+            hs_dyn_inflow_lanes(kernels[kk], n, (double)Gamma, in, out, ok);
+            for (int l = 0; l < n; ++l) {
+#define IN(r) in[(r) * L + l]
+                const double lam[3] = {IN(HS_DYN_L0), IN(HS_DYN_LS), IN(HS_DYN_LC)};
+                double ref[3];
+                const int st = hs_inflow_dynamic_rates(lam, IN(HS_DYN_MUX), IN(HS_DYN_MUY),
+                                                       IN(HS_DYN_MUZ), IN(HS_DYN_CT),
+                                                       IN(HS_DYN_CS), IN(HS_DYN_CC), Gamma,
+                                                       IN(HS_DYN_KGE), IN(HS_DYN_OMEGA),
+                                                       IN(HS_DYN_VT), ref);
+                if (ok[l]) {
+                    ++n_dyn_ok;
+                    for (int i = 0; i < 3; ++i)
+                        dyn_same &= st == HS_OK && memcmp(&ref[i], &out[i * L + l], sizeof ref[i]) == 0;
+                } else {
+                    ++n_dyn_other;
+                }
+                if (st != HS_OK) continue;
+                const double mux = IN(HS_DYN_MUX), muy = IN(HS_DYN_MUY);
+                double lw[3] = {lam[0], 0.0, 0.0}, Csw, Ccw, d[3], sh, ch;
+                hs_inflow_hub_to_wind(mux, muy, Gamma, lam[1], lam[2], &lw[1], &lw[2]);
+                hs_inflow_hub_to_wind(mux, muy, Gamma, IN(HS_DYN_CS), IN(HS_DYN_CC), &Csw, &Ccw);
+                const int sp = hs_inflow_pp_rhs(lw, sqrt(mux * mux + muy * muy), IN(HS_DYN_MUZ),
+                                                IN(HS_DYN_CT), -Csw, -Ccw, IN(HS_DYN_KGE),
+                                                HS_INFLOW_VT_JOHNSON_MF, d);
+                hs_inflow_wind_to_hub(mux, muy, Gamma, d[1], d[2], &sh, &ch);
+                const double comp[3] = {IN(HS_DYN_OMEGA) * d[0], IN(HS_DYN_OMEGA) * sh,
+                                        IN(HS_DYN_OMEGA) * ch};
+                dyn_composed &= sp == HS_OK && memcmp(comp, ref, sizeof comp) == 0;
+#undef IN
+            }
+        }
+    }
+    CHECK(n_dyn_ok > 10000 && n_dyn_other > 1000,
+          "the dynamic-inflow cases cover the lanes' and the handed-back ones");
+    CHECK(dyn_same, "lanes' dynamic-inflow rates == hs_inflow_dynamic_rates bit for bit, every kernel");
+    CHECK(dyn_composed, "hs_inflow_dynamic_rates == its composition from the rotations and hs_inflow_pp_rhs");
     /* the lanes' sine and cosine */
     double worst_sc = 0.0;
     int sc_same_kernels = 1, sc_specials = 1;
