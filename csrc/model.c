@@ -442,6 +442,7 @@ static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *
 {
     hs_tr_solve_t *s = bw->trs;
     const size_t L = HS_LANE_VEHICLES;
+    const int p_checked = hs_tail_rotor_params_check(&m->p) == HS_OK;   /* once for all */
     for (int v = 0; v < nv; ++v) {
         s[v].pending = 0;
         s[v].wants_start = 0;
@@ -449,7 +450,7 @@ static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *
         if (status[v] != HS_OK || done[v]) continue;
         const double *a = bw->air + v;   /* the caller's rows */
         const double V_air[3] = {a[0], a[L], a[2 * L]}, omega[3] = {a[3 * L], a[4 * L], a[5 * L]};
-        tr_status[v] = hs_tail_rotor_begin(&m->p, x[v][HS_OMEGA], V_air, omega,
+        tr_status[v] = hs_tail_rotor_begin(&m->p, p_checked, x[v][HS_OMEGA], V_air, omega,
                                            bw->e[v].pos[HS_THETA_TR], HS_TR_MAX_ITER, HS_TR_TOL,
                                            &s[v], &bw->tro[v]);
     }

@@ -131,9 +131,22 @@ void hs_tail_rotor_advance(hs_tr_solve_t *s, double lam)
     tr_next(s, cand);
 }
 
-int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
-                        const double omega_b[3], double theta_TR, int max_iter, double tol,
-                        hs_tr_solve_t *s, hs_tail_rotor_out_t *out)
+int hs_tail_rotor_params_check(const hs_params_t *p)
+{
+    if (p == NULL) return HS_EINVAL;
+    if (!(p->R_TR > 0.0) || !(p->c_TR > 0.0) || !(p->B_TR > 0.0) || !(p->cl_alpha_TR > 0.0)
+        || !(p->Omega_nom > 0.0) || !isfinite(p->Omega_TR_nom) || p->N_b_TR < 1
+        || (p->Gamma != 1 && p->Gamma != -1) || !isfinite(p->rho) || !isfinite(p->CD_TR)
+        || !isfinite(p->x_TR) || !isfinite(p->y_TR) || !isfinite(p->z_TR)
+        || !isfinite(p->theta_bias_TR) || !isfinite(p->dbeta0_dT_TR)
+        || !isfinite(p->delta3_TR))
+        return HS_EPARAM;
+    return HS_OK;
+}
+
+int hs_tail_rotor_begin(const hs_params_t *p, int p_checked, double Omega_MR,
+                        const double V_air_b[3], const double omega_b[3], double theta_TR,
+                        int max_iter, double tol, hs_tr_solve_t *s, hs_tail_rotor_out_t *out)
 {
     s->pending = TR_DONE;
     s->wants_start = 0;
@@ -151,16 +164,15 @@ int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_ai
         zero_out(out);
         return s->status = HS_EINVAL;
     }
-    if (!(p->R_TR > 0.0) || !(p->c_TR > 0.0) || !(p->B_TR > 0.0) || !(p->cl_alpha_TR > 0.0)
-        || !(p->Omega_nom > 0.0) || !isfinite(p->Omega_TR_nom) || p->N_b_TR < 1
-        || (p->Gamma != 1 && p->Gamma != -1) || !isfinite(p->rho) || !isfinite(p->CD_TR)
-        || !isfinite(p->x_TR) || !isfinite(p->y_TR) || !isfinite(p->z_TR)
-        || !isfinite(p->theta_bias_TR) || !isfinite(p->dbeta0_dT_TR)
-        || !isfinite(p->delta3_TR)) {
-        zero_out(out);
-        return s->status = HS_EPARAM;
+    if (!p_checked) {
+        const int pst = hs_tail_rotor_params_check(p);
+        if (pst != HS_OK) {
+            zero_out(out);
+            return s->status = pst;
+        }
     }
-    zero_out(out);
+    /* out: Omega_TR, theta_eff, mu_xy and mu_z here, the rest by
+     * hs_tail_rotor_end (or zeroed where the result is final) */
 
     const double G = (double)p->Gamma;
     const double R = p->R_TR;
@@ -174,6 +186,9 @@ int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_ai
 
     const double tip = Om * R;
     if (!(fabs(tip) >= HS_TR_TIP_SPEED_MIN)) {
+        zero_out(out);
+        out->Omega_TR = Om;
+        out->theta_eff = theta_p;
         out->converged = 1;       /* stopped rotor: no loads */
         return s->status = HS_OK;
     }
@@ -396,8 +411,8 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
                      hs_tail_rotor_out_t *out)
 {
     hs_tr_solve_t s;
-    const int st = hs_tail_rotor_begin(p, Omega_MR, V_air_b, omega_b, theta_TR, max_iter, tol,
-                                       &s, out);
+    const int st = hs_tail_rotor_begin(p, 0, Omega_MR, V_air_b, omega_b, theta_TR, max_iter,
+                                       tol, &s, out);
     if (s.final) return st;
     hs_tr_solve_t *sp = &s;
     hs_tail_rotor_starts(1, &sp);

@@ -165,7 +165,7 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
 /* The same computation in steps, so that a caller can evaluate the starts
  * and the induced inflow of many tail rotors together (the batch's vector
  * path):
- *   st = hs_tail_rotor_begin(..., &s, out);       checks and set-up
+ *   st = hs_tail_rotor_begin(p, 0, ..., &s, out); checks and set-up
  *   hs_tail_rotor_starts(1, &sp);                  the start (sp = &s)
  *   while (s.pending)                              one lambda_i a step:
  *       hs_tail_rotor_advance(&s, hs_inflow_lambda_emp(s.mu_xy, -s.mu_z, s.C_req));
@@ -195,9 +195,13 @@ typedef struct hs_tr_solve {
     double a, sigma, B, R, A, k_cpl, theta_p, mu2, cc, sc, G, Om;
 } hs_tr_solve_t;
 
-int hs_tail_rotor_begin(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
-                        const double omega_b[3], double theta_TR, int max_iter, double tol,
-                        hs_tr_solve_t *s, hs_tail_rotor_out_t *out);
+/* hs_tail_rotor's checks of the parameters it reads: HS_OK, HS_EPARAM (or
+ * HS_EINVAL for NULL); begin makes them unless p_checked (a caller that
+ * evaluates many tail rotors of one model checks its parameters once). */
+int hs_tail_rotor_params_check(const hs_params_t *p);
+int hs_tail_rotor_begin(const hs_params_t *p, int p_checked, double Omega_MR,
+                        const double V_air_b[3], const double omega_b[3], double theta_TR,
+                        int max_iter, double tol, hs_tr_solve_t *s, hs_tail_rotor_out_t *out);
 void hs_tail_rotor_starts(int n, hs_tr_solve_t *const *s);
 void hs_tail_rotor_advance(hs_tr_solve_t *s, double lambda_i);
 int hs_tail_rotor_end(const hs_params_t *p, const hs_tr_solve_t *s, hs_tail_rotor_out_t *out);

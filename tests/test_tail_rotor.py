@@ -75,9 +75,10 @@ void t_batch_steps(const hs_params_t *p, long n, const double *Om, const double 
     hs_tr_solve_t **sp = calloc((size_t)n, sizeof *sp);
     hs_tail_rotor_out_t *r = malloc((size_t)n * sizeof *r);
     int *st = malloc((size_t)n * sizeof *st);
+    const int p_checked = hs_tail_rotor_params_check(p) == HS_OK;   /* as the batch does */
     for (long i = 0; i < n; ++i) {
-        st[i] = hs_tail_rotor_begin(p, Om[i], V + 3 * i, w + 3 * i, th[i], HS_TR_MAX_ITER,
-                                    HS_TR_TOL, &s[i], &r[i]);
+        st[i] = hs_tail_rotor_begin(p, p_checked, Om[i], V + 3 * i, w + 3 * i, th[i],
+                                    HS_TR_MAX_ITER, HS_TR_TOL, &s[i], &r[i]);
         sp[i] = &s[i];
     }
     if (!no_start) hs_tail_rotor_starts((int)n, sp);
