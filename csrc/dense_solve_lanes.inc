@@ -13,12 +13,14 @@
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
 #define HS_KFN(f) HS_KCAT(f, HS_KSUF)
 
-/* hs_dense_solve of size n on every lane of A, b (layout of hs_lu_lanes_t,
- * size n); sing[l] is set where a pivot is zero. */
-static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict b,
+/* hs_dense_solve of size n on lanes [0, nv) of A, b (layout of hs_lu_lanes_t,
+ * size n; nv a multiple of 8, at most HS_LANE_VEHICLES); sing[l] is set where
+ * a pivot is zero. */
+static HS_KATTR void HS_KFN(lu_core)(int n, const int nv, double *restrict A, double *restrict b,
                                      int32_t *restrict sing)
 {
     enum { NL = HS_LANE_VEHICLES };
+    if (nv % 8 != 0 || nv > NL) __builtin_unreachable();   /* whole vectors */
 #define AL(i, j) (A + ((size_t)(i) * (size_t)n + (size_t)(j)) * NL)
 #define BL(i) (b + (size_t)(i) * NL)
     _Alignas(64) double amax[NL], inv[NL], lf[NL];
@@ -28,13 +30,13 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
     _Alignas(64) double piv[NL];
     for (int k = 0; k < n; ++k) {
         double *restrict rk = AL(k, 0), *restrict bk = BL(k);
-        for (int l = 0; l < NL; ++l) {
+        for (int l = 0; l < nv; ++l) {
             amax[l] = fabs(rk[(size_t)k * NL + l]);
             piv[l] = (double)k;
         }
         for (int i = k + 1; i < n; ++i) {
             const double *restrict ai = AL(i, k);
-            for (int l = 0; l < NL; ++l) {
+            for (int l = 0; l < nv; ++l) {
                 const double a = fabs(ai[l]);
                 const int gt = a > amax[l];
                 amax[l] = gt ? a : amax[l];
@@ -42,24 +44,24 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
             }
         }
         int any_swap = 0;
-        for (int l = 0; l < NL; ++l) {
+        for (int l = 0; l < nv; ++l) {
             sing[l] |= amax[l] == 0.0;
             any_swap |= piv[l] != (double)k;
         }
         if (any_swap)
             for (int i = k + 1; i < n; ++i) {
                 int used = 0;
-                for (int l = 0; l < NL; ++l) used |= piv[l] == (double)i;
+                for (int l = 0; l < nv; ++l) used |= piv[l] == (double)i;
                 if (!used) continue;
                 double *restrict ri = AL(i, 0), *restrict bi = BL(i);
                 for (int j = k; j < n; ++j)
-                    for (int l = 0; l < NL; ++l) {
+                    for (int l = 0; l < nv; ++l) {
                         const int sel = piv[l] == (double)i;
                         const double t = rk[(size_t)j * NL + l], u = ri[(size_t)j * NL + l];
                         rk[(size_t)j * NL + l] = sel ? u : t;
                         ri[(size_t)j * NL + l] = sel ? t : u;
                     }
-                for (int l = 0; l < NL; ++l) {
+                for (int l = 0; l < nv; ++l) {
                     const int sel = piv[l] == (double)i;
                     const double t = bk[l], u = bi[l];
                     bk[l] = sel ? u : t;
@@ -67,16 +69,16 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
                 }
             }
         /* a singular lane divides by zero here: it is flagged, and its numbers unused */
-        for (int l = 0; l < NL; ++l) inv_d[k][l] = inv[l] = 1.0 / rk[(size_t)k * NL + l];
+        for (int l = 0; l < nv; ++l) inv_d[k][l] = inv[l] = 1.0 / rk[(size_t)k * NL + l];
         for (int i = k + 1; i < n; ++i) {
             double *restrict ri = AL(i, 0), *restrict bi = BL(i);
-            for (int l = 0; l < NL; ++l) lf[l] = ri[(size_t)k * NL + l] * inv[l];
+            for (int l = 0; l < nv; ++l) lf[l] = ri[(size_t)k * NL + l] * inv[l];
             for (int j = k + 1; j < n; ++j)
-                for (int l = 0; l < NL; ++l) {
+                for (int l = 0; l < nv; ++l) {
                     const double v = ri[(size_t)j * NL + l], e = v - lf[l] * rk[(size_t)j * NL + l];
                     ri[(size_t)j * NL + l] = lf[l] == 0.0 ? v : e;   /* the scalar skip */
                 }
-            for (int l = 0; l < NL; ++l) {
+            for (int l = 0; l < nv; ++l) {
                 const double v = bi[l], e = v - lf[l] * bk[l];
                 bi[l] = lf[l] == 0.0 ? v : e;
             }
@@ -86,12 +88,12 @@ static HS_KATTR void HS_KFN(lu_core)(int n, double *restrict A, double *restrict
         double *restrict bi = BL(i);
         const double *restrict ri = AL(i, 0);
         _Alignas(64) double s[NL];
-        for (int l = 0; l < NL; ++l) s[l] = bi[l];
+        for (int l = 0; l < nv; ++l) s[l] = bi[l];
         for (int j = i + 1; j < n; ++j) {
             const double *restrict bj = BL(j);
-            for (int l = 0; l < NL; ++l) s[l] -= ri[(size_t)j * NL + l] * bj[l];
+            for (int l = 0; l < nv; ++l) s[l] -= ri[(size_t)j * NL + l] * bj[l];
         }
-        for (int l = 0; l < NL; ++l) bi[l] = s[l] * inv_d[i][l];
+        for (int l = 0; l < nv; ++l) bi[l] = s[l] * inv_d[i][l];
     }
 #undef AL
 #undef BL
@@ -102,17 +104,20 @@ static HS_KATTR void HS_KFN(lu_lanes)(hs_lu_lanes_t *S)
 {
     enum { NL = HS_LANE_VEHICLES };
     const int n = S->n, n0 = S->n0, nblk = (S->n - S->n0) / 2;
+    /* the lanes solved: [0, nl) and the rest of its last vector */
+    const int nv = (S->nl + 7) / 8 * 8 < NL ? (S->nl + 7) / 8 * 8 : NL;
+    if (nv % 8 != 0 || nv > NL) __builtin_unreachable();
     double *restrict A = S->A, *restrict b = S->b;
 #define AL(i, j) (A + ((size_t)(i) * (size_t)n + (size_t)(j)) * NL)
 #define BL(i) (b + (size_t)(i) * NL)
-    /* lanes beyond nl: the identity, so that they stay finite and regular */
-    for (int l = S->nl; l < NL; ++l)
+    /* lanes [nl, nv): the identity, so that they stay finite and regular */
+    for (int l = S->nl; l < nv; ++l)
         for (int i = 0; i < n; ++i) {
             for (int j = 0; j < n; ++j) AL(i, j)[l] = i == j ? 1.0 : 0.0;
             BL(i)[l] = 0.0;
         }
     _Alignas(64) int32_t sing[NL];
-    for (int l = 0; l < NL; ++l) sing[l] = 0;
+    for (int l = 0; l < NL; ++l) sing[l] = 0;   /* lanes beyond nv: HS_OK, unused */
     /* the blocks, as hs_bordered_solve eliminates them; the pivot row
      * chosen per lane with selects */
     for (int k = 0; k < nblk; ++k) {
@@ -120,7 +125,7 @@ static HS_KATTR void HS_KFN(lu_lanes)(hs_lu_lanes_t *S)
         double *restrict q0 = AL(r, 0), *restrict q1 = AL(r + 1, 0);
         double *restrict bq0 = BL(r), *restrict bq1 = BL(r + 1);
         _Alignas(64) double sw[NL], ab[NL], lf[NL], ia[NL], id[NL];
-        for (int l = 0; l < NL; ++l) {
+        for (int l = 0; l < nv; ++l) {
             const double u0 = q0[(size_t)r * NL + l], u1 = q1[(size_t)r * NL + l];
             const double v0 = q0[(size_t)(r + 1) * NL + l], v1 = q1[(size_t)(r + 1) * NL + l];
             const int s = fabs(u1) > fabs(u0);
@@ -136,7 +141,7 @@ static HS_KATTR void HS_KFN(lu_lanes)(hs_lu_lanes_t *S)
             id[l] = 1.0 / (d != 0.0 ? d : 1.0);
         }
         for (int j = 0; j < n0; ++j)
-            for (int l = 0; l < NL; ++l) {
+            for (int l = 0; l < nv; ++l) {
                 const int s = sw[l] != 0.0;
                 const double t0 = q0[(size_t)j * NL + l], t1 = q1[(size_t)j * NL + l];
                 const double p0 = s ? t1 : t0, p1 = s ? t0 : t1;
@@ -145,7 +150,7 @@ static HS_KATTR void HS_KFN(lu_lanes)(hs_lu_lanes_t *S)
                 q0[(size_t)j * NL + l] = y0;
                 q1[(size_t)j * NL + l] = y1;
             }
-        for (int l = 0; l < NL; ++l) {
+        for (int l = 0; l < nv; ++l) {
             const int s = sw[l] != 0.0;
             const double p0 = s ? bq1[l] : bq0[l], p1 = s ? bq0[l] : bq1[l];
             const double y1 = (p1 - lf[l] * p0) * id[l];
@@ -157,25 +162,25 @@ static HS_KATTR void HS_KFN(lu_lanes)(hs_lu_lanes_t *S)
             double *restrict ri = AL(i, 0), *restrict bi = BL(i);
             const double *restrict c0 = AL(i, r), *restrict c1 = AL(i, r + 1);
             for (int j = 0; j < n0; ++j)
-                for (int l = 0; l < NL; ++l)
+                for (int l = 0; l < nv; ++l)
                     ri[(size_t)j * NL + l] = ri[(size_t)j * NL + l] - c0[l] * q0[(size_t)j * NL + l]
                                            - c1[l] * q1[(size_t)j * NL + l];
-            for (int l = 0; l < NL; ++l) bi[l] = bi[l] - c0[l] * bq0[l] - c1[l] * bq1[l];
+            for (int l = 0; l < nv; ++l) bi[l] = bi[l] - c0[l] * bq0[l] - c1[l] * bq1[l];
         }
     }
     if (nblk > 0)   /* S to the front, n0 x n0 (in place: no entry read is overwritten first) */
         for (int i = 0; i < n0; ++i)
             for (int j = 0; j < n0; ++j)
-                for (int l = 0; l < NL; ++l)
+                for (int l = 0; l < nv; ++l)
                     A[((size_t)i * n0 + j) * NL + l] = AL(i, j)[l];
-    HS_KFN(lu_core)(n0, A, b, sing);
+    HS_KFN(lu_core)(n0, nv, A, b, sing);
     for (int k = 0; k < nblk; ++k) {
         const int r = n0 + 2 * k;
         const double *restrict q0 = AL(r, 0), *restrict q1 = AL(r + 1, 0);
         double *restrict bq0 = BL(r), *restrict bq1 = BL(r + 1);
         for (int j = 0; j < n0; ++j) {
             const double *restrict bj = BL(j);
-            for (int l = 0; l < NL; ++l) {
+            for (int l = 0; l < nv; ++l) {
                 bq0[l] -= q0[(size_t)j * NL + l] * bj[l];
                 bq1[l] -= q1[(size_t)j * NL + l] * bj[l];
             }

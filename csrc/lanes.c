@@ -139,8 +139,9 @@ void hs_be_lanes_eval(const hs_model_t *m, int kernel, hs_be_lanes_t *L)
 void hs_lu_lanes_solve(int kernel, hs_lu_lanes_t *S)
 {
     if (S->nl < HS_LU_LANES_MIN) {
-        /* too few systems for the lanes to pay (they always solve all of
-         * them): one by one, with the same arithmetic */
+        /* too few systems for the lanes to pay (they solve whole vectors of
+         * 8, and every one of their kernels' loops runs): one by one, with
+         * the same arithmetic */
         const int n = S->n;
         for (int l = 0; l < S->nl; ++l) {
             double A[HS_DENSE_MAXN * HS_DENSE_MAXN], b[HS_DENSE_MAXN];

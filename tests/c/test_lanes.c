@@ -131,7 +131,7 @@ int main(void)
     /* the lanes' solve: dense systems of sizes 1, 11 (two blades) and
      * HS_DENSE_MAXN, and bordered ones of two, four and eight blades (border 7),
      * random entries in [-1, 1] (pivoting needed in the blocks and in the
-     * border), nl = all lanes and fewer */
+     * border), nl = all lanes and fewer (whole and partial vectors) */
     static hs_lu_lanes_t S;
     const int kernels[3] = {HS_KERNEL_GENERIC, HS_KERNEL_AVX2, HS_KERNEL_AVX512};
     const int sizes[6] = {1, 11, HS_DENSE_MAXN, 11, 15, 23};
@@ -142,7 +142,10 @@ int main(void)
         for (int si = 0; si < 6; ++si)
             for (int rep = 0; rep < 20; ++rep) {
                 const int n = sizes[si], n0 = borders[si];
-                const int nl = rep % 2 ? HS_LANE_VEHICLES : HS_LANE_VEHICLES - 3;
+                /* every lane, a partial last vector, one vector, partial second
+                 * and third vectors, and too few for the lanes */
+                const int nls[6] = {HS_LANE_VEHICLES, HS_LANE_VEHICLES - 3, 8, 13, 17, 5};
+                const int nl = nls[rep % 6];
                 static double A[HS_LANE_VEHICLES][HS_DENSE_MAXN * HS_DENSE_MAXN];
                 static double bb[HS_LANE_VEHICLES][HS_DENSE_MAXN];
                 S.n = n;
