@@ -339,9 +339,9 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
         }
     }
     double Fh[3] = {0, 0, 0}, Mh[3] = {0, 0, 0}, Fv[3] = {0, 0, 0}, Mv[3] = {0, 0, 0};
-    if (comp & HS_COMP_EMPENNAGE) {
-        hs_tail_surface_loads(&m->ht, m->p.rho, V_air, omega, Fh, Mh);
-        hs_tail_surface_loads(&m->vt, m->p.rho, V_air, omega, Fv, Mv);
+    if (comp & HS_COMP_EMPENNAGE) {   /* a surface of area 0 (none: the T-REX's) has no loads */
+        if (m->ht.S != 0.0) hs_tail_surface_loads(&m->ht, m->p.rho, V_air, omega, Fh, Mh);
+        if (m->vt.S != 0.0) hs_tail_surface_loads(&m->vt, m->p.rho, V_air, omega, Fv, Mv);
     }
     hs_ground_out_t gr;
     memset(&gr, 0, sizeof gr);
