@@ -12,11 +12,16 @@
 #define HS_KCAT2(a, b) a##b
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
 #define HS_KFN(f) HS_KCAT(f, HS_KSUF)
+#if defined(__GNUC__) || defined(__clang__)
+#define HS_LU_INLINE static inline __attribute__((always_inline)) HS_KATTR
+#else
+#define HS_LU_INLINE static inline HS_KATTR
+#endif
 
 /* hs_dense_solve of size n on lanes [0, nv) of A, b (layout of hs_lu_lanes_t,
  * size n; nv a multiple of 8, at most HS_LANE_VEHICLES); sing[l] is set where
  * a pivot is zero. */
-static HS_KATTR void HS_KFN(lu_core)(int n, const int nv, double *restrict A, double *restrict b,
+HS_LU_INLINE void HS_KFN(lu_core)(int n, const int nv, double *restrict A, double *restrict b,
                                      int32_t *restrict sing)
 {
     enum { NL = HS_LANE_VEHICLES };
@@ -99,13 +104,13 @@ static HS_KATTR void HS_KFN(lu_core)(int n, const int nv, double *restrict A, do
 #undef BL
 }
 
-/* hs_bordered_solve(S->n0, (S->n - S->n0) / 2, ...) on lanes [0, S->nl) */
-static HS_KATTR void HS_KFN(lu_lanes)(hs_lu_lanes_t *S)
+/* hs_bordered_solve(S->n0, (S->n - S->n0) / 2, ...) on lanes [0, S->nl),
+ * solving lanes [0, nv): nl rounded up to whole vectors (lu_lanes: a
+ * constant for a full block, whose loops then have no remainder) */
+HS_LU_INLINE void HS_KFN(lu_lanes_nv)(hs_lu_lanes_t *S, const int nv)
 {
     enum { NL = HS_LANE_VEHICLES };
     const int n = S->n, n0 = S->n0, nblk = (S->n - S->n0) / 2;
-    /* the lanes solved: [0, nl) and the rest of its last vector */
-    const int nv = (S->nl + 7) / 8 * 8 < NL ? (S->nl + 7) / 8 * 8 : NL;
     if (nv % 8 != 0 || nv > NL) __builtin_unreachable();
     double *restrict A = S->A, *restrict b = S->b;
 #define AL(i, j) (A + ((size_t)(i) * (size_t)n + (size_t)(j)) * NL)
@@ -191,6 +196,14 @@ static HS_KATTR void HS_KFN(lu_lanes)(hs_lu_lanes_t *S)
 #undef BL
 }
 
+static HS_KATTR void HS_KFN(lu_lanes)(hs_lu_lanes_t *S)
+{
+    const int nv = (S->nl + 7) / 8 * 8;
+    if (nv >= HS_LANE_VEHICLES) HS_KFN(lu_lanes_nv)(S, HS_LANE_VEHICLES);
+    else HS_KFN(lu_lanes_nv)(S, nv);
+}
+
+#undef HS_LU_INLINE
 #undef HS_KFN
 #undef HS_KCAT
 #undef HS_KCAT2
