@@ -289,11 +289,13 @@ static void air_velocity(const eval_work_t *e, const double *x, const hs_input_t
  * defer != NULL (loads NULL): stop before the coupled solve, which the caller
  * makes (see hs_main_rotor_apply).  tr_pre != NULL: the tail rotor's loads
  * and status, computed by the caller (the vector path), else computed here;
- * fus_pre != NULL: the fuselage's F_b and M_b, the same way. */
+ * fus_pre != NULL: the fuselage's F_b and M_b, the same way, component i at
+ * fus_pre[i fus_stride].  (Read where they lie, not copied: a copy read back
+ * at once waits for its stores.) */
 static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *in, double *xdot,
                        hs_loads_t *loads, eval_work_t *e, hs_rotor_system_t *defer,
                        const hs_tail_rotor_out_t *tr_pre, int tr_pre_status,
-                       const double *fus_pre)
+                       const double *fus_pre, size_t fus_stride)
 {
     const int nx = m->d.nx;
     const unsigned comp = m->opt.components;
@@ -314,24 +316,28 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
     double V_air[3];
     air_velocity(e, x, in, V_air);
     const double omega[3] = {x[HS_P], x[HS_Q], x[HS_R]};
-    hs_tail_rotor_out_t tr;
-    memset(&tr, 0, sizeof tr);
+    static const hs_tail_rotor_out_t tr_none;   /* no tail rotor: no loads */
+    const hs_tail_rotor_out_t *trp = &tr_none;
+    hs_tail_rotor_out_t tr_own;
     if (comp & HS_COMP_TAIL_ROTOR) {
         if (tr_pre != NULL) {
-            tr = *tr_pre;
+            trp = tr_pre;
             st = tr_pre_status;
         } else {
-            st = hs_tail_rotor(&m->p, x[HS_OMEGA], V_air, omega, pos[HS_THETA_TR], &tr);
+            st = hs_tail_rotor(&m->p, x[HS_OMEGA], V_air, omega, pos[HS_THETA_TR], &tr_own);
+            trp = &tr_own;
         }
         if (st != HS_OK && st != HS_ENOCONV) return st;   /* ENOCONV: finite last iterate */
     }
+    const hs_tail_rotor_out_t *const tr = trp;
     double Ff[3] = {0, 0, 0}, Mf[3] = {0, 0, 0};
+    const double *Fp = Ff, *Mp = Mf;
+    size_t fs = 1;
     if (comp & HS_COMP_FUSELAGE) {
         if (fus_pre != NULL) {
-            for (int i = 0; i < 3; ++i) {
-                Ff[i] = fus_pre[i];
-                Mf[i] = fus_pre[3 + i];
-            }
+            Fp = fus_pre;
+            Mp = fus_pre + 3 * fus_stride;
+            fs = fus_stride;
         } else {
             const double r_fus[3] = {m->p.x_fus, m->p.y_fus, m->p.z_fus};
             hs_fuselage_loads(&m->fus, m->p.rho, m->p.S_ref_fus, m->p.L_ref_fus, r_fus, V_air,
@@ -350,13 +356,13 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
         if (st != HS_OK) return st;
     }
     for (int i = 0; i < 3; ++i) {
-        F[i] += tr.F_b[i] + Ff[i] + Fh[i] + Fv[i] + gr.F_b[i];
-        M[i] += tr.M_b[i] + Mf[i] + Mh[i] + Mv[i] + gr.M_b[i];
+        F[i] += tr->F_b[i] + Fp[i * fs] + Fh[i] + Fv[i] + gr.F_b[i];
+        M[i] += tr->M_b[i] + Mp[i * fs] + Mh[i] + Mv[i] + gr.M_b[i];
     }
 
     /* engine (Eqs. 71-73): drive torque on the rotor, or a held rotor speed */
     hs_powerplant_out_t pp;
-    hs_powerplant(&m->p, &m->d, m->opt.engine, in->engine_failed, x, w->P_req, tr.power, &pp);
+    hs_powerplant(&m->p, &m->d, m->opt.engine, in->engine_failed, x, w->P_req, tr->power, &pp);
     xdot[HS_P_SHAFT] = pp.P_shaft_dot;
 
     /* main rotor, phase 2: body, rotor-speed and blade accelerations in one solve */
@@ -368,10 +374,10 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
         loads->Omega_dot = xdot[HS_OMEGA];
         loads->engine_mode = pp.mode;
         for (int i = 0; i < 3; ++i) {
-            loads->F_TR[i] = tr.F_b[i];
-            loads->M_TR[i] = tr.M_b[i];
-            loads->F_fus[i] = Ff[i];
-            loads->M_fus[i] = Mf[i];
+            loads->F_TR[i] = tr->F_b[i];
+            loads->M_TR[i] = tr->M_b[i];
+            loads->F_fus[i] = Fp[i * fs];
+            loads->M_fus[i] = Mp[i * fs];
             loads->F_HT[i] = Fh[i];
             loads->M_HT[i] = Mh[i];
             loads->F_VT[i] = Fv[i];
@@ -379,9 +385,9 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
             loads->F_ground[i] = gr.F_b[i];
             loads->M_ground[i] = gr.M_b[i];
         }
-        loads->thrust_TR = tr.thrust;
-        loads->power_TR = tr.power;
-        loads->converged_TR = (comp & HS_COMP_TAIL_ROTOR) ? tr.converged : 1;
+        loads->thrust_TR = tr->thrust;
+        loads->power_TR = tr->power;
+        loads->converged_TR = (comp & HS_COMP_TAIL_ROTOR) ? tr->converged : 1;
         loads->ground_contacts = gr.n_contact;
         loads->sink_rate = gr.max_sink_rate;
         loads->crash = gr.crash;
@@ -410,7 +416,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
     hs_main_rotor_end(m, &e.w);
     hs_rotor_work_t *wp = &e.w;
     hs_main_rotor_dyn_inflow(m, m->be_kernel, 1, &x, &wp);
-    return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK, NULL);
+    return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK, NULL, 0);
 }
 
 /* The block's scratch: kept in one struct so that it can live in a
@@ -633,11 +639,9 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         if (status[v] == HS_OK) {
             hs_rotor_system_t sy = {0, 0, S->A + l, S->b + l, HS_LANE_VEHICLES, bw.cbi + l,
                                     HS_LANE_VEHICLES};
-            double fus[6];
-            for (int k = 0; k < 6; ++k) fus[k] = bw.fus_out[(size_t)k * HS_LANE_VEHICLES + (size_t)v];
             int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
                                  tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK,
-                                 fus_on ? fus : NULL);
+                                 fus_on ? bw.fus_out + v : NULL, HS_LANE_VEHICLES);
             if (st == HS_ENONFINITE) st = HS_EDIVERGED;
             status[v] = st;
         }
@@ -681,8 +685,12 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         double z[HS_NZ_MAX];
         for (int i = 0; i < n; ++i) z[i] = S->b[(size_t)i * HS_LANE_VEHICLES + l];
         hs_main_rotor_apply(m, &e[v].w, z, xdot[v]);
-        if (!hs_all_finite(xdot[v], m->d.nx)) status[v] = HS_EDIVERGED;
     }
+    /* the derivatives checked in a loop of their own: read back right after
+     * they are stored, their (vector) loads would wait for the stores */
+    for (int v = 0; v < nv; ++v)
+        if (slot[v] >= 0 && status[v] == HS_OK && !hs_all_finite(xdot[v], m->d.nx))
+            status[v] = HS_EDIVERGED;
 #undef bw
 }
 
