@@ -777,14 +777,14 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     const int loads_on = (comp & HS_COMP_ROTOR_LOADS) != 0;
     const int body_free = (comp & HS_COMP_RIGID_BODY) != 0;
     const int dyn_inflow = m->opt.inflow == HS_INFLOW_DYNAMIC;
-    const hs_rotor_env_t env = w->env;
+    const hs_rotor_env_t *const env = &w->env;   /* read in place: no copy */
     const hs_blade_aero_t *aero = w->aero;
     double (*Qg)[2] = w->Qg;
     const double *Fa = w->Fa, *Ma_hub = w->Ma_hub;
     const double mu = w->mu, mu_z = w->mu_z, ORv = w->ORv;
-    const double *rH = env.r_H;                          /* F_HB, as everything below */
+    const double *rH = env->r_H;                          /* F_HB, as everything below */
     const double G = (double)p->Gamma;
-    const double *V = env.V_b, *om = env.omega, *g = env.g_HB;
+    const double *V = env->V_b, *om = env->omega, *g = env->g_HB;
     /* body data in F_HB (shaft tilt; C_SB = identity without it), the
      * constant ones from hs_main_rotor_init */
     double C[9], Fo[3], Mo[3];
@@ -803,8 +803,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         if (w->dlam_ok) {
             for (int i = 0; i < 3; ++i) xdot[HS_LAMBDA_0 + i] = w->dlam[i];
         } else {
-            st = hs_inflow_dynamic_rates(env.lambda, w->dyn_mu_x, w->dyn_mu_y, mu_z, w->dyn_C_T,
-                                         w->dyn_Cs, w->dyn_Cc, p->Gamma, k_ge, env.Omega, w->vt,
+            st = hs_inflow_dynamic_rates(env->lambda, w->dyn_mu_x, w->dyn_mu_y, mu_z, w->dyn_C_T,
+                                         w->dyn_Cs, w->dyn_Cc, p->Gamma, k_ge, env->Omega, w->vt,
                                          xdot + HS_LAMBDA_0);
             if (st != HS_OK) return st;
         }
@@ -868,7 +868,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     }
     BI(HS_CBI_TORQUE) = w->torque;
     BI(HS_CBI_QDRIVE) = Q_drive;
-    BI(HS_CBI_OMEGA) = env.Omega;
+    BI(HS_CBI_OMEGA) = env->Omega;
     BI(HS_CBI_FREE) = omega_free ? 1.0 : 0.0;
     {   /* a held body, or a body that does not feel the rotor: its accelerations */
         double ab[6] = {0, 0, 0, 0, 0, 0};
@@ -947,7 +947,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             loads->F_total[i] = F_other[i] + loads->F_MR[i];
             loads->M_total[i] = M_other[i] + loads->M_MR[i];
         }
-        vehicle_momentum(m, x, &env, cB, IB, kin, loads);
+        vehicle_momentum(m, x, env, cB, IB, kin, loads);
         /* the drive torque: Q_drive when free, what the governor supplies otherwise */
         double q = -rot_row[n];   /* its right-hand side less Q_drive */
         for (int j = 0; j < n; ++j) q += rot_row[j] * z[j];
@@ -957,11 +957,11 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         loads->torque = w->torque;
         loads->power = w->P_req;
         {
-            const double ORr = env.Omega * p->R_rot;
+            const double ORr = env->Omega * p->R_rot;
             const double norm = p->rho * PI * p->R_rot * p->R_rot * ORr * ORr;
             loads->C_T = norm > 0.0 ? -Fa[2] / norm : 0.0;   /* of the loads at the solved inflow */
         }
-        for (int i = 0; i < 3; ++i) loads->lambda[i] = env.lambda[i];
+        for (int i = 0; i < 3; ++i) loads->lambda[i] = env->lambda[i];
         loads->mu = mu;
         loads->mu_z = mu_z;
         loads->inflow_iterations = w->iters;
@@ -972,7 +972,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
         for (int k = 0; k < nb; ++k) {
             const double s = BR(w, 30, k), c = BR(w, 31, k);   /* sin, cos psi */
             const double rows[2][3] = {{1.0, c, s}, {0.0, -s, c}};
-            const double obs[2] = {kin[k].beta, env.Omega > 0.0 ? kin[k].beta_dot / env.Omega : 0.0};
+            const double obs[2] = {kin[k].beta, env->Omega > 0.0 ? kin[k].beta_dot / env->Omega : 0.0};
             for (int a = 0; a < 2; ++a)
                 for (int i = 0; i < 3; ++i) {
                     rhs[i] += rows[a][i] * obs[a];

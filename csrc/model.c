@@ -349,15 +349,20 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
         if (m->ht.S != 0.0) hs_tail_surface_loads(&m->ht, m->p.rho, V_air, omega, Fh, Mh);
         if (m->vt.S != 0.0) hs_tail_surface_loads(&m->vt, m->p.rho, V_air, omega, Fv, Mv);
     }
-    hs_ground_out_t gr;
-    memset(&gr, 0, sizeof gr);
+    /* no ground contact: no loads (a constant, not a zeroed local: a
+     * memset's stores are not forwarded to the loads right after them) */
+    static const hs_ground_out_t gr_none;
+    const hs_ground_out_t *grp = &gr_none;
+    hs_ground_out_t gr_own;
     if (comp & HS_COMP_GROUND_CONTACT) {
-        st = hs_ground_contact(&m->ground, x, 0.0, &gr);
+        st = hs_ground_contact(&m->ground, x, 0.0, &gr_own);
         if (st != HS_OK) return st;
+        grp = &gr_own;
     }
+    const hs_ground_out_t *const gr = grp;
     for (int i = 0; i < 3; ++i) {
-        F[i] += tr->F_b[i] + Fp[i * fs] + Fh[i] + Fv[i] + gr.F_b[i];
-        M[i] += tr->M_b[i] + Mp[i * fs] + Mh[i] + Mv[i] + gr.M_b[i];
+        F[i] += tr->F_b[i] + Fp[i * fs] + Fh[i] + Fv[i] + gr->F_b[i];
+        M[i] += tr->M_b[i] + Mp[i * fs] + Mh[i] + Mv[i] + gr->M_b[i];
     }
 
     /* engine (Eqs. 71-73): drive torque on the rotor, or a held rotor speed */
@@ -382,15 +387,15 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
             loads->M_HT[i] = Mh[i];
             loads->F_VT[i] = Fv[i];
             loads->M_VT[i] = Mv[i];
-            loads->F_ground[i] = gr.F_b[i];
-            loads->M_ground[i] = gr.M_b[i];
+            loads->F_ground[i] = gr->F_b[i];
+            loads->M_ground[i] = gr->M_b[i];
         }
         loads->thrust_TR = tr->thrust;
         loads->power_TR = tr->power;
         loads->converged_TR = (comp & HS_COMP_TAIL_ROTOR) ? tr->converged : 1;
-        loads->ground_contacts = gr.n_contact;
-        loads->sink_rate = gr.max_sink_rate;
-        loads->crash = gr.crash;
+        loads->ground_contacts = gr->n_contact;
+        loads->sink_rate = gr->max_sink_rate;
+        loads->crash = gr->crash;
         for (int i = 0; i < HS_NU; ++i) {
             loads->controls[i] = pos[i];
             loads->saturated[i] = sat[i];
