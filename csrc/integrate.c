@@ -111,6 +111,9 @@ void hs_step_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int n
         vv[v].value = vv[v].limit = 0.0;
         vv[v].stage = 0;
         status[v] = nsteps > 0 ? hs_envelope_check(m, x[v], in[v], &vv[v]) : HS_OK;
+        /* the inputs once (the states: the envelope's checks, at every stage),
+         * so that the derivatives need not check either */
+        if (status[v] == HS_OK && nsteps > 0 && !hs_input_finite(in[v])) status[v] = HS_ENONFINITE;
     }
     for (int s = 0; s < nsteps; ++s) {
         int na = 0;
@@ -141,7 +144,7 @@ void hs_step_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int n
                 ++nb;
             }
             int ds[HS_LANE_VEHICLES];
-            if (nb > 0) hs_derivative_block(m, kernel, work, nb, xs, ins, ks, ds);
+            if (nb > 0) hs_derivative_block(m, kernel, work, nb, xs, ins, ks, 1, ds);
             for (int b = 0; b < nb; ++b)
                 if (ds[b] != HS_OK) {
                     const int v = idx[st[b]];

@@ -98,6 +98,31 @@ static void shaft_rotation(const hs_model_t *m, double C[9])
     memcpy(C, m->C_shaft, sizeof m->C_shaft);
 }
 
+/* y = C_shaft x (body axes to F_HB), and y = C_shaft^T x (back): x itself
+ * where the shaft is not tilted (the identity's products give x too, up to
+ * the sign of a zero component) */
+static inline void to_hub_axes(const hs_model_t *m, const double x[3], double y[3])
+{
+    if (m->shaft_tilted) {
+        hs_mat3_vec(m->C_shaft, x, y);
+    } else {
+        y[0] = x[0];
+        y[1] = x[1];
+        y[2] = x[2];
+    }
+}
+
+static inline void from_hub_axes(const hs_model_t *m, const double x[3], double y[3])
+{
+    if (m->shaft_tilted) {
+        hs_mat3T_vec(m->C_shaft, x, y);
+    } else {
+        y[0] = x[0];
+        y[1] = x[1];
+        y[2] = x[2];
+    }
+}
+
 static void mat3_mul(const double A[9], const double B[9], double C[9])
 {
     for (int i = 0; i < 3; ++i)
@@ -241,6 +266,7 @@ void hs_main_rotor_init(hs_model_t *m)
     const double c = cos(m->p.gamma_s), s = sin(m->p.gamma_s);
     const double C[9] = {c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c};
     memcpy(m->C_shaft, C, sizeof C);
+    m->shaft_tilted = m->p.gamma_s != 0.0;
     /* the body's first moment and inertia in F_HB, for hs_main_rotor_eval */
     {
         double CI[9], Ct[9];
@@ -470,16 +496,15 @@ void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *i
     const double *T = w->att.T;
     memset(env, 0, sizeof *env);
     env->Omega = x[HS_OMEGA];
-    double C[9], wind_b[3], g_b[3];
+    double wind_b[3], g_b[3];
     const double rH_b[3] = {m->p.x_H, m->p.y_H, m->p.z_H};
-    shaft_rotation(m, C);
-    hs_mat3_vec(C, x + HS_U, env->V_b);
-    hs_mat3_vec(C, x + HS_P, env->omega);
-    hs_mat3_vec(C, rH_b, env->r_H);
+    to_hub_axes(m, x + HS_U, env->V_b);
+    to_hub_axes(m, x + HS_P, env->omega);
+    to_hub_axes(m, rH_b, env->r_H);
     hs_mat3T_vec(T, in->wind_E, wind_b);
-    hs_mat3_vec(C, wind_b, env->wind_HB);
+    to_hub_axes(m, wind_b, env->wind_HB);
     for (int i = 0; i < 3; ++i) g_b[i] = m->p.g * T[6 + i];
-    hs_mat3_vec(C, g_b, env->g_HB);
+    to_hub_axes(m, g_b, env->g_HB);
     env->controls = controls;
 }
 
@@ -748,10 +773,9 @@ void hs_main_rotor_cbody(const hs_model_t *m, const double rH[3], hs_cbody_lanes
 void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot)
 {
     const int nb = m->p.N_b;
-    double C[9], ab[6];   /* body accelerations back to body axes */
-    shaft_rotation(m, C);
-    hs_mat3T_vec(C, z, ab);
-    hs_mat3T_vec(C, z + 3, ab + 3);
+    double ab[6];   /* body accelerations back to body axes */
+    from_hub_axes(m, z, ab);
+    from_hub_axes(m, z + 3, ab + 3);
     for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = ab[j];
     xdot[HS_OMEGA] = z[Z_OMEGA];
     if (m->opt.components & HS_COMP_ROTOR_DYNAMICS)
@@ -790,8 +814,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     double C[9], Fo[3], Mo[3];
     const double *cB = m->c_body_HB, *IB = m->I_body_HB;
     shaft_rotation(m, C);
-    hs_mat3_vec(C, F_other, Fo);
-    hs_mat3_vec(C, M_other, Mo);
+    to_hub_axes(m, F_other, Fo);
+    to_hub_axes(m, M_other, Mo);
 
     int st = HS_OK;
     /* dynamic inflow forced by the instantaneous blade loads (Eq. 62): the

@@ -177,12 +177,6 @@ const hs_derived_t *hs_model_derived(const hs_model_t *m) { return m ? &m->d : N
 int hs_model_nx(const hs_model_t *m) { return m ? m->d.nx : 0; }
 const hs_envelope_t *hs_model_envelope(const hs_model_t *m) { return m ? &m->opt.envelope : NULL; }
 
-static int input_finite(const hs_input_t *in)
-{
-    return hs_all_finite(in->controls, HS_NU) && hs_all_finite(in->wind_E, 3)
-        && hs_all_finite(in->force_b, 3) && hs_all_finite(in->moment_b, 3);
-}
-
 /* Every double of the loads finite (the ints are counts and flags); keep in
  * step with hs_loads_t. */
 static int loads_finite(const hs_loads_t *L)
@@ -221,7 +215,7 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
                     double *xdot, hs_loads_t *loads)
 {
     if (m == NULL || x == NULL || in == NULL || xdot == NULL) return HS_EINVAL;
-    if (!isfinite(t) || !hs_all_finite(x, m->d.nx) || !input_finite(in)) return HS_ENONFINITE;
+    if (!isfinite(t) || !hs_all_finite(x, m->d.nx) || !hs_input_finite(in)) return HS_ENONFINITE;
     if (x[HS_OMEGA] < 0.0) return HS_EDOMAIN;   /* a rotor turning backwards: not modelled */
     int st = evaluate(m, t, x, in, xdot, loads);
     if (st == HS_ENONFINITE) st = HS_EDIVERGED;
@@ -497,7 +491,7 @@ size_t hs_block_work_size(void)
 
 void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, int nv,
                          const double *const *x, const hs_input_t *const *in, double *const *xdot,
-                         int *status)
+                         int finite, int *status)
 {
 #define bw (*bwp)
     eval_work_t *e = bw.e;
@@ -508,7 +502,7 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         /* the checks of hs_model_evaluate */
         int st = HS_OK;
         done[v] = 1;
-        if (!hs_all_finite(x[v], m->d.nx) || !input_finite(in[v])) st = HS_ENONFINITE;
+        if (!finite && (!hs_all_finite(x[v], m->d.nx) || !hs_input_finite(in[v]))) st = HS_ENONFINITE;
         else if (x[v][HS_OMEGA] < 0.0) st = HS_EDOMAIN;
         else if ((st = eval_begin(m, x[v], in[v], xdot[v], NULL, &e[v], &done[v])) == HS_ENONFINITE)
             st = HS_EDIVERGED;   /* computed, not an input: as hs_model_evaluate */
@@ -718,7 +712,7 @@ int hs_blade_kinematics(const hs_model_t *m, const double *x, const hs_input_t *
 {
     if (m == NULL || x == NULL || in == NULL || out == NULL) return HS_EINVAL;
     if (k < 0 || k >= m->p.N_b) return HS_EINVAL;
-    if (!hs_all_finite(x, m->d.nx) || !input_finite(in)) return HS_ENONFINITE;
+    if (!hs_all_finite(x, m->d.nx) || !hs_input_finite(in)) return HS_ENONFINITE;
     double pos[HS_NU], xd[HS_NU];
     int sat[HS_NU];
     hs_actuators(&m->p, (m->opt.components & HS_COMP_ACTUATORS) != 0, x, in->controls, pos, xd, sat);

@@ -36,6 +36,7 @@ struct hs_model {
     hs_quadrature_t q_lift;  /* r_c .. B R_bl */
     hs_quadrature_t q_drag;  /* r_c .. R_bl */
     double C_shaft[9];       /* body axes -> F_HB, Ry(gamma_s) (main_rotor.c) */
+    int shaft_tilted;        /* gamma_s != 0: C_shaft not the identity */
     double c_body_HB[3];     /* d.c_body in F_HB: C_shaft c_body (main_rotor.c) */
     double I_body_HB[9];     /* d.inertia_body in F_HB: C_shaft I C_shaft^T */
     double psi_blade[HS_MAX_BLADES];   /* blade k's azimuth from blade 0's, 2 pi k / N_b */
@@ -76,6 +77,13 @@ static inline int hs_all_finite(const double *v, int n)
     return (carry >> 63) == 0;
 }
 
+/* Every double of the inputs finite (controls, wind, external loads). */
+static inline int hs_input_finite(const hs_input_t *in)
+{
+    return hs_all_finite(in->controls, HS_NU) && hs_all_finite(in->wind_E, 3)
+        && hs_all_finite(in->force_b, 3) && hs_all_finite(in->moment_b, 3);
+}
+
 /* hs_derivative and hs_loads in one call (loads may be NULL). */
 int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_input_t *in,
                       double *xdot, hs_loads_t *loads);
@@ -85,11 +93,14 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
  * them evaluated together by the vector kernel `kernel` (resolved, not
  * SCALAR); status[v] receives what hs_derivative would return for vehicle v
  * (xdot[v] is meaningful only when it is HS_OK).  work: scratch of
- * hs_block_work_size() bytes, 64-byte aligned, one per concurrent caller. */
+ * hs_block_work_size() bytes, 64-byte aligned, one per concurrent caller.
+ * finite: 1 where the caller has checked that every x[v] and in[v] is
+ * finite (the RK4 step: the envelope's checks, the inputs once a call), 0
+ * to check them here. */
 typedef struct hs_block_work hs_block_work_t;
 size_t hs_block_work_size(void);
 void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int nv,
                          const double *const *x, const hs_input_t *const *in, double *const *xdot,
-                         int *status);
+                         int finite, int *status);
 
 #endif

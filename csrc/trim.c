@@ -197,7 +197,7 @@ static void held_rk4_block(const hs_model_t *m, int kernel, hs_block_work_t *wor
                 id[nb++] = v;
             }
             if (nb == 0) return;
-            hs_derivative_block(m, kernel, work, nb, xs, ins, ks, ds);
+            hs_derivative_block(m, kernel, work, nb, xs, ins, ks, 0, ds);
             for (int b = 0; b < nb; ++b) {
                 const int v = id[b];
                 if (ds[b] != HS_OK) {
