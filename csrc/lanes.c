@@ -207,6 +207,23 @@ void hs_vt_eff_lanes(int kernel, int n, const double *mu, const double *mu_z, co
     }
 }
 
+void hs_rotor_loads_lanes(int kernel, const hs_rl_lanes_t *c)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        rl_lanes_avx512(c);
+        return;
+    case HS_KERNEL_AVX2:
+        rl_lanes_avx2(c);
+        return;
+#endif
+    default:
+        rl_lanes_generic(c);
+        return;
+    }
+}
+
 void hs_dyn_inflow_lanes(int kernel, int n, double g, const double *in, double *out, int *ok)
 {
     if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;   /* the rows' length */

@@ -227,6 +227,28 @@ void hs_be_loads_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, 
  * padding, set to zero here. */
 void hs_be_blades_eval(const hs_model_t *m, int kernel, double *rows, size_t ld, int n);
 
+/* The main rotor's loads from its blades' aerodynamics (rows HS_BL_AERO) of
+ * na vehicles, nb blades each (rotor_loads_lanes.inc): blade k of vehicle j
+ * in lane k na + j of the blade lanes rows (row stride ld); each blade's
+ * generalized gravity forces (Q_beta, Q_zeta at qg[r ldq + lane]) and the
+ * generalized loads of its rows of the coupled system (hs_cb_lanes_t's q:
+ * Q_beta, Q_zeta, beta_dot, zeta_dot at q[r ldq + lane]); each vehicle's
+ * sums over its blades, F (3), M_hub (3), T_s, T_c at sums[r ldv + j]; the
+ * vehicle's gravity in F_HB at g[i ldv + j].  The same bits with every
+ * kernel and layout (resolved, not SCALAR). */
+typedef struct hs_rl_lanes {
+    int na, nb;
+    const double *rows;
+    size_t ld;
+    const double *g;
+    size_t ldv;
+    double M_bl, C0, K_D_beta, K_S_beta, beta_P, K_D_zeta, K_S_zeta;
+    double *q, *qg;
+    size_t ldq;
+    double *sums;
+} hs_rl_lanes_t;
+void hs_rotor_loads_lanes(int kernel, const hs_rl_lanes_t *c);
+
 /* The fuselage loads of n vehicles (fuselage.h, hs_fuselage_lane; the same
  * bits as hs_fuselage_loads with every kernel): V_air_b and omega_b of
  * vehicle l at V[i ld + l], w[i ld + l] (i = 0..2), F_b and M_b at

@@ -18,3 +18,4 @@
 #include "coupled_body_lanes.inc"
 #include "blade_kinematics_lanes.inc"
 #include "fuselage_lanes.inc"
+#include "rotor_loads_lanes.inc"

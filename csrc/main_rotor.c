@@ -251,12 +251,7 @@ static void blade_kin(const hs_rotor_work_t *w, int k, hs_blade_kin_t *kin)
         for (int i = 0; i < 3; ++i) f[a][i] = BR(w, HS_BL_KIN + 6 + 3 * (int)a + i, k);
 }
 
-/* a 3-vector of blade k's kinematics rows (HS_BL_KIN + off) */
-static void blade_vec(const hs_rotor_work_t *w, int off, int k, double v[3])
-{
-    for (int i = 0; i < 3; ++i) v[i] = BR(w, HS_BL_KIN + off + i, k);
-}
-enum { KIN_T = 0, KIN_P0 = 9, KIN_P1 = 12, KIN_DBETA1 = 27, KIN_DZETA0 = 30, KIN_DZETA1 = 33 };
+enum { KIN_T = 0, KIN_P0 = 9 };   /* blade kinematics rows T_bl, P0 (from HS_BL_KIN) */
 
 void hs_main_rotor_init(hs_model_t *m)
 {
@@ -435,31 +430,6 @@ static int solve_uniform_inflow(const hs_model_t *m, hs_rotor_work_t *w, double 
     return it;
 }
 
-/* Generalized gravity forces of blade k: int g . dP/dq dm (Eqs. 47-50 in exact form). */
-static void gravity_Q(const hs_model_t *m, const hs_rotor_work_t *w, int k, double *Qb, double *Qz)
-{
-    const double M = m->p.M_bl, C0 = m->d.C0;
-    const double *g = w->env.g_HB;
-    double db1[3], dz0[3], dz1[3];
-    blade_vec(w, KIN_DBETA1, k, db1);
-    blade_vec(w, KIN_DZETA0, k, dz0);
-    blade_vec(w, KIN_DZETA1, k, dz1);
-    *Qb = C0 * dot3(g, db1);
-    *Qz = M * dot3(g, dz0) + C0 * dot3(g, dz1);
-}
-
-void hs_main_rotor_blade_q(const hs_model_t *m, const hs_rotor_work_t *w, int k, double *q,
-                           size_t ld)
-{
-    const hs_params_t *p = &m->p;
-    const double beta = BR(w, 12, k), zeta = BR(w, 13, k);
-    const double bd = BR(w, 14, k), zd = BR(w, 15, k);
-    q[0] = w->aero[k].Q_beta + w->Qg[k][0] - p->K_D_beta * bd - p->K_S_beta * (beta - p->beta_P);
-    q[ld] = w->aero[k].Q_zeta + w->Qg[k][1] - p->K_D_zeta * zd - p->K_S_zeta * zeta;
-    q[2 * ld] = bd;
-    q[3 * ld] = zd;
-}
-
 _Static_assert(HS_FL_LANES_ONE == HS_MAX_BLADES, "one vehicle's blades in the flap-lag lanes");
 _Static_assert(sizeof(hs_flaplag_out_t) == 22 * sizeof(double)
                && sizeof(hs_blade_inertia_t) == 60 * sizeof(double),
@@ -572,25 +542,47 @@ int hs_main_rotor_aero_on(const hs_model_t *m)
 
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w)
 {
-    if (hs_main_rotor_aero_on(m)) blades_aero(m, w, w->aero);
-    else memset(w->aero, 0, (size_t)m->p.N_b * sizeof w->aero[0]);
+    if (hs_main_rotor_aero_on(m)) {
+        blades_aero(m, w, w->aero);
+    } else {   /* no aerodynamics: zero loads, in the blade lanes too */
+        memset(w->aero, 0, (size_t)m->p.N_b * sizeof w->aero[0]);
+        for (int k = 0; k < m->p.N_b; ++k)
+            for (int r = 0; r < 10; ++r) BR(w, HS_BL_AERO + r, k) = 0.0;
+    }
+}
+
+void hs_main_rotor_loads(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *const *w,
+                         double *q, double *qg, size_t ldq)
+{
+    const hs_params_t *p = &m->p;
+    enum { L = HS_LANE_VEHICLES };
+    if (nv <= 0) return;
+    if (nv > L) nv = L;   /* a block at most */
+    double g[3 * L], sums[8 * L];
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < 3; ++i) g[i * L + j] = w[j]->env.g_HB[i];
+    const hs_rl_lanes_t c = {nv, p->N_b, w[0]->rows, w[0]->ld, g, L, p->M_bl, m->d.C0,
+                             p->K_D_beta, p->K_S_beta, p->beta_P, p->K_D_zeta, p->K_S_zeta,
+                             q, qg, ldq, sums};
+    hs_rotor_loads_lanes(kernel, &c);
+    for (int j = 0; j < nv; ++j) {
+        hs_rotor_work_t *wj = w[j];
+        for (int i = 0; i < 3; ++i) {
+            wj->Fa[i] = sums[i * L + j];
+            wj->Ma_hub[i] = sums[(3 + i) * L + j];
+        }
+        wj->Ts = sums[6 * L + j];
+        wj->Tc = sums[7 * L + j];
+        /* the rotation vector of the rotor is -Gamma Omega z_HB: the torque opposing the
+         * rotation is Gamma M_z (P = M_z Omega > 0 when the rotor absorbs power, Eq. 72) */
+        wj->torque = (double)p->Gamma * wj->Ma_hub[2];
+        wj->P_req = wj->torque * wj->env.Omega;
+    }
 }
 
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w)
 {
-    const hs_params_t *p = &m->p;
-    for (int i = 0; i < 3; ++i) w->Fa[i] = w->Ma_hub[i] = 0.0;
-    for (int k = 0; k < p->N_b; ++k) {
-        for (int i = 0; i < 3; ++i) {
-            w->Fa[i] += w->aero[k].F[i];
-            w->Ma_hub[i] += w->aero[k].M_hub[i];
-        }
-        gravity_Q(m, w, k, &w->Qg[k][0], &w->Qg[k][1]);
-    }
-    /* the rotation vector of the rotor is -Gamma Omega z_HB: the torque opposing the
-     * rotation is Gamma M_z (P = M_z Omega > 0 when the rotor absorbs power, Eq. 72) */
-    w->torque = (double)p->Gamma * w->Ma_hub[2];
-    w->P_req = w->torque * w->env.Omega;
+    hs_main_rotor_loads(m, m->be_kernel, 1, &w, w->q, w->Qg, HS_FL_LANES_ONE);
 }
 
 void hs_main_rotor_dyn_inflow(const hs_model_t *m, int kernel, int nv, const double *const *x,
@@ -635,13 +627,8 @@ void hs_main_rotor_dyn_inflow(const hs_model_t *m, int kernel, int nv, const dou
             hs_rotor_work_t *wv = who[j];
             const hs_rotor_env_t *env = &wv->env;
             wv->vt = vt[j];
-            double Ts = 0.0, Tc = 0.0;
-            for (int k = 0; k < p->N_b; ++k) {
-                Ts += wv->aero[k].T_s;
-                Tc += wv->aero[k].T_c;
-            }
-            wv->dyn_Cs = Ts / wv->dyn_norm;
-            wv->dyn_Cc = Tc / wv->dyn_norm;
+            wv->dyn_Cs = wv->Ts / wv->dyn_norm;
+            wv->dyn_Cc = wv->Tc / wv->dyn_norm;
             double k_ge = 1.0;
             if (comp & HS_COMP_GROUND_EFFECT) {
                 double rHo[3];
@@ -803,7 +790,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     const int dyn_inflow = m->opt.inflow == HS_INFLOW_DYNAMIC;
     const hs_rotor_env_t *const env = &w->env;   /* read in place: no copy */
     const hs_blade_aero_t *aero = w->aero;
-    double (*Qg)[2] = w->Qg;
+    const double *Qg = w->Qg;
     const double *Fa = w->Fa, *Ma_hub = w->Ma_hub;
     const double mu = w->mu, mu_z = w->mu_z, ORv = w->ORv;
     const double *rH = env->r_H;                          /* F_HB, as everything below */
@@ -859,13 +846,12 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
          * flap-lag terms, all of them in one call of the lanes (the generated
          * code: the kinematic pieces once for both the Lagrange terms and the
          * inertial load) on the vehicle's blade lanes (hs_main_rotor_begin) */
-        double q[4 * HS_FL_LANES_ONE];
         hs_fl_lanes_t FL;
         hs_fl_lanes_bind(&FL, w->rows, HS_FL_LANES_ONE);
         FL.n = nb;
         hs_fl_lanes_eval(m->be_kernel, &FL);
-        for (int k = 0; k < nb; ++k) hs_main_rotor_blade_q(m, w, k, q + k, HS_FL_LANES_ONE);
-        const hs_cb_lanes_t cl = {1, nb, dyn, G, {rH[0], rH[1], rH[2]}, FL.fl, FL.inertia, q,
+        /* the blades' generalized loads: hs_main_rotor_end's */
+        const hs_cb_lanes_t cl = {1, nb, dyn, G, {rH[0], rH[1], rH[2]}, FL.fl, FL.inertia, w->q,
                                   HS_FL_LANES_ONE, A_own, z, 1};
         hs_cb_lanes_eval(m->be_kernel, 1, &cl);
         if (loads != NULL)
@@ -1018,8 +1004,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
             }
             b->Q_beta_aero = aero[k].Q_beta;
             b->Q_zeta_aero = aero[k].Q_zeta;
-            b->Q_beta_grav = Qg[k][0];
-            b->Q_zeta_grav = Qg[k][1];
+            b->Q_beta_grav = Qg[k];
+            b->Q_zeta_grav = Qg[HS_MAX_BLADES + k];
             b->beta_ddot = dyn ? z[Z_BLADE(k)] : 0.0;
             b->zeta_ddot = dyn ? z[Z_BLADE(k) + 1] : 0.0;
         }

@@ -50,9 +50,13 @@ typedef struct hs_rotor_work {
     double *rows;
     size_t ld;
     int lane0, lstep;
-    hs_blade_aero_t aero[HS_MAX_BLADES];
-    double Qg[HS_MAX_BLADES][2];   /* generalized gravity forces (beta, zeta) */
+    hs_blade_aero_t aero[HS_MAX_BLADES];   /* one vehicle's (hs_main_rotor_blades) */
+    /* one vehicle's blades' generalized gravity forces (beta: Qg[k], zeta:
+     * Qg[HS_MAX_BLADES + k]) and generalized loads (hs_cb_lanes_t's q, row r
+     * of blade k at q[r HS_MAX_BLADES + k]): hs_main_rotor_end */
+    double Qg[2 * HS_MAX_BLADES], q[4 * HS_MAX_BLADES];
     double Fa[3], Ma_hub[3];       /* aerodynamic force, moment about the hub */
+    double Ts, Tc;                 /* first-harmonic thrust moments, all blades [N] */
     double Vh[3];                  /* hub velocity relative to the air, F_HB */
     double ORv, mu, mu_z;          /* Omega R, advance ratio, axial inflow ratio */
     double torque, P_req;          /* aerodynamic torque opposing rotation, power (Eq. 72) */
@@ -107,6 +111,15 @@ void hs_blade_angles(const hs_model_t *m, const double *x, const double controls
 int hs_main_rotor_aero_on(const hs_model_t *m);
 void hs_main_rotor_blades(const hs_model_t *m, hs_rotor_work_t *w);
 void hs_main_rotor_end(const hs_model_t *m, hs_rotor_work_t *w);
+/* The rotor's loads from its blades' aerodynamics (rows HS_BL_AERO) of nv
+ * vehicles (their blades in lanes k nv + j of w[0]'s blade lanes: the
+ * batch's block, or one vehicle with nv = 1) by hs_rotor_loads_lanes with
+ * kernel (resolved, not SCALAR): w[j]'s Fa, Ma_hub, Ts, Tc, torque and
+ * P_req; the blades' generalized gravity forces and generalized loads at
+ * qg[r ldq + lane], q[r ldq + lane] (hs_cb_lanes_t's q).  hs_main_rotor_end
+ * is it for one vehicle, into w->Qg and w->q. */
+void hs_main_rotor_loads(const hs_model_t *m, int kernel, int nv, hs_rotor_work_t *const *w,
+                         double *q, double *qg, size_t ldq);
 
 /* After end, before phase 2: the dynamic inflow of nv rotors (x[v]: their
  * vehicles' states), HS_LANE_VEHICLES at a time with kernel (resolved, not
@@ -164,11 +177,5 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
  * solves the system (z receives the accelerations) and hs_main_rotor_apply
  * writes them into xdot, as hs_main_rotor_eval would. */
 void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot);
-
-/* Blade k's generalized loads after its aerodynamics (hs_main_rotor_end):
- * q[0] = Q_beta, q[ld] = Q_zeta [N m] (aerodynamic, gravity, hinge spring
- * and damper), q[2 ld], q[3 ld] = beta_dot, zeta_dot [rad/s]: hs_cb_lanes_t's q. */
-void hs_main_rotor_blade_q(const hs_model_t *m, const hs_rotor_work_t *w, int k, double *q,
-                           size_t ld);
 
 #endif

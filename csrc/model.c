@@ -425,6 +425,7 @@ struct hs_block_work {
     hs_fl_lanes_t F;                          /* the blades' flap-lag terms, in rows */
     _Alignas(64) double rows[HS_BL_NROWS * HS_FL_LANES_CAP];   /* the blade lanes (lanes.h) */
     double q[4][HS_FL_LANES_CAP];             /* the blades' generalized loads (hs_cb_lanes_t) */
+    double qg[2][HS_FL_LANES_CAP];            /* their gravity shares (unused: for the loads) */
     hs_lu_lanes_t S;
     hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
@@ -565,20 +566,18 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     hs_fl_lanes_bind(F, bw.rows, HS_FL_LANES_CAP);
     F->n = na * nb;
     hs_fl_lanes_eval(kernel, F);
-    /* the blades' aerodynamics back, their generalized loads */
-    for (int v = 0; v < nv; ++v) {
-        if (slot[v] < 0) continue;
-        if (status[v] != HS_OK) {   /* lanes unused: finite loads */
+    /* the rotor's loads from the blades' aerodynamics, the blades'
+     * generalized loads, all of the block's together */
+    {
+        hs_rotor_work_t *ws[HS_LANE_VEHICLES];
+        for (int v = 0; v < nv; ++v)
+            if (slot[v] >= 0) ws[slot[v]] = &e[v].w;
+        hs_main_rotor_loads(m, kernel, na, ws, bw.q[0], bw.qg[0], HS_FL_LANES_CAP);
+    }
+    for (int v = 0; v < nv; ++v)
+        if (slot[v] >= 0 && status[v] != HS_OK)   /* lanes unused: finite loads */
             for (int k = 0; k < nb; ++k)
                 for (int r = 0; r < 4; ++r) bw.q[r][k * na + slot[v]] = 0.0;
-            continue;
-        }
-        if (aero_on)
-            for (int k = 0; k < nb; ++k) hs_blade_aero_get(&e[v].w, k, &e[v].w.aero[k]);
-        hs_main_rotor_end(m, &e[v].w);
-        for (int k = 0; k < nb; ++k)
-            hs_main_rotor_blade_q(m, &e[v].w, k, bw.q[0] + k * na + slot[v], HS_FL_LANES_CAP);
-    }
     {   /* the dynamic inflow of every vehicle that goes on, together */
         hs_rotor_work_t *ws[HS_LANE_VEHICLES];
         const double *xw[HS_LANE_VEHICLES];

@@ -505,7 +505,7 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, monkeypatch, cc, opt):
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
-    assert m is not None and int(m.group(1)) == 30 and int(m.group(2)) == 0, proc.stdout
+    assert m is not None and int(m.group(1)) == 32 and int(m.group(2)) == 0, proc.stdout
 
 
 def test_c_batch_program(c_batch_exe):

@@ -24,6 +24,8 @@
  * - the lanes' sine and cosine (trig_lanes.inc), every kernel, within 2 ulp
  *   of libm's over |x| <= 1.6e6 (random, tiny, near multiples of pi/2,
  *   signed zero) and as libm's beyond it and for inf and NaN;
+ * - the rotor loads lanes (rotor_loads_lanes.inc), every kernel: a block
+ *   against each vehicle alone and against the expressions written out;
  * - the fuselage lanes (fuselage_lanes.inc), every kernel, against
  *   hs_fuselage_loads bit for bit, and both against the loads from libm's
  *   angles and hs_fuselage_coeffs.
@@ -688,6 +690,69 @@ int main(void)
         CHECK(fus_runs >= 600 && fus_same, "fuselage lanes == hs_fuselage_loads bit for bit, every kernel");
         CHECK(fus_worst <= 1e-13 && fus_zero && fus_nan,
               "fuselage loads == libm's angles and hs_fuselage_coeffs; +0 without airspeed, NaN in NaN out");
+    }
+    /* the rotor's loads from its blades' lanes (rotor_loads_lanes.inc), every
+     * kernel: a block of na vehicles (blade k of vehicle j in lane k na + j)
+     * against each vehicle alone (na = 1, its blades in lanes 0..nb-1) bit
+     * for bit, and both against the expressions written out here (within
+     * rounding: the same operations, so also bit for bit) */
+    {
+        enum { NA = 13, NB = 4, LD = HS_FL_LANES_CAP, L = HS_LANE_VEHICLES };
+        static double rows[HS_BL_NROWS * LD], one[HS_BL_NROWS * HS_FL_LANES_ONE];
+        double g[3 * L], q[4 * LD], qg[2 * LD], sums[8 * L];
+        int rl_one = 1, rl_formula = 1, rl_runs = 0;
+        const double M = 0.21, C0 = 0.063, KDb = 0.02, KSb = 3.1, bP = 0.02, KDz = 0.5, KSz = 7.0;
+        for (int kk = 0; kk < 3; ++kk) {
+            if (!hs_kernel_available(kernels[kk])) continue;
+            for (int nb = 2; nb <= NB; ++nb) {
+                for (size_t i = 0; i < sizeof rows / sizeof rows[0]; ++i) rows[i] = 2.0 * uniform() - 1.0;
+                for (int i = 0; i < 3 * L; ++i) g[i] = 9.81 * (2.0 * uniform() - 1.0);
+                const hs_rl_lanes_t c = {NA, nb, rows, LD, g, L, M, C0, KDb, KSb, bP, KDz, KSz,
+                                         q, qg, LD, sums};
+                hs_rotor_loads_lanes(kernels[kk], &c);
+                for (int j = 0; j < NA; ++j) {
+                    /* vehicle j alone */
+                    for (int r = 0; r < HS_BL_NROWS; ++r)
+                        for (int k = 0; k < nb; ++k)
+                            one[r * HS_FL_LANES_ONE + k] = rows[r * LD + k * NA + j];
+                    double g1[3] = {g[j], g[L + j], g[2 * L + j]}, q1[4 * HS_FL_LANES_ONE];
+                    double qg1[2 * HS_FL_LANES_ONE], s1[8];
+                    const hs_rl_lanes_t c1 = {1, nb, one, HS_FL_LANES_ONE, g1, 1, M, C0, KDb, KSb,
+                                              bP, KDz, KSz, q1, qg1, HS_FL_LANES_ONE, s1};
+                    hs_rotor_loads_lanes(kernels[kk], &c1);
+                    for (int r = 0; r < 8; ++r) {
+                        rl_one &= memcmp(&s1[r], &sums[r * L + j], sizeof s1[r]) == 0;
+                        double sr = 0.0;   /* F, M_hub, then T_s, T_c (rows 8, 9) */
+                        for (int k = 0; k < nb; ++k)
+                            sr += rows[(HS_BL_AERO + (r < 6 ? r : r + 2)) * LD + k * NA + j];
+                        rl_formula &= sr == sums[r * L + j];
+                    }
+                    for (int k = 0; k < nb; ++k) {
+                        const int l = k * NA + j;
+#define RW(r) rows[(r) * LD + l]
+                        for (int r = 0; r < 4; ++r)
+                            rl_one &= memcmp(&q1[r * HS_FL_LANES_ONE + k], &q[r * LD + l], sizeof q[0]) == 0;
+                        for (int r = 0; r < 2; ++r)
+                            rl_one &= memcmp(&qg1[r * HS_FL_LANES_ONE + k], &qg[r * LD + l], sizeof q[0]) == 0;
+                        const double *gv = g1;
+                        const double Qgb = C0 * (gv[0] * RW(HS_BL_KIN + 27) + gv[1] * RW(HS_BL_KIN + 28)
+                                                 + gv[2] * RW(HS_BL_KIN + 29));
+                        const double Qgz = M * (gv[0] * RW(HS_BL_KIN + 30) + gv[1] * RW(HS_BL_KIN + 31)
+                                                + gv[2] * RW(HS_BL_KIN + 32))
+                                         + C0 * (gv[0] * RW(HS_BL_KIN + 33) + gv[1] * RW(HS_BL_KIN + 34)
+                                                 + gv[2] * RW(HS_BL_KIN + 35));
+                        rl_formula &= Qgb == qg[l] && Qgz == qg[LD + l];
+                        rl_formula &= q[l] == RW(HS_BL_AERO + 6) + Qgb - KDb * RW(14) - KSb * (RW(12) - bP);
+                        rl_formula &= q[LD + l] == RW(HS_BL_AERO + 7) + Qgz - KDz * RW(15) - KSz * RW(13);
+                        rl_formula &= q[2 * LD + l] == RW(14) && q[3 * LD + l] == RW(15);
+#undef RW
+                    }
+                    ++rl_runs;
+                }
+            }
+        }
+        CHECK(rl_runs >= 3 * NA && rl_one, "rotor loads lanes: a block == each vehicle alone bit for bit, every kernel");
+        CHECK(rl_formula, "rotor loads lanes == the gravity, hinge and sum expressions written out");
     }
     printf("%d passed, %d failed\n", passed, failed);
     return failed != 0;
