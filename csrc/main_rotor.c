@@ -757,21 +757,23 @@ void hs_main_rotor_cbody(const hs_model_t *m, const double rH[3], hs_cbody_lanes
     c->rot_row = NULL;
 }
 
-void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z, double *xdot)
+void hs_main_rotor_apply(const hs_model_t *m, const hs_rotor_work_t *w, const double *z,
+                         size_t zs, double *xdot)
 {
     const int nb = m->p.N_b;
+    const double a[6] = {z[0], z[zs], z[2 * zs], z[3 * zs], z[4 * zs], z[5 * zs]};
     double ab[6];   /* body accelerations back to body axes */
-    from_hub_axes(m, z, ab);
-    from_hub_axes(m, z + 3, ab + 3);
+    from_hub_axes(m, a, ab);
+    from_hub_axes(m, a + 3, ab + 3);
     for (int j = 0; j < 6; ++j) xdot[BODY_ACC[j]] = ab[j];
-    xdot[HS_OMEGA] = z[Z_OMEGA];
+    xdot[HS_OMEGA] = z[Z_OMEGA * zs];
     if (m->opt.components & HS_COMP_ROTOR_DYNAMICS)
         for (int k = 0; k < nb; ++k) {
             const int o = HS_X_BLADE0 + HS_BL_NSTATE * k;
             xdot[o + HS_BL_BETA] = BR(w, 14, k);   /* beta_dot, zeta_dot */
             xdot[o + HS_BL_ZETA] = BR(w, 15, k);
-            xdot[o + HS_BL_BETA_DOT] = z[Z_BLADE(k)];
-            xdot[o + HS_BL_ZETA_DOT] = z[Z_BLADE(k) + 1];
+            xdot[o + HS_BL_BETA_DOT] = z[(size_t)Z_BLADE(k) * zs];
+            xdot[o + HS_BL_ZETA_DOT] = z[(size_t)(Z_BLADE(k) + 1) * zs];
         }
 }
 
@@ -914,7 +916,7 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     }
     st = hs_bordered_solve(7, nb, A_own, z);   /* the blades' rows: 2 x 2 blocks */
     if (st != HS_OK) return st;
-    hs_main_rotor_apply(m, w, z, xdot);
+    hs_main_rotor_apply(m, w, z, 1, xdot);
 
     if (loads != NULL) {
         memset(loads, 0, sizeof *loads);

@@ -675,14 +675,12 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     hs_lu_lanes_solve(kernel, S);
     for (int v = 0; v < nv; ++v) {
         if (slot[v] < 0 || status[v] != HS_OK) continue;
-        const int l = slot[v], n = S->n;
+        const int l = slot[v];
         if (S->status[l] != HS_OK) {
             status[v] = S->status[l];
             continue;
         }
-        double z[HS_NZ_MAX];
-        for (int i = 0; i < n; ++i) z[i] = S->b[(size_t)i * HS_LANE_VEHICLES + l];
-        hs_main_rotor_apply(m, &e[v].w, z, xdot[v]);
+        hs_main_rotor_apply(m, &e[v].w, S->b + l, HS_LANE_VEHICLES, xdot[v]);
     }
     /* the derivatives checked in a loop of their own: read back right after
      * they are stored, their (vector) loads would wait for the stores */
