@@ -3,10 +3,11 @@
 Usage:  python benchmarks/bench_batch.py [--quick] [--repeat R] [--out benchmarks/results/bench_batch.json]
 
 Rows: helisim.Batch (C, RK4 at the default 1/24-revolution step, every
-component of the default model on, a hover trim state) for N = 1, 16, 256,
-1024, 4096 vehicles with 1 and 2 threads, each with the widest vector kernel
-the CPU runs and with the scalar kernel (the other vector kernels at
-N = 1024); the ratios vector/scalar and 2 threads/1 thread, from the same
+component of the default model on, a hover trim state) for N = 1, 4, 8, 16,
+256, 1024, 4096 vehicles with 1 and 2 threads, each with the widest vector
+kernel the CPU runs and with the scalar kernel (the other vector kernels at
+N = 8, where ``kernel="auto"`` starts to pick them, and N = 1024); the
+ratios vector/scalar and 2 threads/1 thread, from the same
 run; a Python loop over single
 Helicopter.step calls; the Python-side cost of one Batch.step call; and
 JSBSim's AH-1S helicopter flown from its shipped script
@@ -93,7 +94,7 @@ def main() -> int:
     heli = hs.Helicopter()
     tr = heli.trim()
     dt = heli.dt_default
-    sizes = (1, 16, 256) if args.quick else (1, 16, 256, 1024, 4096)
+    sizes = (1, 16, 256) if args.quick else (1, 4, 8, 16, 256, 1024, 4096)
     work = 1024 if args.quick else 8192    # vehicle-steps per timed call
     kernels = available_kernels()
     widest = kernels[-1]
@@ -101,7 +102,7 @@ def main() -> int:
     best = {}   # (n, threads, kernel) -> steps/s best
     for n in sizes:
         for threads in (1, 2):
-            extra = [k for k in kernels[1:-1] if n == 1024]   # the narrower vector kernels
+            extra = [k for k in kernels[1:-1] if n in (8, 1024)]   # the narrower vector kernels
             for kernel in (widest, "scalar", *extra):
                 b = hs.Batch.from_trim(heli, tr, n, threads=threads, kernel=kernel)
                 U = np.tile(tr.controls, (n, 1))

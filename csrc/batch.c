@@ -232,9 +232,10 @@ static void batch_stop_workers(hs_batch_t *b)
 }
 
 /* AUTO for a batch: the widest vector kernel from HS_BATCH_VECTOR_MIN
- * vehicles (half a block) up; below that a block would run mostly empty
- * lanes, slower than the scalar kernel (bench_batch.py: N = 1 at 0.4-0.7x;
- * N = 16 in a block of 32: 1.45x). */
+ * vehicles (a quarter block) up; below that a block would run mostly empty
+ * lanes, slower than the scalar kernel (bench_batch.py: N = 1 at 0.45-0.5x;
+ * N = 4 avx512 1.1x, baseline 0.97x; N = 8 avx512 1.9x, avx2 1.6x,
+ * baseline 1.1x). */
 static int batch_auto_kernel(int n)
 {
     return n >= HS_BATCH_VECTOR_MIN ? hs_kernel_resolve(HS_KERNEL_AUTO) : HS_KERNEL_SCALAR;

@@ -93,7 +93,7 @@ class Batch:
     kernel : str, optional
         How :meth:`step` evaluates the model (see :attr:`kernel`):
         ``"auto"`` (default) the widest vector kernel this CPU runs, for a
-        batch of 16 vehicles or more (half a block of 32; fewer run
+        batch of 8 vehicles or more (a quarter block of 32; fewer run
         ``"scalar"``, as a block of mostly empty lanes is slower),
         ``"avx512"``, ``"avx2"``, ``"baseline"`` (x86-64 SSE2; ``"portable"``
         on other CPUs) or ``"scalar"``.  :func:`available_kernels` lists them.

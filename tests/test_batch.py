@@ -155,8 +155,12 @@ def test_vector_kernels_with_model_options(options):
 
 def test_kernel_choice_and_errors(heli):
     assert hs.Batch(heli, BLOCK).kernel == VECTOR_KERNELS[-1]   # auto: the widest this CPU runs,
+    vmin = hs._core.BATCH_VECTOR_MIN   # ... from a quarter block (8) up, measured (README)
+    assert vmin == BLOCK // 4
+    assert hs.Batch(heli, vmin).kernel == VECTOR_KERNELS[-1]
+    assert hs.Batch(heli, vmin - 1).kernel == "scalar"
     b = hs.Batch(heli, 3)
-    assert b.kernel == "scalar"      # ... from one block of vehicles up
+    assert b.kernel == "scalar"
     assert KERNELS[0] == "scalar" and KERNELS[1] in ("baseline", "portable")
     for k in KERNELS:
         b.kernel = k

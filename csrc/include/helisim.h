@@ -757,11 +757,12 @@ int hs_rng_normal2(uint64_t s[4], double *z0, double *z1);
 typedef struct hs_batch hs_batch_t;
 
 /* The vector kernels' block: vehicles evaluated together; and the batch size
- * from which HS_KERNEL_AUTO picks them (a block at least half full: below
- * that the mostly empty lanes cost more than the scalar path; measured,
- * README "Performance"). */
+ * from which HS_KERNEL_AUTO picks them (a block at least a quarter full:
+ * below that the mostly empty lanes cost more than the scalar path; measured
+ * at 8 vehicles: avx512 1.9x, avx2 1.6x, baseline 1.1x the scalar kernel;
+ * README "Benchmarks"). */
 #define HS_BATCH_BLOCK 32
-#define HS_BATCH_VECTOR_MIN 16
+#define HS_BATCH_VECTOR_MIN 8
 
 /* Create a batch of n >= 1 vehicles on model m (which must outlive it) with
  * `threads` worker threads in all (threads <= 0: the number of online
@@ -805,7 +806,7 @@ const char *hs_kernel_name(int kernel);
 
 /* Choose the kernel of b's later steps (batches start with AUTO, resolved).
  * For a batch, AUTO is the widest vector kernel when it has at least
- * HS_BATCH_VECTOR_MIN vehicles (half a block), else SCALAR (a block would run
+ * HS_BATCH_VECTOR_MIN vehicles (a quarter block), else SCALAR (a block would run
  * mostly empty lanes, which is slower).  HS_EINVAL for b NULL or a kernel that is unknown or not
  * available here. */
 int hs_batch_set_kernel(hs_batch_t *b, int kernel);
