@@ -550,12 +550,12 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         int st = hs_main_rotor_inflow(m, x[v], &e[v].w);
         if (st == HS_ENONFINITE) st = HS_EDIVERGED;
         status[v] = st;   /* a vehicle that fails keeps its lanes, unused */
-        if (st != HS_OK) {   /* its inflow rows: no induced velocity, finite loads */
+        /* no rotor aerodynamics: zero loads in the blade lanes (also of a
+         * vehicle that fails: the rotor loads' lanes read every lane) */
+        if (!aero_on) hs_main_rotor_blades(m, &e[v].w);
+        if (st != HS_OK)   /* its inflow rows: no induced velocity, finite loads */
             for (int k = 0; k < nb; ++k)
                 for (int i = 0; i < 3; ++i) bw.rows[(HS_BL_INFLOW + i) * HS_FL_LANES_CAP + k * na + slot[v]] = 0.0;
-            continue;
-        }
-        if (!aero_on) hs_main_rotor_blades(m, &e[v].w);
     }
     /* the blades' aerodynamics, all of the block's together (hs_main_rotor_inflow
      * has filled their inflow rows) */
