@@ -259,7 +259,8 @@ static HS_KATTR void HS_KFN(be_loads_any)(const hs_model_t *m, double *rows, siz
 /* hs_be_blades_eval: one lane a blade, station by station (the stations'
  * constants the same across a vector), the inputs read from the blade
  * lanes' rows, the forces of a chunk of blades station-major */
-static HS_KATTR void HS_KFN(be_blades)(const hs_model_t *m, double *rows, size_t ld, int n)
+HS_BL_INLINE void HS_KFN(be_blades_body)(const hs_model_t *m, double *rows, const size_t ld,
+                                         const int n)
 {
     const int n8 = (n + 7) / 8 * 8;
     const int in_rows[9] = {HS_BL_AIR, HS_BL_AIR + 1, HS_BL_AIR + 2, HS_BL_AIR + 3,
@@ -280,6 +281,19 @@ static HS_KATTR void HS_KFN(be_blades)(const hs_model_t *m, double *rows, size_t
         const int nr = n - c0 < nc ? n - c0 : nc;
         HS_KFN(be_loads_body)(m, rows, ld, (size_t)c0, 1, nr, fx, fz, HS_BE_CHUNK, 1);
     }
+}
+
+/* a block's rows (ld = HS_FL_LANES_CAP, a constant: the loads' loop over the
+ * blades then vectorises, its row reads and writes a known distance apart),
+ * and any */
+static HS_KATTR void HS_KFN(be_blades_block)(const hs_model_t *m, double *rows, int n)
+{
+    HS_KFN(be_blades_body)(m, rows, HS_FL_LANES_CAP, n);
+}
+
+static HS_KATTR void HS_KFN(be_blades_any)(const hs_model_t *m, double *rows, size_t ld, int n)
+{
+    HS_KFN(be_blades_body)(m, rows, ld, n);
 }
 #undef HS_BL_INLINE
 

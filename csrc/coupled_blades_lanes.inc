@@ -127,10 +127,16 @@ HS_CB_INLINE void HS_KFN(cb_body)(
     }
 }
 
+/* a full block (every lane a vehicle, the batch's strides) with its lane
+ * count and strides compile-time constants: its loops of two or four vectors
+ * then run without loop control or index arithmetic (the same expressions) */
 static HS_KATTR void HS_KFN(cb_lanes)(const hs_cb_lanes_t *c)
 {
-    const size_t na = (size_t)c->na;
-    HS_KFN(cb_body)(c, c->na, c->ld, na, na, na, c->sA);
+    const size_t na = (size_t)c->na, L = HS_LANE_VEHICLES;
+    if (na == L && c->ld == HS_FL_LANES_CAP && c->sA == L)
+        HS_KFN(cb_body)(c, HS_LANE_VEHICLES, HS_FL_LANES_CAP, L, L, L, L);
+    else
+        HS_KFN(cb_body)(c, c->na, c->ld, na, na, na, c->sA);
 }
 
 /* one vehicle (the single-vehicle derivative), the same expressions: rows

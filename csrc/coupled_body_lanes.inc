@@ -188,9 +188,15 @@ HS_CBY_INLINE void HS_KFN(cbody_body)(const hs_cbody_lanes_t *c, const int na, c
 #undef ZP
 }
 
+/* a full block with the batch's strides: constants (as cb_lanes) */
 static HS_KATTR void HS_KFN(cbody_lanes)(const hs_cbody_lanes_t *c)
 {
-    HS_KFN(cbody_body)(c, c->na, c->ldi, c->ld, c->kst, c->sA);
+    const size_t L = HS_LANE_VEHICLES;
+    if (c->na == HS_LANE_VEHICLES && c->ldi == L && c->ld == HS_FL_LANES_CAP && c->kst == L
+        && c->sA == L)
+        HS_KFN(cbody_body)(c, HS_LANE_VEHICLES, L, HS_FL_LANES_CAP, L, L);
+    else
+        HS_KFN(cbody_body)(c, c->na, c->ldi, c->ld, c->kst, c->sA);
 }
 
 /* one vehicle (the single-vehicle derivative), the same expressions: inputs

@@ -361,14 +361,17 @@ void hs_be_blades_eval(const hs_model_t *m, int kernel, double *rows, size_t ld,
     switch (kernel) {
 #if HS_X86_DISPATCH
     case HS_KERNEL_AVX512:
-        be_blades_avx512(m, rows, ld, n);
+        if (ld == HS_FL_LANES_CAP) be_blades_block_avx512(m, rows, n);
+        else be_blades_any_avx512(m, rows, ld, n);
         return;
     case HS_KERNEL_AVX2:
-        be_blades_avx2(m, rows, ld, n);
+        if (ld == HS_FL_LANES_CAP) be_blades_block_avx2(m, rows, n);
+        else be_blades_any_avx2(m, rows, ld, n);
         return;
 #endif
     default:
-        be_blades_generic(m, rows, ld, n);
+        if (ld == HS_FL_LANES_CAP) be_blades_block_generic(m, rows, n);
+        else be_blades_any_generic(m, rows, ld, n);
         return;
     }
 }
