@@ -128,8 +128,9 @@ void hs_fl_lanes_eval(int kernel, hs_fl_lanes_t *L);
  * gravity, spring and damper loads Q_beta, Q_zeta [N m], then beta_dot,
  * zeta_dot [rad/s]); rH the hub in F_HB [m] (from O, the CG), G = Gamma;
  * dyn = 0: blades frozen.  Entry (i, e) of vehicle j's system at
- * A[(i n + e) sA + j], z[i] at z[i sA + j], n = 7 + 2 nb: added into
- * (rows 0-6), or written (the blades' rows). */
+ * A[(i n + e) sA + j], z[i] at z[i sA + j], n = 7 + 2 nb: every entry of
+ * lanes j < na written (nothing read: the sums of rows 0-6 start from 0.0,
+ * the bits of adding into zeros), the entries no blade loads set to zero. */
 typedef struct hs_cb_lanes {
     int na, nb, dyn;
     double G, rH[3];

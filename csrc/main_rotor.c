@@ -841,9 +841,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
     double A_own[HS_NZ_MAX * HS_NZ_MAX], z[HS_NZ_MAX];
     hs_blade_inertia_t bis[HS_MAX_BLADES];   /* kept for the loads */
     if (defer == NULL) {
-        memset(A_own, 0, (size_t)(n * n) * sizeof *A_own);
-        memset(z, 0, (size_t)n * sizeof *z);
-        /* the blades' shares first (coupled_blades_lanes.inc, one vehicle; the
+        /* the blades' shares first (they write every entry of A_own and z;
+         * coupled_blades_lanes.inc, one vehicle; the
          * vector path makes them for its whole block), from the blades'
          * flap-lag terms, all of them in one call of the lanes (the generated
          * code: the kinematic pieces once for both the Lagrange terms and the

@@ -171,8 +171,8 @@ int hs_main_rotor_eval(const hs_model_t *m, const double *x, hs_rotor_work_t *w,
 
 /* The vector path's split of hs_main_rotor_eval: with defer != NULL (and
  * loads NULL) it stops before the solve and leaves the system A z = b in
- * defer (A and z at stride `stride`; on entry zero but for the blades'
- * shares, hs_cb_lanes_eval's) and the body's share's inputs at defer->in;
+ * defer (A and z at stride `stride`, on entry the blades' shares,
+ * hs_cb_lanes_eval's) and the body's share's inputs at defer->in;
  * the caller adds the body's shares (hs_cbody_lanes_eval, hs_main_rotor_cbody),
  * solves the system (z receives the accelerations, z[i zs]) and hs_main_rotor_apply
  * writes them into xdot, as hs_main_rotor_eval would. */

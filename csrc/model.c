@@ -590,10 +590,14 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
         hs_main_rotor_dyn_inflow(m, kernel, nw, xw, ws);
     }
     /* the blades' shares of the coupled systems, straight into the solver's
-     * lanes (zeroed first: lane j is the j-th vehicle's) */
+     * lanes (lane j is the j-th vehicle's; they write every entry of lanes
+     * j < na: a partial block's lanes beyond, which the solver's vectors
+     * carry along, unused, zeroed here) */
     const int nz = 7 + 2 * nb;
-    memset(S->A, 0, (size_t)(nz * nz) * HS_LANE_VEHICLES * sizeof *S->A);
-    memset(S->b, 0, (size_t)nz * HS_LANE_VEHICLES * sizeof *S->b);
+    if (na < HS_LANE_VEHICLES) {
+        memset(S->A, 0, (size_t)(nz * nz) * HS_LANE_VEHICLES * sizeof *S->A);
+        memset(S->b, 0, (size_t)nz * HS_LANE_VEHICLES * sizeof *S->b);
+    }
     {
         const double *rH = e[first_on].w.env.r_H;   /* C_shaft r_H: the model's, every vehicle's */
         const hs_cb_lanes_t cl = {na, nb, (m->opt.components & HS_COMP_ROTOR_DYNAMICS) != 0,
