@@ -17,6 +17,8 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "lane_math_poly.h"   /* the polynomials of atan and log (generated) */
+
 #if defined(__GNUC__) || defined(__clang__)
 #define HS_LM_INLINE static inline __attribute__((always_inline))
 #else
@@ -25,8 +27,9 @@
 
 /* log(x) for x > 0 normal (or +inf: about 709.8, which the Re clamp takes as
  * above the table): x = 2^e m with m in [sqrt(1/2), sqrt(2)),
- * log m = 2 atanh(s), s = (m - 1)/(m + 1), |s| <= 0.1716, by its Taylor series
- * to s^23 (the next term is below 1e-19 of the sum). */
+ * log m = 2 atanh(s) = 2 s + 2 s w Q(w), s = (m - 1)/(m + 1), |s| <= 0.1716,
+ * w = s^2, Q a polynomial of degree 6 (lane_math_poly.h: a Chebyshev fit,
+ * its error below 5e-18 of the result). */
 HS_LM_INLINE double hs_lm_log(double x)
 {
     uint64_t u;
@@ -40,14 +43,9 @@ HS_LM_INLINE double hs_lm_log(double x)
     mm *= big ? 0.5 : 1.0;
     e = big ? e + 1 : e;
     const double s = (mm - 1.0) / (mm + 1.0), s2 = s * s;
-    /* p = sum_k s2^k / (2 k + 3), k = 0..10, by Estrin's scheme (a short
-     * dependency chain: the lanes' loop is latency bound for one vehicle) */
-    const double t2 = s2 * s2, t4 = t2 * t2, t8 = t4 * t4;
-    const double q0 = 1.0 / 3.0 + s2 * (1.0 / 5.0), q1 = 1.0 / 7.0 + s2 * (1.0 / 9.0);
-    const double q2 = 1.0 / 11.0 + s2 * (1.0 / 13.0), q3 = 1.0 / 15.0 + s2 * (1.0 / 17.0);
-    const double q4 = 1.0 / 19.0 + s2 * (1.0 / 21.0), q5 = 1.0 / 23.0;
-    const double r0 = q0 + t2 * q1, r1 = q2 + t2 * q3, r2 = q4 + t2 * q5;
-    const double p = (r0 + t4 * r1) + t8 * r2;
+    /* by Estrin's scheme (a short dependency chain: the lanes' loop is latency
+     * bound for one vehicle) */
+    const double p = hs_lm_log_poly(s2);
     const double de = (double)e;
     /* ln 2 in two parts: de * LN2_HI is exact for |e| < 2^11 */
     const double LN2_HI = 6.93147180369123816490e-01, LN2_LO = 1.90821492927058770002e-10;
@@ -58,9 +56,10 @@ HS_LM_INLINE double hs_lm_log(double x)
  * gives +-0 or +-pi; the caller masks that lane).  t, the ratio of the
  * smaller to the larger magnitude, is in [0, 1]; beyond tan(pi/8),
  * atan t = pi/4 + atan((t - 1)/(t + 1)), formed as one division of the
- * magnitudes' difference by their sum, leaves |a| <= tan(pi/8), where the
- * Taylor series of atan to a^39 leaves less than 2e-17 relative (the next
- * term), summed by Estrin's scheme.  One division and no square root. */
+ * magnitudes' difference by their sum, leaves |a| <= tan(pi/8), where
+ * atan a = a - a a^2 P(a^2), P a polynomial of degree 10 (lane_math_poly.h:
+ * a Chebyshev fit, its error below 6e-18 of the result), summed by Estrin's
+ * scheme.  One division and no square root. */
 HS_LM_INLINE double hs_lm_atan2(double y, double x)
 {
     const double ax = fabs(x), ay = fabs(y);
@@ -70,17 +69,7 @@ HS_LM_INLINE double hs_lm_atan2(double y, double x)
     const double nn = big ? num - den : num, dd = big ? num + den : den;
     const double a = nn / (dd > 0.0 ? dd : 1.0);   /* dd = 0: nn = 0 */
     const double a2 = a * a;
-    /* p = sum_k (-a2)^k / (2 k + 3), k = 0..18, by Estrin's scheme */
-    const double t = -a2, t2 = t * t, t4 = t2 * t2, t8 = t4 * t4, t16 = t8 * t8;
-    const double q0 = 1.0 / 3.0 + t * (1.0 / 5.0), q1 = 1.0 / 7.0 + t * (1.0 / 9.0);
-    const double q2 = 1.0 / 11.0 + t * (1.0 / 13.0), q3 = 1.0 / 15.0 + t * (1.0 / 17.0);
-    const double q4 = 1.0 / 19.0 + t * (1.0 / 21.0), q5 = 1.0 / 23.0 + t * (1.0 / 25.0);
-    const double q6 = 1.0 / 27.0 + t * (1.0 / 29.0), q7 = 1.0 / 31.0 + t * (1.0 / 33.0);
-    const double q8 = 1.0 / 35.0 + t * (1.0 / 37.0), q9 = 1.0 / 39.0;
-    const double r0 = q0 + t2 * q1, r1 = q2 + t2 * q3, r2 = q4 + t2 * q5, r3 = q6 + t2 * q7;
-    const double r4 = q8 + t2 * q9;
-    const double u0 = r0 + t4 * r1, u1 = r2 + t4 * r3;
-    const double p = (u0 + t8 * u1) + t16 * r4;
+    const double p = hs_lm_atan_poly(a2);
     double r = a - a * (a2 * p);
     /* pi/4 in two parts, the small one added first */
     const double PIO4_HI = 7.85398163397448278999e-01, PIO4_LO = 3.06161699786838301793e-17;

@@ -125,7 +125,7 @@ int main(void)
         }
     }
     printf("log: worst %.2f ulp\n", worst_log);
-    /* 4 ulp: the division (m - 1)/(m + 1), the series and the exponent term; measured
+    /* 4 ulp: the division (m - 1)/(m + 1), the polynomial and the exponent term; measured
      * 2.0 at worst over these samples */
     CHECK(worst_log <= 4.0, "log within 4 ulp of libm");
     CHECK(pow2_ok, "log at powers of two and their neighbours");
