@@ -288,7 +288,10 @@ HS_BL_INLINE void HS_KFN(be_blades_body)(const hs_model_t *m, double *rows, cons
  * and any */
 static HS_KATTR void HS_KFN(be_blades_block)(const hs_model_t *m, double *rows, int n)
 {
-    HS_KFN(be_blades_body)(m, rows, HS_FL_LANES_CAP, n);
+    if (n == 2 * HS_LANE_VEHICLES)   /* a full block of two-bladed rotors: a constant count */
+        HS_KFN(be_blades_body)(m, rows, HS_FL_LANES_CAP, 2 * HS_LANE_VEHICLES);
+    else
+        HS_KFN(be_blades_body)(m, rows, HS_FL_LANES_CAP, n);
 }
 
 static HS_KATTR void HS_KFN(be_blades_any)(const hs_model_t *m, double *rows, size_t ld, int n)

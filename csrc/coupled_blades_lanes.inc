@@ -56,10 +56,10 @@
  * inertia + k kin, q + k kq, entries sA apart (constants in cb_one: no loops
  * and no index arithmetic left) */
 HS_CB_INLINE void HS_KFN(cb_body)(
-    const hs_cb_lanes_t *c, const int na, const size_t ld, const size_t kfl, const size_t kin,
-    const size_t kq, const size_t sA)
+    const hs_cb_lanes_t *c, const int na, const int nb, const size_t ld, const size_t kfl,
+    const size_t kin, const size_t kq, const size_t sA)
 {
-    const int nb = c->nb, n = 7 + 2 * nb;
+    const int n = 7 + 2 * nb;
     const double G = c->G, r0 = c->rH[0], r1 = c->rH[1], r2 = c->rH[2];
     double *const A = c->A, *const z = c->z;
     for (int k = 0; k < nb; ++k) {
@@ -158,22 +158,25 @@ HS_CB_INLINE void HS_KFN(cb_body)(
 #undef HS_CB_SUB
 
 /* a full block (every lane a vehicle, the batch's strides) with its lane
- * count and strides compile-time constants: its loops of two or four vectors
- * then run without loop control or index arithmetic (the same expressions) */
+ * count and strides compile-time constants, and for two blades its size too:
+ * its loops of two vectors then run without loop control or index
+ * arithmetic (the same expressions) */
 static HS_KATTR void HS_KFN(cb_lanes)(const hs_cb_lanes_t *c)
 {
     const size_t na = (size_t)c->na, L = HS_LANE_VEHICLES;
-    if (na == L && c->ld == HS_FL_LANES_CAP && c->sA == L)
-        HS_KFN(cb_body)(c, HS_LANE_VEHICLES, HS_FL_LANES_CAP, L, L, L, L);
+    if (na == L && c->ld == HS_FL_LANES_CAP && c->sA == L && c->nb == 2)
+        HS_KFN(cb_body)(c, HS_LANE_VEHICLES, 2, HS_FL_LANES_CAP, L, L, L, L);
+    else if (na == L && c->ld == HS_FL_LANES_CAP && c->sA == L)
+        HS_KFN(cb_body)(c, HS_LANE_VEHICLES, c->nb, HS_FL_LANES_CAP, L, L, L, L);
     else
-        HS_KFN(cb_body)(c, c->na, c->ld, na, na, na, c->sA);
+        HS_KFN(cb_body)(c, c->na, c->nb, c->ld, na, na, na, c->sA);
 }
 
 /* one vehicle (the single-vehicle derivative), the same expressions: rows
  * of HS_MAX_BLADES lanes, one a blade */
 static HS_KATTR void HS_KFN(cb_one)(const hs_cb_lanes_t *c)
 {
-    HS_KFN(cb_body)(c, 1, HS_MAX_BLADES, 1, 1, 1, 1);
+    HS_KFN(cb_body)(c, 1, c->nb, HS_MAX_BLADES, 1, 1, 1, 1);
 }
 
 #undef HS_CB_INLINE

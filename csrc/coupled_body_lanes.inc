@@ -34,10 +34,11 @@ HS_CBY_INLINE void HS_KFN(cby_addc)(int na, double *restrict a, double v)
 
 /* lanes j < na: inputs at in[r ldi + j], blade k's kinematics rows at
  * kin[r ld + k kst + j], entries sA apart (constants in cbody_one) */
-HS_CBY_INLINE void HS_KFN(cbody_body)(const hs_cbody_lanes_t *c, const int na, const size_t ldi,
-                                      const size_t ld, const size_t kst, const size_t sA)
+HS_CBY_INLINE void HS_KFN(cbody_body)(const hs_cbody_lanes_t *c, const int na, const int nb,
+                                      const size_t ldi, const size_t ld, const size_t kst,
+                                      const size_t sA)
 {
-    const int nb = c->nb, n = 7 + 2 * nb;
+    const int n = 7 + 2 * nb;
     const double mB = c->mB, mass = c->mass, Ih = c->I_hub, G = c->G;
     const double Mbl = c->M_bl, C0 = c->C0;
     const double cB0 = c->cB[0], cB1 = c->cB[1], cB2 = c->cB[2];
@@ -188,22 +189,26 @@ HS_CBY_INLINE void HS_KFN(cbody_body)(const hs_cbody_lanes_t *c, const int na, c
 #undef ZP
 }
 
-/* a full block with the batch's strides: constants (as cb_lanes) */
+/* a full block with the batch's strides, and two blades: constants (as
+ * cb_lanes) */
 static HS_KATTR void HS_KFN(cbody_lanes)(const hs_cbody_lanes_t *c)
 {
     const size_t L = HS_LANE_VEHICLES;
-    if (c->na == HS_LANE_VEHICLES && c->ldi == L && c->ld == HS_FL_LANES_CAP && c->kst == L
-        && c->sA == L)
-        HS_KFN(cbody_body)(c, HS_LANE_VEHICLES, L, HS_FL_LANES_CAP, L, L);
+    const int full = c->na == HS_LANE_VEHICLES && c->ldi == L && c->ld == HS_FL_LANES_CAP
+                     && c->kst == L && c->sA == L;
+    if (full && c->nb == 2)
+        HS_KFN(cbody_body)(c, HS_LANE_VEHICLES, 2, L, HS_FL_LANES_CAP, L, L);
+    else if (full)
+        HS_KFN(cbody_body)(c, HS_LANE_VEHICLES, c->nb, L, HS_FL_LANES_CAP, L, L);
     else
-        HS_KFN(cbody_body)(c, c->na, c->ldi, c->ld, c->kst, c->sA);
+        HS_KFN(cbody_body)(c, c->na, c->nb, c->ldi, c->ld, c->kst, c->sA);
 }
 
 /* one vehicle (the single-vehicle derivative), the same expressions: inputs
  * contiguous, blade k in lane k, A and z contiguous */
 static HS_KATTR void HS_KFN(cbody_one)(const hs_cbody_lanes_t *c)
 {
-    HS_KFN(cbody_body)(c, 1, 1, HS_FL_LANES_ONE, 1, 1);
+    HS_KFN(cbody_body)(c, 1, c->nb, 1, HS_FL_LANES_ONE, 1, 1);
 }
 
 #undef HS_CBY_INLINE

@@ -22,10 +22,15 @@
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
 #define HS_KFN(f) HS_KCAT(f, HS_KSUF)
 
-static HS_KATTR void HS_KFN(rl_lanes)(const hs_rl_lanes_t *c)
+#if defined(__GNUC__) || defined(__clang__)
+#define HS_RL_INLINE static inline __attribute__((always_inline)) HS_KATTR
+#else
+#define HS_RL_INLINE static inline HS_KATTR
+#endif
+
+HS_RL_INLINE void HS_KFN(rl_body)(const hs_rl_lanes_t *c, const int na, const int nb,
+                                  const size_t ld, const size_t lq, const size_t lv)
 {
-    const int na = c->na, nb = c->nb;
-    const size_t ld = c->ld, lq = c->ldq, lv = c->ldv;
     const double M = c->M_bl, C0 = c->C0, KDb = c->K_D_beta, KSb = c->K_S_beta;
     const double bP = c->beta_P, KDz = c->K_D_zeta, KSz = c->K_S_zeta;
     const double *restrict g0 = c->g, *restrict g1 = c->g + lv, *restrict g2 = c->g + 2 * lv;
@@ -66,6 +71,20 @@ static HS_KATTR void HS_KFN(rl_lanes)(const hs_rl_lanes_t *c)
     }
 #undef ROW
 }
+
+/* a full block of two-bladed rotors with the batch's strides: every count and
+ * stride a constant (loops without control or index arithmetic; the same
+ * expressions) */
+static HS_KATTR void HS_KFN(rl_lanes)(const hs_rl_lanes_t *c)
+{
+    const size_t L = HS_LANE_VEHICLES;
+    if (c->na == HS_LANE_VEHICLES && c->nb == 2 && c->ld == HS_FL_LANES_CAP
+        && c->ldq == HS_FL_LANES_CAP && c->ldv == L)
+        HS_KFN(rl_body)(c, HS_LANE_VEHICLES, 2, HS_FL_LANES_CAP, HS_FL_LANES_CAP, L);
+    else
+        HS_KFN(rl_body)(c, c->na, c->nb, c->ld, c->ldq, c->ldv);
+}
+#undef HS_RL_INLINE
 
 #undef HS_KFN
 #undef HS_KCAT
