@@ -17,7 +17,8 @@
  *  - the angle of attack by atan2 (all four quadrants), the Reynolds number
  *    rho V c / mu, the coefficient from the 360-degree table with
  *    hs_airfoil_eval's interpolation (airfoil.c: linear in alpha, linear in
- *    log Re between the bracketing rows, clamped at the table's ends);
+ *    log Re between the bracketing rows, clamped at the table's ends), its
+ *    four table values from one cell of hs_model_t.af_cells (be_cells);
  *  - Eqs. 52-55: lift q c c_l normal to the relative velocity (cos a, 0,
  *    sin a), drag q c c_d along it, one expression for every quadrant and
  *    either rotation direction, back in the blade frame;
@@ -50,6 +51,60 @@
 #define HS_BL_INLINE static inline HS_KATTR
 #endif
 
+/* The four values of cell ci[l] (hs_model_t.af_cells) of lanes l < n (a
+ * multiple of 8) into c0..c3[l]: on AVX-512 and AVX2 one 32-byte load a lane
+ * and a transpose of 8 (4) lanes' loads (the compiler's emulated gathers
+ * take a load, an index extraction and an insertion a value), else lane by
+ * lane.  Loads only: the same values on every variant. */
+HS_BL_INLINE void HS_KFN(be_cells)(const int n, const double *restrict cells,
+                                   const int32_t *restrict ci, double *restrict c0,
+                                   double *restrict c1, double *restrict c2, double *restrict c3)
+{
+#if HS_KISA == 3
+    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+    const __m512i hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    for (int l = 0; l < n; l += 8) {
+        __m256d r[8];
+        for (int k = 0; k < 8; ++k) r[k] = _mm256_load_pd(cells + 4 * (size_t)ci[l + k]);
+        /* t0 = (r0, r4), t1 = (r1, r5), t2 = (r2, r6), t3 = (r3, r7) */
+        const __m512d t0 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[0]), r[4], 1);
+        const __m512d t1 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[1]), r[5], 1);
+        const __m512d t2 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[2]), r[6], 1);
+        const __m512d t3 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[3]), r[7], 1);
+        /* u0 = (r0[0] r1[0] r0[2] r1[2] | r4[0] r5[0] r4[2] r5[2]), u1 the same
+         * of elements 1 and 3, u2 and u3 of r2, r3, r6, r7 */
+        const __m512d u0 = _mm512_unpacklo_pd(t0, t1), u1 = _mm512_unpackhi_pd(t0, t1);
+        const __m512d u2 = _mm512_unpacklo_pd(t2, t3), u3 = _mm512_unpackhi_pd(t2, t3);
+        _mm512_store_pd(c0 + l, _mm512_permutex2var_pd(u0, lo, u2));
+        _mm512_store_pd(c1 + l, _mm512_permutex2var_pd(u1, lo, u3));
+        _mm512_store_pd(c2 + l, _mm512_permutex2var_pd(u0, hi, u2));
+        _mm512_store_pd(c3 + l, _mm512_permutex2var_pd(u1, hi, u3));
+    }
+#elif HS_KISA == 2
+    for (int l = 0; l < n; l += 4) {
+        const __m256d r0 = _mm256_load_pd(cells + 4 * (size_t)ci[l]);
+        const __m256d r1 = _mm256_load_pd(cells + 4 * (size_t)ci[l + 1]);
+        const __m256d r2 = _mm256_load_pd(cells + 4 * (size_t)ci[l + 2]);
+        const __m256d r3 = _mm256_load_pd(cells + 4 * (size_t)ci[l + 3]);
+        /* t0 = (r0[0] r1[0] r0[2] r1[2]), t1 of elements 1 and 3; t2, t3 of r2, r3 */
+        const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+        const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+        _mm256_store_pd(c0 + l, _mm256_permute2f128_pd(t0, t2, 0x20));
+        _mm256_store_pd(c1 + l, _mm256_permute2f128_pd(t1, t3, 0x20));
+        _mm256_store_pd(c2 + l, _mm256_permute2f128_pd(t0, t2, 0x31));
+        _mm256_store_pd(c3 + l, _mm256_permute2f128_pd(t1, t3, 0x31));
+    }
+#else
+    for (int l = 0; l < n; ++l) {
+        const double *restrict q = cells + 4 * (size_t)ci[l];
+        c0[l] = q[0];
+        c1[l] = q[1];
+        c2[l] = q[2];
+        c3[l] = q[3];
+    }
+#endif
+}
+
 /* The stations' forces fx, fz of n lanes (a multiple of 8, at most
  * HS_BE_CHUNK), the inputs lane by lane (hs_be_lanes_t's, from U0x to lam1);
  * the station constants (hs_model_t.be_*) lane by lane with cs = 1, or one
@@ -69,22 +124,24 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
     const hs_params_t *p = &m->p;
     const hs_airfoil_t *af = &m->af;
     const int n_alpha = af->n_alpha, n_re = af->n_re;
+    const int32_t ncell = n_alpha - 1;   /* the cells of a table's row */
     const double tmax = (double)(n_alpha - 1), alpha0 = af->alpha0, dalpha = af->dalpha;
     const double *restrict re_tab = af->re, *restrict lre_tab = af->log_re;
     const double *restrict idl_tab = m->af_inv_dlog_re;
     const double re_lo = re_tab[0], re_hi = re_tab[n_re - 1];
-    const int32_t jn = n_re > 1 ? 1 : 0;   /* offset of the second Re row */
+    const int32_t jn = n_re > 1 ? 1 : 0;   /* a second Re row */
     const double idalpha = 1.0 / dalpha, re_per_V = p->rho * p->c_bl / p->mu_air;
     const double half_rho_c = 0.5 * p->rho * p->c_bl;
     const double PI_ = 3.14159265358979323846, TWO_PI = 6.28318530717958647693;
-    /* the coefficient tables: cl and cd lie in one array (hs_model_t.af_data),
-     * a lane's table at offset be_off from cl */
-    const double *restrict tab = af->cl;
+    /* the coefficient tables' cells (hs_model_t.af_cells), a lane's table's
+     * first at index be_off */
+    const double *restrict cells = m->af_cells;
     if (n % 8 != 0 || n > HS_BE_CHUNK) __builtin_unreachable();   /* whole vectors */
     _Alignas(64) double V2s[HS_BE_CHUNK], Vs[HS_BE_CHUNK], vxs[HS_BE_CHUNK], vzs[HS_BE_CHUNK];
     _Alignas(64) double fs[HS_BE_CHUNK], res[HS_BE_CHUNK], lres[HS_BE_CHUNK];
     _Alignas(64) double l0s[HS_BE_CHUNK], idls[HS_BE_CHUNK];
-    _Alignas(64) int32_t ia[HS_BE_CHUNK], jr[HS_BE_CHUNK];
+    _Alignas(64) int32_t ia[HS_BE_CHUNK], jr[HS_BE_CHUNK], ci[HS_BE_CHUNK];
+    _Alignas(64) double c00[HS_BE_CHUNK], c01[HS_BE_CHUNK], c10[HS_BE_CHUNK], c11[HS_BE_CHUNK];
     /* the forces, local until the end of the chunk: stores the compiler can
      * prove do not touch the tables it gathers from (else it keeps the
      * loop scalar) */
@@ -130,17 +187,18 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
             idls[l] = above ? ik : idls[l];
         }
     }
+    /* the cells: of the alpha interval ia, the Re rows jr and jr + 1 */
+    for (int l = 0; l < n; ++l) ci[l] = offs[l * cs] + jr[l] * ncell + ia[l];
+    HS_KFN(be_cells)(n, cells, ci, c00, c01, c10, c11);
     /* the coefficient (linear in alpha, in log Re), Eqs. 52-55 */
     for (int l = 0; l < n; ++l) {
         double wre = (lres[l] - l0s[l]) * idls[l];   /* one Re row: idls = 0 */
         wre = res[l] <= re_lo ? 0.0 : wre;
         wre = res[l] >= re_hi ? 1.0 : wre;
         wre = jn ? wre : 0.0;
-        const int32_t o0 = offs[l * cs] + jr[l] * n_alpha + ia[l];
-        const int32_t o1 = o0 + jn * n_alpha;
         const double f = fs[l];
-        const double c = (1.0 - wre) * ((1.0 - f) * tab[o0] + f * tab[o0 + 1])
-                       + wre * ((1.0 - f) * tab[o1] + f * tab[o1 + 1]);
+        const double c = (1.0 - wre) * ((1.0 - f) * c00[l] + f * c01[l])
+                       + wre * ((1.0 - f) * c10[l] + f * c11[l]);
         const double V2 = V2s[l];
         /* q c c V: times (cos a, sin a) V = (vx, vz), the section's q c c (cos a, sin a) */
         const double qcV = half_rho_c * Vs[l] * c;

@@ -40,25 +40,37 @@
 #else
 #define HS_X86_DISPATCH 0
 #endif
+#if HS_X86_DISPATCH
+#include <immintrin.h>   /* the AVX2 and AVX-512 variants' table loads (target attributes) */
+#endif
 
+/* HS_KISA: the variant's instruction set, for the few loops written with
+ * its intrinsics (blade_element_lanes.inc's table loads): 1 generic, 2 AVX2,
+ * 3 AVX-512 */
 #define HS_KATTR
 #define HS_KSUF _generic
+#define HS_KISA 1
 #include "lanes_variant.inc"
 #undef HS_KATTR
 #undef HS_KSUF
+#undef HS_KISA
 
 #if HS_X86_DISPATCH
 #define HS_KATTR __attribute__((target("avx2")))
 #define HS_KSUF _avx2
+#define HS_KISA 2
 #include "lanes_variant.inc"
 #undef HS_KATTR
 #undef HS_KSUF
+#undef HS_KISA
 
 #define HS_KATTR __attribute__((target("avx512f,avx512dq,avx512vl,avx2")))
 #define HS_KSUF _avx512
+#define HS_KISA 3
 #include "lanes_variant.inc"
 #undef HS_KATTR
 #undef HS_KSUF
+#undef HS_KISA
 #endif
 
 int hs_kernel_available(int kernel)

@@ -287,7 +287,8 @@ void hs_main_rotor_init(hs_model_t *m)
     /* the blade-element lanes' stations (lanes.h): station s = 2 i + j, station i
      * of the lift (j = 0) or drag (j = 1) quadrature, repeated every
      * HS_BE_STATIONS lanes */
-    const int32_t off_cd = (int32_t)(m->af.cd - m->af.cl);   /* one array: model.c */
+    /* the drag's cells after the lift's (model.h, af_cells) */
+    const int32_t off_cd = (int32_t)((m->af.n_re > 1 ? m->af.n_re - 1 : 1) * (m->af.n_alpha - 1));
     for (int l = 0; l < HS_BE_LANES_MAX; ++l) {
         const int st = l % HS_BE_STATIONS, i = st / 2, j = st % 2;
         m->be_r[l] = q[j]->r[i];

@@ -71,6 +71,22 @@ static int copy_airfoil(hs_model_t *m, const hs_airfoil_t *src)
     m->af.cd = cd;
     m->af.cm = cm;
     m->af.log_re = log_re;
+    /* the blade-element lanes' cells (model.h) */
+    const size_t rows = nr > 1 ? nr - 1 : 1, nc = na - 1, jn = nr > 1 ? 1 : 0;
+    const size_t bytes = (2 * rows * nc * 4 * sizeof(double) + 63) / 64 * 64;
+    m->af_cells = aligned_alloc(64, bytes);
+    if (m->af_cells == NULL) return HS_ENOMEM;
+    for (size_t t = 0; t < 2; ++t) {
+        const double *c = t == 0 ? cl : cd;
+        for (size_t j = 0; j < rows; ++j)
+            for (size_t i = 0; i < nc; ++i) {
+                double *cell = m->af_cells + 4 * ((t * rows + j) * nc + i);
+                cell[0] = c[j * na + i];
+                cell[1] = c[j * na + i + 1];
+                cell[2] = c[(j + jn) * na + i];
+                cell[3] = c[(j + jn) * na + i + 1];
+            }
+    }
     return HS_OK;
 }
 
@@ -168,6 +184,7 @@ void hs_model_free(hs_model_t *m)
 {
     if (m == NULL) return;
     free(m->af_data);
+    free(m->af_cells);
     free(m->fus_data);
     free(m);
 }

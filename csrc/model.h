@@ -46,15 +46,22 @@ struct hs_model {
     /* the blade-element lanes' station constants (lanes.h), lane l's station
      * l mod HS_BE_STATIONS (one vehicle's blades, hs_be_lanes_t; the first
      * HS_BE_STATIONS are the stations' own, for hs_be_blades_eval): span r
-     * [m], r/R, cos and sin of the twist, lift (1) or drag (0), the offset of
-     * its table (af.cl or af.cd) from af.cl; and the quadrature weight [m]
-     * (main_rotor.c) */
+     * [m], r/R, cos and sin of the twist, lift (1) or drag (0), the index of
+     * its table's first cell in af_cells (the lift's 0, the drag's after
+     * them); and the quadrature weight [m] (main_rotor.c) */
     double be_r[HS_BE_LANES_MAX], be_xr[HS_BE_LANES_MAX];
     double be_ct[HS_BE_LANES_MAX], be_st[HS_BE_LANES_MAX], be_lift[HS_BE_LANES_MAX];
     int32_t be_off[HS_BE_LANES_MAX];
     double be_w[HS_BE_STATIONS];
     const double *af_inv_dlog_re;   /* 1 / (log re[j+1] - log re[j]), j < n_re - 1
                                      * (one entry 0 for a single row), in af_data */
+    /* the blade-element lanes' table (copy_airfoil, model.c): cell (t, j, i),
+     * t = 0 for c_l, 1 for c_d, of Re row j < max(n_re - 1, 1) and alpha
+     * interval i < n_alpha - 1, at 4 ((t rows + j) (n_alpha - 1) + i): the
+     * four values of its bilinear interpolation, c[j][i], c[j][i+1],
+     * c[j'][i], c[j'][i+1] (j' = j + 1, or j for one row): one 32-byte load
+     * a lane (64-byte aligned) */
+    double *af_cells;
     hs_fuselage_table_t fus; /* fuselage table, arrays owned by the model */
     double *fus_data;
     hs_tail_surface_t ht, vt;    /* horizontal and vertical tails */
