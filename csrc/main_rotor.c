@@ -513,6 +513,10 @@ int hs_main_rotor_inflow(const hs_model_t *m, const double *x, hs_rotor_work_t *
     if (w->ORv > 0.0) {
         w->mu = sqrt(w->Vh[0] * w->Vh[0] + w->Vh[1] * w->Vh[1]) / w->ORv;
         w->mu_z = -w->Vh[2] / w->ORv;   /* climb positive */
+        /* a tip speed so small against the air speed that the ratios overflow
+         * (a rotor turning at a denormal speed): computed values non-finite,
+         * on every path (the loads report them) */
+        if (!isfinite(w->mu) || !isfinite(w->mu_z)) return HS_ENONFINITE;
     }
     if (hs_main_rotor_aero_on(m)) {
         if (m->opt.inflow == HS_INFLOW_DYNAMIC) {

@@ -254,6 +254,26 @@ def test_derivative_and_loads_are_finite_or_raise(heli, vals, idx):
             assert np.all(np.isfinite(out))
 
 
+@pytest.mark.parametrize("inflow", ["uniform", "dynamic"])
+def test_a_rotor_at_a_denormal_speed_fails_alike_in_derivative_and_loads(inflow):
+    """A rotor turning at 2e-315 rad/s under a body rate: its advance ratios
+    overflow (|V_hub| / (Omega R)); the derivative raises as the loads do (found by
+    the C fuzz harness: with the uniform inflow the derivative returned finite
+    rates while the loads reported the infinite advance ratio), and a stopped rotor
+    (Omega = 0 exactly) is fine on both."""
+    h = hs.Helicopter(inflow=inflow, engine="off")
+    x = h.initial_state(altitude=0.3)
+    iq, iom = hs.STATE_NAMES.index("q"), hs.STATE_NAMES.index("Omega")
+    x[iq] = 1.0                         # pitch rate [rad/s]: the hub moves through the air
+    x[iom] = 1.9890472631682843e-315    # Omega [rad/s], a denormal
+    for f in (h.derivative, h.loads):
+        with pytest.raises(hs.SimulationError, match="diverged"):
+            f(x, [0.1, 0.0, 0.0, 0.0], engine_failed=True)
+    x[iom] = 0.0
+    assert np.all(np.isfinite(h.derivative(x, [0.1, 0.0, 0.0, 0.0], engine_failed=True)))
+    assert np.isfinite(h.loads(x, [0.1, 0.0, 0.0, 0.0], engine_failed=True)["mu"])
+
+
 # ------------------------------------------------------------------ 7. interruptible C
 LATENCY_CHILD = """
 import sys, time, numpy as np
