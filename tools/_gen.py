@@ -1,5 +1,5 @@
-"""Helpers shared by the table generators tools/make_airfoil_table.py and
-tools/make_fuselage_table.py (not a tool itself).
+"""Helpers shared by the generators tools/make_airfoil_table.py,
+tools/make_fuselage_table.py and tools/make_lane_math.py (not a tool itself).
 
 The generators load helisim modules straight from their files, so that they
 run without the compiled core (and before the package is built).

@@ -31,7 +31,12 @@ from pathlib import Path
 
 import mpmath as mp
 
-ROOT = Path(__file__).resolve().parent.parent
+TOOLS = Path(__file__).resolve().parent
+if str(TOOLS) not in sys.path:  # tools/_gen.py, also when this file is loaded by path
+    sys.path.insert(0, str(TOOLS))
+import _gen  # noqa: E402
+
+ROOT = TOOLS.parent
 OUT = ROOT / "csrc" / "lane_math_poly.h"
 DPS = 50
 TARGET = mp.mpf(2) ** -57   # the fitted function's error times its variable's maximum
@@ -128,16 +133,7 @@ def main() -> int:
     ap.add_argument("--check", action="store_true",
                     help="exit 1 if the file differs from what this script generates")
     args = ap.parse_args()
-    text = generate()
-    if args.check:
-        if not OUT.exists() or OUT.read_text() != text:
-            print(f"{OUT.relative_to(ROOT)} is not current: run python tools/make_lane_math.py")
-            return 1
-        print(f"{OUT.relative_to(ROOT)} is current")
-        return 0
-    OUT.write_text(text)
-    print(f"wrote {OUT.relative_to(ROOT)}")
-    return 0
+    return _gen.check_or_write("make_lane_math", generate(), OUT, "the fits", args.check)
 
 
 if __name__ == "__main__":
