@@ -278,8 +278,10 @@ int hs_batch_create(const hs_model_t *m, int n, int threads, hs_batch_t **out)
     b->which = malloc((size_t)n * sizeof *b->which);
     b->work = calloc((size_t)threads, sizeof *b->work);
     int work_ok = b->work != NULL;
-    for (int k = 0; work_ok && k < threads; ++k)
+    for (int k = 0; work_ok && k < threads; ++k) {
         work_ok = (b->work[k] = aligned_alloc(64, hs_block_work_size())) != NULL;
+        if (work_ok) hs_block_work_init(b->work[k]);
+    }
     worker_arg_t *args = threads > 1 ? malloc((size_t)(threads - 1) * sizeof *args) : NULL;
     b->tid = threads > 1 ? malloc((size_t)(threads - 1) * sizeof *b->tid) : NULL;
     if (b->x == NULL || b->t == NULL || b->status == NULL || b->which == NULL || !work_ok

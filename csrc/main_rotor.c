@@ -177,6 +177,29 @@ static inline double *brow(const hs_rotor_work_t *w, int r, int k)
 }
 #define BR(w, r, k) (*brow((w), (r), (k)))
 
+void hs_main_rotor_model_rows(const hs_model_t *m, double *rows, size_t ld, int nl)
+{
+    double same[HS_MR_MODEL_ROWS_KEY];
+    hs_main_rotor_model_rows_key(m, same);
+    for (int i = 0; i < 17; ++i) {
+        double *restrict row = rows + (size_t)(i < 10 ? i : 13 + i) * ld;
+        const double val = i < HS_MR_MODEL_ROWS_KEY ? same[i] : 0.0;
+        for (int l = 0; l < nl; ++l) row[l] = val;
+    }
+}
+
+void hs_main_rotor_model_rows_key(const hs_model_t *m, double key[HS_MR_MODEL_ROWS_KEY])
+{
+    const hs_params_t *p = &m->p;
+    double rH[3];   /* C_shaft r_H: the model's, every vehicle's (hs_main_rotor_env) */
+    const double rH_b[3] = {p->x_H, p->y_H, p->z_H};
+    to_hub_axes(m, rH_b, rH);
+    const double same[HS_MR_MODEL_ROWS_KEY] = {p->e_P, p->e_L, p->e_F, p->M_bl, m->d.C0,
+                                               m->d.I_beta, (double)p->Gamma, rH[0], rH[1],
+                                               rH[2]};
+    memcpy(key, same, sizeof same);
+}
+
 void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *const *x,
                          hs_rotor_work_t *const *w, int nl)
 {
@@ -188,19 +211,8 @@ void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *
     /* the flap-lag inputs (accelerations zero: the unknowns of the coupled
      * solve, entering through the generated coefficients), the wind: the
      * rows that are the same for every blade of the model (its constants,
-     * the hub, the zero accelerations) row by row over all the lanes, the
-     * others blade by blade */
-    {
-        const double *rH = w[0]->env.r_H;   /* C_shaft r_H: the model's */
-        const double same[17] = {p->e_P, p->e_L, p->e_F, p->M_bl, m->d.C0, m->d.I_beta,
-                                 (double)p->Gamma, rH[0], rH[1], rH[2],
-                                 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-        for (int i = 0; i < 17; ++i) {
-            double *restrict row = rows + (size_t)(i < 10 ? i : 13 + i) * ld;
-            const double val = same[i];
-            for (int l = 0; l < nl; ++l) row[l] = val;
-        }
-    }
+     * the hub, the zero accelerations) are the caller's
+     * (hs_main_rotor_model_rows), the others blade by blade */
     for (int v = 0; v < nv; ++v) {
         const hs_rotor_work_t *wv = w[v];
         const hs_rotor_env_t *env = &wv->env;
@@ -486,6 +498,7 @@ void hs_main_rotor_kinematics(const hs_model_t *m, const double *x, const hs_inp
     hs_rotor_work_t w;
     hs_main_rotor_env(m, x, in, controls, NULL, &w);
     hs_main_rotor_bind_one(rows, &w);
+    hs_main_rotor_model_rows(m, rows, HS_FL_LANES_ONE, m->p.N_b);
     hs_rotor_work_t *wp = &w;
     hs_main_rotor_lanes(m, m->be_kernel, 1, &x, &wp, m->p.N_b);
     blade_kin(&w, k, out);
@@ -535,6 +548,7 @@ int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *
 {
     hs_main_rotor_env(m, x, in, controls, NULL, w);
     hs_main_rotor_bind_one(rows, w);
+    hs_main_rotor_model_rows(m, rows, HS_FL_LANES_ONE, m->p.N_b);
     hs_rotor_work_t *wp = w;
     hs_main_rotor_lanes(m, m->be_kernel, 1, &x, &wp, m->p.N_b);
     return hs_main_rotor_inflow(m, x, w);

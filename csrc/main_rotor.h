@@ -78,7 +78,8 @@ typedef struct hs_rotor_work {
  * env: attitude and the rotor's environment (w->env, w->att);
  * lanes: the blade lanes of nv vehicles (w[v]: env done, rows, ld, lane0 and
  * lstep set, all in one store; their blades fill lanes [0, nl) of it): the
- * blades' flap-lag inputs (accelerations zero: the coupled solve's unknowns),
+ * blades' flap-lag inputs other than the model's (hs_main_rotor_model_rows,
+ * the caller's),
  * the wind, the sines and cosines of the blade angles by the lanes' sin and
  * cos (lanes.h; within 2 ulp of libm's), the kinematics
  * (hs_bk_lanes_eval), with kernel (resolved, not SCALAR);
@@ -96,6 +97,15 @@ void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *i
 void hs_main_rotor_bind_one(double *rows, hs_rotor_work_t *w);
 void hs_main_rotor_lanes(const hs_model_t *m, int kernel, int nv, const double *const *x,
                          hs_rotor_work_t *const *w, int nl);
+/* The blade lanes' rows that are the same for every blade of the model (the
+ * flap-lag inputs e_P, e_L, e_F, M_bl, C0, I_beta, Gamma, r_H and the zero
+ * accelerations), lanes [0, nl) of rows (row stride ld), which
+ * hs_main_rotor_lanes expects filled: once per store and model (the
+ * batch's blocks keep them between derivatives, key: the ten values of
+ * hs_main_rotor_model_rows_key). */
+#define HS_MR_MODEL_ROWS_KEY 10
+void hs_main_rotor_model_rows(const hs_model_t *m, double *rows, size_t ld, int nl);
+void hs_main_rotor_model_rows_key(const hs_model_t *m, double key[HS_MR_MODEL_ROWS_KEY]);
 int hs_main_rotor_inflow(const hs_model_t *m, const double *x, hs_rotor_work_t *w);
 int hs_main_rotor_begin(const hs_model_t *m, const double *x, const hs_input_t *in,
                         const double controls[HS_NU], double *rows, hs_rotor_work_t *w);

@@ -451,6 +451,10 @@ struct hs_block_work {
     double att_in[3 * HS_LANE_VEHICLES];      /* phi, theta, psi of the j-th vehicle going on at 3 j */
     double att_s[3 * HS_LANE_VEHICLES], att_c[3 * HS_LANE_VEHICLES];   /* their sines, cosines */
     double cbi[HS_CBI_N * HS_LANE_VEHICLES];   /* the bodies' shares' inputs, lane j the j-th going on */
+    /* rows' model rows (hs_main_rotor_model_rows) are filled, for every lane,
+     * with the values model_key (model_rows_ok set) */
+    int model_rows_ok;
+    double model_key[HS_MR_MODEL_ROWS_KEY];
 };
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
@@ -507,6 +511,11 @@ size_t hs_block_work_size(void)
     return (sizeof(hs_block_work_t) + 63) / 64 * 64;   /* for aligned_alloc(64, .) */
 }
 
+void hs_block_work_init(hs_block_work_t *bw)
+{
+    bw->model_rows_ok = 0;
+}
+
 void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, int nv,
                          const double *const *x, const hs_input_t *const *in, double *const *xdot,
                          int finite, int *status)
@@ -547,6 +556,16 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     if (na == 0) return;
     int first_on = 0;   /* a vehicle that goes on: its r_H (C_shaft r_H, every vehicle's) */
     while (slot[first_on] < 0) ++first_on;
+    {   /* the rows every blade of the model shares: kept from the last call
+         * while the model's values are the same (for every lane: any na) */
+        double key[HS_MR_MODEL_ROWS_KEY];
+        hs_main_rotor_model_rows_key(m, key);
+        if (!bw.model_rows_ok || memcmp(key, bw.model_key, sizeof key) != 0) {
+            hs_main_rotor_model_rows(m, bw.rows, HS_FL_LANES_CAP, HS_FL_LANES_CAP);
+            memcpy(bw.model_key, key, sizeof key);
+            bw.model_rows_ok = 1;
+        }
+    }
     {
         const double *xs[HS_LANE_VEHICLES];
         hs_rotor_work_t *ws[HS_LANE_VEHICLES];

@@ -106,6 +106,8 @@ int hs_model_evaluate(const hs_model_t *m, double t, const double *x, const hs_i
  * to check them here. */
 typedef struct hs_block_work hs_block_work_t;
 size_t hs_block_work_size(void);
+/* Prepare a new work area (before its first hs_derivative_block). */
+void hs_block_work_init(hs_block_work_t *work);
 void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int nv,
                          const double *const *x, const hs_input_t *const *in, double *const *xdot,
                          int finite, int *status);
