@@ -36,6 +36,7 @@
 #include "model.h"
 #include "frames.h"
 #include "ground.h"
+#include "lanes.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -140,7 +141,7 @@ int hs_envelope_check_states(const hs_model_t *m, const double *x, hs_violation_
     const hs_envelope_t *e = &m->opt.envelope;
     const unsigned comp = m->opt.components;
     const int nx = m->d.nx;
-    if (!hs_all_finite(x, nx))   /* the first non-finite entry named */
+    if (!hs_finite_lanes(m->be_kernel, x, nx))   /* the first non-finite entry named */
         for (int i = 0; i < nx; ++i)
             if (!isfinite(x[i])) return violation(v, HS_ENONFINITE, i, x[i], 0.0);
     if (comp & HS_COMP_ROTOR_AERO) {

@@ -51,17 +51,19 @@ int hs_rk4_step(const hs_model_t *m, double t, const double *x, const hs_input_t
     double k1[HS_NX_MAX], k2[HS_NX_MAX], k3[HS_NX_MAX], k4[HS_NX_MAX], xt[HS_NX_MAX];
     int st = hs_derivative(m, t, x, in, k1);
     if (st != HS_OK) return st;
-    for (int i = 0; i < nx; ++i) xt[i] = x[i] + 0.5 * dt * k1[i];
+    /* the stage states and the result by the lanes' arithmetic (the
+     * vector path's, hs_step_block; the same bits with every kernel) */
+    const int kern = m->be_kernel;
+    hs_stage_lanes(kern, nx, x, 0.5 * dt, k1, xt);
     if ((st = hs_envelope_check_states(m, xt, v)) != HS_OK) return at_stage(v, st, 1);
     if ((st = hs_derivative(m, t + 0.5 * dt, xt, in, k2)) != HS_OK) return diverged(st);
-    for (int i = 0; i < nx; ++i) xt[i] = x[i] + 0.5 * dt * k2[i];
+    hs_stage_lanes(kern, nx, x, 0.5 * dt, k2, xt);
     if ((st = hs_envelope_check_states(m, xt, v)) != HS_OK) return at_stage(v, st, 2);
     if ((st = hs_derivative(m, t + 0.5 * dt, xt, in, k3)) != HS_OK) return diverged(st);
-    for (int i = 0; i < nx; ++i) xt[i] = x[i] + dt * k3[i];
+    hs_stage_lanes(kern, nx, x, dt, k3, xt);
     if ((st = hs_envelope_check_states(m, xt, v)) != HS_OK) return at_stage(v, st, 3);
     if ((st = hs_derivative(m, t + dt, xt, in, k4)) != HS_OK) return diverged(st);
-    for (int i = 0; i < nx; ++i)
-        xnew[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    hs_rk4_sum_lanes(kern, nx, x, dt / 6.0, k1, k2, k3, k4, xnew);
     if ((st = hs_envelope_check(m, xnew, in, v)) != HS_OK) return at_stage(v, st, 4);
     return HS_OK;
 }
@@ -129,8 +131,8 @@ void hs_step_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int n
                 if (stage == 0) {
                     xs[nb] = x[v];
                 } else {
-                    const double h = c_stage[stage - 1] * dt, *kp = k[stage - 1][a];
-                    for (int i = 0; i < nx; ++i) xt[a][i] = x[v][i] + h * kp[i];
+                    const double h = c_stage[stage - 1] * dt;
+                    hs_stage_lanes(kernel, nx, x[v], h, k[stage - 1][a], xt[a]);
                     const int e = hs_envelope_check_states(m, xt[a], &vv[v]);
                     if (e != HS_OK) {
                         status[v] = at_stage(&vv[v], e, stage);
@@ -155,9 +157,8 @@ void hs_step_block(const hs_model_t *m, int kernel, hs_block_work_t *work, int n
         for (int a = 0; a < na; ++a) {
             const int v = idx[a];
             if (status[v] != HS_OK) continue;
-            for (int i = 0; i < nx; ++i)
-                xt[a][i] = x[v][i] + dt / 6.0 * (k[0][a][i] + 2.0 * k[1][a][i] + 2.0 * k[2][a][i]
-                                                 + k[3][a][i]);
+            hs_rk4_sum_lanes(kernel, nx, x[v], dt / 6.0, k[0][a], k[1][a], k[2][a], k[3][a],
+                             xt[a]);
             const int e = hs_envelope_check(m, xt[a], in[v], &vv[v]);
             if (e != HS_OK) {
                 status[v] = at_stage(&vv[v], e, 4);

@@ -409,3 +409,52 @@ void hs_fuselage_lanes(int kernel, const hs_fuselage_table_t *t, double kq, doub
 
 double hs_be_atan2(double y, double x) { return hs_lm_atan2(y, x); }
 double hs_be_log(double x) { return hs_lm_log(x); }
+
+int hs_finite_lanes(int kernel, const double *v, int n)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        return finite_lanes_avx512(v, n);
+    case HS_KERNEL_AVX2:
+        return finite_lanes_avx2(v, n);
+#endif
+    default:
+        return finite_lanes_generic(v, n);
+    }
+}
+
+void hs_stage_lanes(int kernel, int n, const double *x, double h, const double *k, double *y)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        stage_lanes_avx512(n, x, h, k, y);
+        return;
+    case HS_KERNEL_AVX2:
+        stage_lanes_avx2(n, x, h, k, y);
+        return;
+#endif
+    default:
+        stage_lanes_generic(n, x, h, k, y);
+        return;
+    }
+}
+
+void hs_rk4_sum_lanes(int kernel, int n, const double *x, double dt6, const double *k1,
+                      const double *k2, const double *k3, const double *k4, double *y)
+{
+    switch (kernel) {
+#if HS_X86_DISPATCH
+    case HS_KERNEL_AVX512:
+        rk4_sum_lanes_avx512(n, x, dt6, k1, k2, k3, k4, y);
+        return;
+    case HS_KERNEL_AVX2:
+        rk4_sum_lanes_avx2(n, x, dt6, k1, k2, k3, k4, y);
+        return;
+#endif
+    default:
+        rk4_sum_lanes_generic(n, x, dt6, k1, k2, k3, k4, y);
+        return;
+    }
+}

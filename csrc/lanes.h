@@ -260,6 +260,18 @@ void hs_fuselage_lanes(int kernel, const hs_fuselage_table_t *t, double kq, doub
                        const double r[3], int n, const double *V, const double *w, size_t ld,
                        double *out);
 
+/* The integrator's arithmetic on whole state vectors (state_lanes.inc),
+ * with kernel (resolved, not SCALAR), the widest the CPU has for the
+ * single-vehicle paths (hs_model_t.be_kernel): hs_finite_lanes is
+ * hs_all_finite (model.h); hs_stage_lanes y = x + h k (an RK4 stage
+ * state), hs_rk4_sum_lanes y = x + dt6 (k1 + 2 k2 + 2 k3 + k4) (the
+ * result, dt6 = dt / 6), element by element as integrate.c writes them:
+ * the same bits with every kernel. */
+int hs_finite_lanes(int kernel, const double *v, int n);
+void hs_stage_lanes(int kernel, int n, const double *x, double h, const double *k, double *y);
+void hs_rk4_sum_lanes(int kernel, int n, const double *x, double dt6, const double *k1,
+                      const double *k2, const double *k3, const double *k4, double *y);
+
 /* The kernel's atan2 and log, for the tests (the generic variant). */
 double hs_be_atan2(double y, double x);
 double hs_be_log(double x);

@@ -19,3 +19,4 @@
 #include "blade_kinematics_lanes.inc"
 #include "fuselage_lanes.inc"
 #include "rotor_loads_lanes.inc"
+#include "state_lanes.inc"

@@ -725,7 +725,7 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
     /* the derivatives checked in a loop of their own: read back right after
      * they are stored, their (vector) loads would wait for the stores */
     for (int v = 0; v < nv; ++v)
-        if (slot[v] >= 0 && status[v] == HS_OK && !hs_all_finite(xdot[v], m->d.nx))
+        if (slot[v] >= 0 && status[v] == HS_OK && !hs_finite_lanes(kernel, xdot[v], m->d.nx))
             status[v] = HS_EDIVERGED;
 #undef bw
 }
