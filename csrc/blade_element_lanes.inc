@@ -140,7 +140,8 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
     _Alignas(64) double V2s[HS_BE_CHUNK], Vs[HS_BE_CHUNK], vxs[HS_BE_CHUNK], vzs[HS_BE_CHUNK];
     _Alignas(64) double fs[HS_BE_CHUNK], res[HS_BE_CHUNK], lres[HS_BE_CHUNK];
     _Alignas(64) double l0s[HS_BE_CHUNK], idls[HS_BE_CHUNK];
-    _Alignas(64) int32_t ia[HS_BE_CHUNK], jr[HS_BE_CHUNK], ci[HS_BE_CHUNK];
+    _Alignas(64) double jr[HS_BE_CHUNK];
+    _Alignas(64) int32_t ia[HS_BE_CHUNK], ci[HS_BE_CHUNK];
     _Alignas(64) double c00[HS_BE_CHUNK], c01[HS_BE_CHUNK], c10[HS_BE_CHUNK], c11[HS_BE_CHUNK];
     /* the forces, local until the end of the chunk: stores the compiler can
      * prove do not touch the tables it gathers from (else it keeps the
@@ -172,23 +173,24 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
         const double re = V * re_per_V;
         res[l] = re;
         lres[l] = hs_lm_log(re > 0.0 ? re : 1.0);
-        jr[l] = 0;
+        jr[l] = 0.0;
         l0s[l] = lre_tab[0];
         idls[l] = idl_tab[0];   /* 0 with one Re row */
     }
     /* the Re row j = #{k in 1..n_re-2 : re[k] < Re} (rows ascending), its
-     * log(Re) and 1/(log Re_{j+1} - log Re_j), by selects */
+     * log(Re) and 1/(log Re_{j+1} - log Re_j), by selects (j as a double:
+     * selects of the compare's width; an int32 j took a repacked mask a row) */
     for (int k = 1; k < n_re - 1; ++k) {
-        const double rk = re_tab[k], lk = lre_tab[k], ik = idl_tab[k];
+        const double rk = re_tab[k], lk = lre_tab[k], ik = idl_tab[k], kd = (double)k;
         for (int l = 0; l < n; ++l) {
             const int above = rk < res[l];
-            jr[l] = above ? k : jr[l];
+            jr[l] = above ? kd : jr[l];
             l0s[l] = above ? lk : l0s[l];
             idls[l] = above ? ik : idls[l];
         }
     }
     /* the cells: of the alpha interval ia, the Re rows jr and jr + 1 */
-    for (int l = 0; l < n; ++l) ci[l] = offs[l * cs] + jr[l] * ncell + ia[l];
+    for (int l = 0; l < n; ++l) ci[l] = offs[l * cs] + (int32_t)jr[l] * ncell + ia[l];
     HS_KFN(be_cells)(n, cells, ci, c00, c01, c10, c11);
     /* the coefficient (linear in alpha, in log Re), Eqs. 52-55 */
     for (int l = 0; l < n; ++l) {
