@@ -18,9 +18,23 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 CSRC = ROOT / "csrc"
 
-# The project's warning policy (DESIGN.md Section 3): any warning fails.
-STRICT_FLAGS = ["-std=c11", "-O2", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off", "-Wall",
-                "-Wextra", "-Wpedantic", "-Werror"]
+
+
+def core_cflags() -> list[str]:
+    """The core library's own compile flags, read from its ``c_args`` in meson.build
+    (``lapacke_args + [...]``: -fno-math-errno, -fno-trapping-math, -ffp-contract=off),
+    so that the tests' and the fuzz harness's builds compute what the package computes."""
+    text = (ROOT / "meson.build").read_text()
+    block = re.search(r"core_lib\s*=\s*static_library\(.*?c_args:\s*lapacke_args\s*\+\s*\[(.*?)\]",
+                      text, re.S)
+    if block is None:
+        raise RuntimeError("meson.build has no core_lib c_args: lapacke_args + [...] list")
+    return re.findall(r"'([^']+)'", block.group(1))
+
+
+# The project's warning policy (DESIGN.md Section 3): any warning fails; the
+# core's own flags as the package build has them.
+STRICT_FLAGS = ["-std=c11", "-O2", *core_cflags(), "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
 
 
 def compiler() -> str | None:

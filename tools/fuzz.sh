@@ -25,8 +25,12 @@ command -v "$CLANG" >/dev/null || { echo "tools/fuzz.sh: $CLANG not found (tools
 mkdir -p "$WORK/corpus"
 # LAPACKE from the pinned scipy-openblas32 wheel, as in the package build
 read -r OB_INC OB_LIB OB_NAME < <("$PY" -c 'import scipy_openblas32 as s; print(s.get_include_dir(), s.get_lib_dir(), s.get_library())')
-SRCS=$("$PY" -c 'import re,pathlib; t=pathlib.Path("meson.build").read_text(); b=re.search(r"core_sources\s*=\s*files\((.*?)\)", t, re.S).group(1); print(" ".join(re.findall(r"'"'"'([^'"'"']+\.c)'"'"'", b)))')
-"$CLANG" -std=c11 -O1 -g -fno-omit-frame-pointer -Wall -Wextra -Werror \
+# the core's sources and its own compile flags (-ffp-contract=off, ...), read
+# from meson.build as the tests' builds read them (tests/cbuild.py): the
+# harness fuzzes the arithmetic the package ships
+SRCS=$("$PY" -c 'import sys; sys.path.insert(0, "tests"); import cbuild; print(" ".join(str(p.relative_to(cbuild.ROOT)) for p in cbuild.core_sources()))')
+CORE_FLAGS=$("$PY" -c 'import sys; sys.path.insert(0, "tests"); import cbuild; print(" ".join(cbuild.core_cflags()))')
+"$CLANG" -std=c11 -O1 -g -fno-omit-frame-pointer $CORE_FLAGS -Wall -Wextra -Werror \
     -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
     -Icsrc/include -Icsrc -I"$OB_INC" -DHS_SCIPY_OPENBLAS=1 \
     $SRCS tests/fuzz/fuzz_core.c -o "$WORK/fuzz_core" \
