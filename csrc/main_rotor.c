@@ -477,8 +477,9 @@ void hs_main_rotor_env(const hs_model_t *m, const double *x, const hs_input_t *i
     if (att_sc != NULL) hs_attitude_sc(att_sc, &w->att);
     else hs_attitude(x[HS_PHI], x[HS_THETA], x[HS_PSI], &w->att);
     const double *T = w->att.T;
-    memset(env, 0, sizeof *env);
+    /* every field written (no memset: its stores, read back at once, wait) */
     env->Omega = x[HS_OMEGA];
+    env->lambda[0] = env->lambda[1] = env->lambda[2] = 0.0;   /* hs_main_rotor_inflow's */
     double wind_b[3], g_b[3];
     const double rH_b[3] = {m->p.x_H, m->p.y_H, m->p.z_H};
     to_hub_axes(m, x + HS_U, env->V_b);

@@ -301,12 +301,13 @@ static void air_velocity(const eval_work_t *e, const double *x, const hs_input_t
  * makes (see hs_main_rotor_apply).  tr_pre != NULL: the tail rotor's loads
  * and status, computed by the caller (the vector path), else computed here;
  * fus_pre != NULL: the fuselage's F_b and M_b, the same way, component i at
- * fus_pre[i fus_stride].  (Read where they lie, not copied: a copy read back
- * at once waits for its stores.) */
+ * fus_pre[i fus_stride]; air_pre != NULL: V_air (air_velocity's), component
+ * i at air_pre[i fus_stride].  (Read where they lie, not copied: a copy read
+ * back at once waits for its stores.) */
 static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *in, double *xdot,
                        hs_loads_t *loads, eval_work_t *e, hs_rotor_system_t *defer,
                        const hs_tail_rotor_out_t *tr_pre, int tr_pre_status,
-                       const double *fus_pre, size_t fus_stride)
+                       const double *fus_pre, const double *air_pre, size_t fus_stride)
 {
     const int nx = m->d.nx;
     const unsigned comp = m->opt.components;
@@ -325,7 +326,10 @@ static int eval_finish(const hs_model_t *m, const double *x, const hs_input_t *i
         M[i] = in->moment_b[i];
     }
     double V_air[3];
-    air_velocity(e, x, in, V_air);
+    if (air_pre != NULL)
+        for (int i = 0; i < 3; ++i) V_air[i] = air_pre[i * fus_stride];
+    else
+        air_velocity(e, x, in, V_air);
     const double omega[3] = {x[HS_P], x[HS_Q], x[HS_R]};
     static const hs_tail_rotor_out_t tr_none;   /* no tail rotor: no loads */
     const hs_tail_rotor_out_t *trp = &tr_none;
@@ -432,7 +436,7 @@ static int evaluate(const hs_model_t *m, double t, const double *x, const hs_inp
     hs_main_rotor_end(m, &e.w);
     hs_rotor_work_t *wp = &e.w;
     hs_main_rotor_dyn_inflow(m, m->be_kernel, 1, &x, &wp);
-    return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK, NULL, 0);
+    return eval_finish(m, x, in, xdot, loads, &e, NULL, NULL, HS_OK, NULL, NULL, 0);
 }
 
 /* The block's scratch: kept in one struct so that it can live in a
@@ -444,7 +448,7 @@ struct hs_block_work {
     double q[4][HS_FL_LANES_CAP];             /* the blades' generalized loads (hs_cb_lanes_t) */
     double qg[2][HS_FL_LANES_CAP];            /* their gravity shares (unused: for the loads) */
     hs_lu_lanes_t S;
-    hs_tr_solve_t trs[HS_LANE_VEHICLES];      /* the tail rotors' inflow solves */
+    hs_tr_lanes_t trl;                        /* the tail rotors' inflow solves, lane v vehicle v */
     hs_tail_rotor_out_t tro[HS_LANE_VEHICLES];
     double air[6 * HS_LANE_VEHICLES];         /* V_air_b, omega_b of vehicle v at [i HS_LANE_VEHICLES + v] */
     double fus_out[6 * HS_LANE_VEHICLES];     /* the fuselages' F_b, M_b, the same way */
@@ -459,51 +463,48 @@ struct hs_block_work {
 
 /* The tail rotors of vehicles [0, nv) whose status is HS_OK and that are not
  * done (their air velocity and body rates in bw->air, which the caller
- * fills), as hs_tail_rotor computes them (bit for bit): each vehicle's inflow
- * solve one step at a time, the solves' starts (hs_tail_rotor_starts) and
+ * fills), as hs_tail_rotor computes them (bit for bit): their solves in the
+ * lanes of hs_tail_rotor_lanes_begin (lane v vehicle v; the others as
+ * stopped rotors, unused), each lane's inflow solve one step at a time, the
  * induced-inflow evaluations (hs_lambda_emp_lanes) of all of them together.
  * tr_status[v] receives hs_tail_rotor's status. */
+_Static_assert(HS_LANE_VEHICLES <= HS_TR_LANES, "a block's tail rotors fit the solves' lanes");
 static void block_tail_rotors(const hs_model_t *m, int kernel, hs_block_work_t *bw, int nv,
                               const double *const *x, const int *status, const int *done,
                               int *tr_status)
 {
-    hs_tr_solve_t *s = bw->trs;
+    hs_tr_lanes_t *T = &bw->trl;
     const size_t L = HS_LANE_VEHICLES;
     const int p_checked = hs_tail_rotor_params_check(&m->p) == HS_OK;   /* once for all */
+    double Om[HS_LANE_VEHICLES], th[HS_LANE_VEHICLES];
     for (int v = 0; v < nv; ++v) {
-        s[v].pending = 0;
-        s[v].wants_start = 0;
-        s[v].final = 1;
-        if (status[v] != HS_OK || done[v]) continue;
-        const double *a = bw->air + v;   /* the caller's rows */
-        const double V_air[3] = {a[0], a[L], a[2 * L]}, omega[3] = {a[3 * L], a[4 * L], a[5 * L]};
-        tr_status[v] = hs_tail_rotor_begin(&m->p, p_checked, x[v][HS_OMEGA], V_air, omega,
-                                           bw->e[v].pos[HS_THETA_TR], HS_TR_MAX_ITER, HS_TR_TOL,
-                                           &s[v], &bw->tro[v]);
+        Om[v] = th[v] = 0.0;   /* a vehicle that does not go on: a stopped rotor */
+        if (status[v] == HS_OK && !done[v]) {
+            Om[v] = x[v][HS_OMEGA];
+            th[v] = bw->e[v].pos[HS_THETA_TR];
+        }
     }
-    {   /* the starts of the solves, all together */
-        hs_tr_solve_t *sp[HS_LANE_VEHICLES];
-        for (int v = 0; v < nv; ++v) sp[v] = &s[v];
-        hs_tail_rotor_starts(nv, sp);
-    }
+    hs_tail_rotor_lanes_begin(&m->p, p_checked, nv, Om, bw->air, bw->air + 3 * L, L, th,
+                              HS_TR_MAX_ITER, HS_TR_TOL, T, bw->tro);
+    hs_tail_rotor_lanes_starts(T);
     for (;;) {
         double mu[HS_LANE_VEHICLES], mu_z[HS_LANE_VEHICLES], C[HS_LANE_VEHICLES];
         double lam[HS_LANE_VEHICLES];
         int who[HS_LANE_VEHICLES], nq = 0;
         for (int v = 0; v < nv; ++v) {
-            if (!s[v].pending) continue;
-            mu[nq] = s[v].mu_xy;
-            mu_z[nq] = -s[v].mu_z;
-            C[nq] = s[v].C_req;
+            if (!T->pending[v]) continue;
+            mu[nq] = T->mu_xy[v];
+            mu_z[nq] = -T->mu_z[v];
+            C[nq] = T->C_req[v];
             who[nq++] = v;
         }
         if (nq == 0) break;
         hs_lambda_emp_lanes(kernel, nq, mu, mu_z, C, lam);
-        for (int j = 0; j < nq; ++j) hs_tail_rotor_advance(&s[who[j]], lam[j]);
+        for (int j = 0; j < nq; ++j) hs_tail_rotor_lanes_advance(T, who[j], lam[j]);
     }
+    hs_tail_rotor_lanes_end(T, bw->tro);
     for (int v = 0; v < nv; ++v)
-        if (status[v] == HS_OK && !done[v])
-            tr_status[v] = hs_tail_rotor_end(&m->p, &s[v], &bw->tro[v]);
+        if (status[v] == HS_OK && !done[v]) tr_status[v] = T->status[v];
 }
 
 size_t hs_block_work_size(void)
@@ -679,7 +680,8 @@ void hs_derivative_block(const hs_model_t *m, int kernel, hs_block_work_t *bwp, 
                                     HS_LANE_VEHICLES};
             int st = eval_finish(m, x[v], in[v], xdot[v], NULL, &e[v], &sy,
                                  tr_on ? &bw.tro[v] : NULL, tr_on ? tr_status[v] : HS_OK,
-                                 fus_on ? bw.fus_out + v : NULL, HS_LANE_VEHICLES);
+                                 fus_on ? bw.fus_out + v : NULL,
+                                 (tr_on || fus_on) ? bw.air + v : NULL, HS_LANE_VEHICLES);
             if (st == HS_ENONFINITE) st = HS_EDIVERGED;
             status[v] = st;
         }

@@ -20,115 +20,111 @@
 
 #define HS_PI 3.14159265358979323846
 
-static int finite3(const double v[3])
-{
-    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
-}
-
 static void zero_out(hs_tail_rotor_out_t *out)
 {
     if (out != NULL) memset(out, 0, sizeof *out);
 }
 
-/* What the pending inflow evaluation of the solve is for (hs_tr_solve_t.pending). */
+/* What the pending inflow evaluation of a lane is for (hs_tr_lanes_t.pending). */
 enum { TR_DONE = 0, TR_ITER, TR_LO, TR_HI, TR_MID };
 
-/* The next evaluation: lambda_i at C, for `what`. */
-static void tr_request(hs_tr_solve_t *s, int what, double C)
+/* The next evaluation of lane l: lambda_i at C, for `what`. */
+static void tr_request(hs_tr_lanes_t *T, int l, int what, double C)
 {
-    s->pending = what;
-    s->C_req = C;
+    T->pending[l] = what;
+    T->C_req[l] = C;
 }
 
-/* The iterate after s->C: cand, for the next iteration. */
-static void tr_next(hs_tr_solve_t *s, double cand)
+/* The iterate after T->C[l]: cand, for the next iteration. */
+static void tr_next(hs_tr_lanes_t *T, int l, double cand)
 {
-    s->C_prev = s->C;
-    s->r_prev = s->r;
-    s->C = cand;
-    ++s->it;
-    tr_request(s, TR_ITER, cand);
+    T->C_prev[l] = T->C[l];
+    T->r_prev[l] = T->r[l];
+    T->C[l] = cand;
+    ++T->it[l];
+    tr_request(T, l, TR_ITER, cand);
 }
 
 /* Illinois regula falsi on the bracket, and a bisection every 8th iteration. */
-static void tr_falsi(hs_tr_solve_t *s)
+static void tr_falsi(hs_tr_lanes_t *T, int l)
 {
-    double cand = s->lo - s->r_lo * (s->hi - s->lo) / (s->r_hi - s->r_lo);
-    if (!(cand > s->lo && cand < s->hi) || s->it % 8 == 0) cand = 0.5 * (s->lo + s->hi);
-    tr_next(s, cand);
+    const double lo = T->lo[l], hi = T->hi[l];
+    double cand = lo - T->r_lo[l] * (hi - lo) / (T->r_hi[l] - T->r_lo[l]);
+    if (!(cand > lo && cand < hi) || T->it[l] % 8 == 0) cand = 0.5 * (lo + hi);
+    tr_next(T, l, cand);
 }
 
-void hs_tail_rotor_advance(hs_tr_solve_t *s, double lam)
+void hs_tail_rotor_lanes_advance(hs_tr_lanes_t *T, int l, double lam)
 {
     /* residual of the thrust coefficient at C_req: C - C_BE(lambda_i(C)), increasing in C */
-    const double r = s->C_req - s->c * (s->N - lam * s->t1);
-    switch (s->pending) {
+    const double r = T->C_req[l] - T->c[l] * (T->N[l] - lam * T->t1[l]);
+    switch (T->pending[l]) {
     case TR_MID:          /* the bracket has collapsed: its midpoint, with its inflow */
-        s->lam = lam;
-        s->conv = 1;
-        s->pending = TR_DONE;
+        T->lam[l] = lam;
+        T->conv[l] = 1;
+        T->pending[l] = TR_DONE;
         return;
     case TR_LO:           /* the bracket ends, for a regula-falsi step */
-        s->r_lo = r;
-        if (isnan(s->r_hi)) tr_request(s, TR_HI, s->hi);
-        else tr_falsi(s);
+        T->r_lo[l] = r;
+        if (isnan(T->r_hi[l])) tr_request(T, l, TR_HI, T->hi[l]);
+        else tr_falsi(T, l);
         return;
     case TR_HI:
-        s->r_hi = r;
-        tr_falsi(s);
+        T->r_hi[l] = r;
+        tr_falsi(T, l);
         return;
     case TR_ITER:
         break;
     default:
         return;
     }
-    /* iteration s->it at the iterate C */
-    const double C = s->C;
-    s->lam = lam;
-    if (fabs(r) <= s->tolC) {
-        s->conv = 1;
-        s->pending = TR_DONE;
+    /* iteration it at the iterate C */
+    const double C = T->C[l];
+    T->lam[l] = lam;
+    if (fabs(r) <= T->tolC[l]) {
+        T->conv[l] = 1;
+        T->pending[l] = TR_DONE;
         return;
     }
     if (r < 0.0) {
-        s->lo = C; s->r_lo = r;
-        if (s->side == -1) s->r_hi *= 0.5;
-        s->side = -1;
+        T->lo[l] = C; T->r_lo[l] = r;
+        if (T->side[l] == -1) T->r_hi[l] *= 0.5;
+        T->side[l] = -1;
     } else {
-        s->hi = C; s->r_hi = r;
-        if (s->side == 1) s->r_lo *= 0.5;
-        s->side = 1;
+        T->hi[l] = C; T->r_hi[l] = r;
+        if (T->side[l] == 1) T->r_lo[l] *= 0.5;
+        T->side[l] = 1;
     }
-    if (s->hi - s->lo <= 1e-3 * s->tolC) {
-        s->C = 0.5 * (s->lo + s->hi);
-        tr_request(s, TR_MID, s->C);
+    if (T->hi[l] - T->lo[l] <= 1e-3 * T->tolC[l]) {
+        T->C[l] = 0.5 * (T->lo[l] + T->hi[l]);
+        tr_request(T, l, TR_MID, T->C[l]);
         return;
     }
-    if (s->it == s->max_iter) {      /* keep the last evaluated iterate */
-        s->pending = TR_DONE;
+    if (T->it[l] == T->max_iter) {      /* keep the last evaluated iterate */
+        T->pending[l] = TR_DONE;
         return;
     }
     /* secant on the last two iterates where it stays in the bracket, else
      * Illinois regula falsi on the bracket, and a bisection every 8th */
     double cand;
-    if (isnan(s->r_prev)) {
+    if (isnan(T->r_prev[l])) {
         /* first step: Newton with momentum theory's slope at lam, from
          * 2 lam V = C, V = |(mu, lam + mu_climb)| (mu_climb = -mu_z):
          * dlam/dC = 1 / (2 V + 2 lam (lam + mu_climb) / V) (lam / 2C in hover) */
-        const double u = lam - s->mu_z, V = hypot(s->mu_xy, u);
+        const double u = lam - T->mu_z[l], V = hypot(T->mu_xy[l], u);
         const double den = 2.0 * V + 2.0 * lam * u / V;
         const double dlam = V > 0.0 && den > 0.0 ? 1.0 / den : 0.75 * lam / C;
-        cand = C - r / (1.0 + s->c * s->t1 * dlam);
+        cand = C - r / (1.0 + T->c[l] * T->t1[l] * dlam);
     } else
-        cand = (r != s->r_prev) ? C - r * (C - s->C_prev) / (r - s->r_prev) : NAN;
-    s->r = r;
-    if (!(cand > s->lo && cand < s->hi) || s->it % 8 == 0) {
-        if (isnan(s->r_lo)) tr_request(s, TR_LO, s->lo);
-        else if (isnan(s->r_hi)) tr_request(s, TR_HI, s->hi);
-        else tr_falsi(s);
+        cand = (r != T->r_prev[l]) ? C - r * (C - T->C_prev[l]) / (r - T->r_prev[l]) : NAN;
+    T->r[l] = r;
+    if (!(cand > T->lo[l] && cand < T->hi[l]) || T->it[l] % 8 == 0) {
+        if (isnan(T->r_lo[l])) tr_request(T, l, TR_LO, T->lo[l]);
+        else if (isnan(T->r_hi[l])) tr_request(T, l, TR_HI, T->hi[l]);
+        else tr_falsi(T, l);
         return;
     }
-    tr_next(s, cand);
+    tr_next(T, l, cand);
 }
 
 int hs_tail_rotor_params_check(const hs_params_t *p)
@@ -144,142 +140,156 @@ int hs_tail_rotor_params_check(const hs_params_t *p)
     return HS_OK;
 }
 
-int hs_tail_rotor_begin(const hs_params_t *p, int p_checked, double Omega_MR,
-                        const double V_air_b[3], const double omega_b[3], double theta_TR,
-                        int max_iter, double tol, hs_tr_solve_t *s, hs_tail_rotor_out_t *out)
+/* lane l ends before its solve with status st, out[l] zeroed (final) */
+static void tr_final(hs_tr_lanes_t *T, int l, int st, hs_tail_rotor_out_t *out)
 {
-    s->pending = TR_DONE;
-    s->wants_start = 0;
-    s->final = 1;   /* until the solve is set up: out is the result */
-    if (p == NULL || V_air_b == NULL || omega_b == NULL || out == NULL || max_iter < 1
-        || !(tol > 0.0)) {
-        zero_out(out);
-        return s->status = HS_EINVAL;
+    zero_out(out + l);
+    T->final[l] = 1;
+    T->status[l] = st;
+}
+
+void hs_tail_rotor_lanes_begin(const hs_params_t *p, int p_checked, int n, const double *Omega_MR,
+                               const double *V_air_b, const double *omega_b, size_t ld,
+                               const double *theta_TR, int max_iter, double tol,
+                               hs_tr_lanes_t *T, hs_tail_rotor_out_t *out)
+{
+    T->n = n;
+    T->max_iter = max_iter;
+    for (int l = 0; l < n; ++l) {
+        T->pending[l] = TR_DONE;
+        T->wants_start[l] = 0;
+        T->final[l] = 1;   /* until the solve is set up: out is the result */
     }
-    if (!isfinite(Omega_MR) || !finite3(V_air_b) || !finite3(omega_b) || !isfinite(theta_TR)) {
-        zero_out(out);
-        return s->status = HS_ENONFINITE;
-    }
-    if (Omega_MR < 0.0) {
-        zero_out(out);
-        return s->status = HS_EINVAL;
-    }
-    if (!p_checked) {
-        const int pst = hs_tail_rotor_params_check(p);
-        if (pst != HS_OK) {
-            zero_out(out);
-            return s->status = pst;
+    const int args_ok = p != NULL && max_iter >= 1 && tol > 0.0;
+    const int pst = !args_ok ? HS_EINVAL : p_checked ? HS_OK : hs_tail_rotor_params_check(p);
+    /* the inputs' checks, lane by lane, in hs_tail_rotor's order */
+    int any = 0;
+    for (int l = 0; l < n; ++l) {
+        const double *V = V_air_b + l, *w = omega_b + l;
+        int st = HS_OK;
+        if (!args_ok) st = HS_EINVAL;
+        else if (!isfinite(Omega_MR[l]) || !isfinite(V[0]) || !isfinite(V[ld]) || !isfinite(V[2 * ld])
+                 || !isfinite(w[0]) || !isfinite(w[ld]) || !isfinite(w[2 * ld]) || !isfinite(theta_TR[l]))
+            st = HS_ENONFINITE;
+        else if (Omega_MR[l] < 0.0) st = HS_EINVAL;
+        else st = pst;
+        if (st != HS_OK) tr_final(T, l, st, out);
+        else {
+            T->final[l] = 0;   /* for now: the arithmetic's checks below */
+            any = 1;
         }
     }
-    /* out: Omega_TR, theta_eff, mu_xy and mu_z here, the rest by
-     * hs_tail_rotor_end (or zeroed where the result is final) */
+    if (!any) return;
 
+    /* the parameters' constants */
     const double G = (double)p->Gamma;
     const double R = p->R_TR;
     const double B = p->B_TR;
     const double a = p->cl_alpha_TR;
     const double sigma = (double)p->N_b_TR * p->c_TR / (HS_PI * R);
-    const double Om = Omega_MR * p->Omega_TR_nom / p->Omega_nom;     /* geared */
-    const double theta_p = theta_TR + p->theta_bias_TR;             /* Eq. 74 before coupling */
-    out->Omega_TR = Om;
-    out->theta_eff = theta_p;
-
-    const double tip = Om * R;
-    if (!(fabs(tip) >= HS_TR_TIP_SPEED_MIN)) {
-        zero_out(out);
-        out->Omega_TR = Om;
-        out->theta_eff = theta_p;
-        out->converged = 1;       /* stopped rotor: no loads */
-        return s->status = HS_OK;
-    }
-
-    /* Hub velocity relative to the air, V + omega x r_TR. */
-    const double r[3] = {p->x_TR, p->y_TR, p->z_TR};
-    const double Vh[3] = {
-        V_air_b[0] + omega_b[1] * r[2] - omega_b[2] * r[1],
-        V_air_b[1] + omega_b[2] * r[0] - omega_b[0] * r[2],
-        V_air_b[2] + omega_b[0] * r[1] - omega_b[1] * r[0],
-    };
     /* thrust axis t = (0, G cos c, -sin c) for the cant c; in-plane axes x_b and
      * (0, sin c, G cos c) (c = 0: t = G y_b, the paper's Eq. 78) */
     /* (no cant, no delta3: the exact values without the calls, as in the T-REX) */
     const double cc = p->cant_TR == 0.0 ? 1.0 : cos(p->cant_TR);
     const double sc = p->cant_TR == 0.0 ? 0.0 : sin(p->cant_TR);
-    const double tax[3] = {0.0, G * cc, -sc};
-    const double mu_x = Vh[0] / tip, mu_zz = (sc * Vh[1] + G * cc * Vh[2]) / tip;   /* in-plane */
-    const double mu2 = mu_x * mu_x + mu_zz * mu_zz;
-    const double mu_xy = sqrt(mu2);
-    const double mu_z = -(tax[1] * Vh[1] + tax[2] * Vh[2]) / tip;   /* -(V_hub . t)/(Omega R) */
-    out->mu_xy = mu_xy;
-    out->mu_z = mu_z;
-
-    /* Bailey coefficients, Eq. 75 (as printed in the paper). */
-    const double t1 = 0.5 * B * B + 0.25 * mu2;
-    const double t2 = B * B * B / 3.0 + 0.5 * B * mu2;
-
+    const double tax1 = G * cc, tax2 = -sc;
     /* Eq. 74 coupling: theta~ = theta' - k T, T = C_T A, k = dbeta0/dT tan(delta3).
      * C_T = (a sigma/2)(theta~ t2 - lambda t1) is linear in theta~, so
      * C_T = (a sigma/2)/D (theta' t2 - lambda t1), D = 1 + (a sigma/2) k A t2. */
-    const double A = p->rho * HS_PI * Om * Om * R * R * R * R;    /* T = C_T A */
-    const double k_cpl = p->delta3_TR == 0.0 ? 0.0
-                                             : p->dbeta0_dT_TR * tan(p->delta3_TR);
-    const double D = 1.0 + 0.5 * a * sigma * k_cpl * A * t2;
-    if (!isfinite(D)) {   /* overflow from a diverging state (mu2 or Omega) */
-        zero_out(out);
-        return s->status = HS_ENONFINITE;
-    }
-    if (!(D > 0.0)) {
-        /* the pitch-flap coupling (negative for delta3 * dbeta0/dT < 0) exceeds the
-         * thrust slope at this speed: no thrust solves Eq. 74, outside the model */
-        zero_out(out);
-        return s->status = HS_EDOMAIN;
-    }
+    const double k_cpl = p->delta3_TR == 0.0 ? 0.0 : p->dbeta0_dT_TR * tan(p->delta3_TR);
+    const double rx = p->x_TR, ry = p->y_TR, rz = p->z_TR;
+    const double Om_ratio_num = p->Omega_TR_nom, Om_ratio_den = p->Omega_nom;
+    const double bias = p->theta_bias_TR, rho = p->rho;
+    T->G = G; T->R = R; T->B = B; T->a = a; T->sigma = sigma; T->cc = cc; T->sc = sc;
+    T->k_cpl = k_cpl; T->CD = p->CD_TR;
+    T->r3[0] = rx; T->r3[1] = ry; T->r3[2] = rz;
 
-    s->c = 0.5 * a * sigma / D;
-    s->t1 = t1;
-    s->N = theta_p * t2 + mu_z * t1;
-    s->mu_xy = mu_xy;
-    s->mu_z = mu_z;
-    s->a = a;
-    s->sigma = sigma;
-    s->B = B;
-    s->R = R;
-    s->A = A;
-    s->k_cpl = k_cpl;
-    s->theta_p = theta_p;
-    s->mu2 = mu2;
-    s->cc = cc;
-    s->sc = sc;
-    s->G = G;
-    s->Om = Om;
-    s->max_iter = max_iter;
-    s->final = 0;
-
-    const double mu_tot = sqrt(mu2 + mu_z * mu_z);
-    /* |r(C)| <= tol c t1 max(1, mu_tot): an error of at most tol in lambda_dw */
-    s->tolC = tol * s->c * t1 * (mu_tot > 1.0 ? mu_tot : 1.0);
-
-    /* ---- inflow solve: root of r(C) = C - C_BE(lambda_i(C)) (see tail_rotor.h),
-     * one lambda_i evaluation per hs_tail_rotor_advance */
-    s->C = 0.0;
-    s->lam = 0.0;
-    s->it = 0;
-    s->conv = 0;
-    s->side = 0;                                  /* Illinois: end kept twice in a row */
-    s->C_prev = s->r_prev = s->r = NAN;
-    if (s->N == 0.0) {
-        s->conv = 1;               /* r(0) = 0: no thrust, no induced flow */
-        return s->status = HS_OK;
+    /* every lane's arithmetic, branch-free (lanes that stop get values
+     * computed from finite inputs, unused) */
+    double tip_[HS_TR_LANES], D_[HS_TR_LANES];
+    for (int l = 0; l < n; ++l) {
+        const double *V = V_air_b + l, *w = omega_b + l;
+        const double Om = Omega_MR[l] * Om_ratio_num / Om_ratio_den;   /* geared */
+        const double theta_p = theta_TR[l] + bias;                      /* Eq. 74 before coupling */
+        const double tip = Om * R;
+        /* Hub velocity relative to the air, V + omega x r_TR. */
+        const double Vh0 = V[0] + w[ld] * rz - w[2 * ld] * ry;
+        const double Vh1 = V[ld] + w[2 * ld] * rx - w[0] * rz;
+        const double Vh2 = V[2 * ld] + w[0] * ry - w[ld] * rx;
+        const double mu_x = Vh0 / tip, mu_zz = (sc * Vh1 + G * cc * Vh2) / tip;   /* in-plane */
+        const double mu2 = mu_x * mu_x + mu_zz * mu_zz;
+        const double mu_xy = sqrt(mu2);
+        const double mu_z = -(tax1 * Vh1 + tax2 * Vh2) / tip;   /* -(V_hub . t)/(Omega R) */
+        /* Bailey coefficients, Eq. 75 (as printed in the paper). */
+        const double t1 = 0.5 * B * B + 0.25 * mu2;
+        const double t2 = B * B * B / 3.0 + 0.5 * B * mu2;
+        const double A = rho * HS_PI * Om * Om * R * R * R * R;    /* T = C_T A */
+        const double D = 1.0 + 0.5 * a * sigma * k_cpl * A * t2;
+        const double c = 0.5 * a * sigma / D;
+        const double N = theta_p * t2 + mu_z * t1;
+        const double mu_tot = sqrt(mu2 + mu_z * mu_z);
+        /* |r(C)| <= tol c t1 max(1, mu_tot): an error of at most tol in lambda_dw */
+        const double tolC = tol * c * t1 * (mu_tot > 1.0 ? mu_tot : 1.0);
+        T->Om[l] = Om;
+        T->theta_p[l] = theta_p;
+        T->mu_xy[l] = mu_xy;
+        T->mu_z[l] = mu_z;
+        T->mu2[l] = mu2;
+        T->t1[l] = t1;
+        T->A[l] = A;
+        T->c[l] = c;
+        T->N[l] = N;
+        T->tolC[l] = tolC;
+        tip_[l] = tip;
+        D_[l] = D;
+        /* ---- inflow solve: root of r(C) = C - C_BE(lambda_i(C)) (see tail_rotor.h),
+         * one lambda_i evaluation per hs_tail_rotor_lanes_advance; the bracket
+         * r(lo) <= 0 <= r(hi) (r increasing): the end at 0 has r = -c N
+         * exactly (lambda_i(0) = 0); the end at c N is evaluated only when a
+         * regula-falsi step needs it (NAN until then) */
+        const double cN = c * N;
+        const int rev = cN < 0.0;
+        T->lo[l] = rev ? cN : 0.0;
+        T->hi[l] = rev ? 0.0 : cN;
+        T->r_lo[l] = rev ? NAN : -cN;
+        T->r_hi[l] = rev ? -cN : NAN;
+        T->C[l] = 0.0;
+        T->lam[l] = 0.0;
+        T->it[l] = 0;
+        T->conv[l] = 0;
+        T->side[l] = 0;                                  /* Illinois: end kept twice in a row */
+        T->C_prev[l] = T->r_prev[l] = T->r[l] = NAN;
     }
-    const double cN = s->c * s->N;
-    /* bracket r(lo) <= 0 <= r(hi) (r increasing): the end at 0 has r = -c N
-     * exactly (lambda_i(0) = 0); the end at c N is evaluated only when a
-     * regula-falsi step needs it (NAN until then) */
-    s->lo = 0.0; s->hi = cN; s->r_lo = -cN; s->r_hi = NAN;
-    if (s->hi < s->lo) { s->lo = cN; s->hi = 0.0; s->r_lo = NAN; s->r_hi = -cN; }
-    /* the start: hs_tail_rotor_starts, for many tail rotors at once (the caller) */
-    s->wants_start = 1;
-    return s->status = HS_OK;
+    /* out: Omega_TR, theta_eff, mu_xy and mu_z here, the rest by
+     * hs_tail_rotor_lanes_end (or zeroed where the result is final) */
+    for (int l = 0; l < n; ++l) {
+        if (T->final[l]) continue;
+        hs_tail_rotor_out_t *o = out + l;
+        if (!(fabs(tip_[l]) >= HS_TR_TIP_SPEED_MIN)) {
+            tr_final(T, l, HS_OK, out);
+            o->Omega_TR = T->Om[l];
+            o->theta_eff = T->theta_p[l];
+            o->converged = 1;       /* stopped rotor: no loads */
+            continue;
+        }
+        if (!isfinite(D_[l])) {   /* overflow from a diverging state (mu2 or Omega) */
+            tr_final(T, l, HS_ENONFINITE, out);
+            continue;
+        }
+        if (!(D_[l] > 0.0)) {
+            /* the pitch-flap coupling (negative for delta3 * dbeta0/dT < 0) exceeds the
+             * thrust slope at this speed: no thrust solves Eq. 74, outside the model */
+            tr_final(T, l, HS_EDOMAIN, out);
+            continue;
+        }
+        o->Omega_TR = T->Om[l];
+        o->theta_eff = T->theta_p[l];
+        o->mu_xy = T->mu_xy[l];
+        o->mu_z = T->mu_z[l];
+        T->status[l] = HS_OK;
+        if (T->N[l] == 0.0) T->conv[l] = 1;   /* r(0) = 0: no thrust, no induced flow */
+        else T->wants_start[l] = 1;           /* the start: hs_tail_rotor_lanes_starts */
+    }
 }
 
 /* The starts C0[l] of n <= HS_TR_START_LANES solves from their c, t1, N,
@@ -332,95 +342,115 @@ static void tr_start_lanes(int n, const double *restrict c, const double *restri
     }
 }
 
-void hs_tail_rotor_starts(int n, hs_tr_solve_t *const *s)
+void hs_tail_rotor_lanes_starts(hs_tr_lanes_t *T)
 {
-    for (int i0 = 0; i0 < n;) {
+    for (int i0 = 0; i0 < T->n; i0 += HS_TR_START_LANES) {
+        const int nq = T->n - i0 < HS_TR_START_LANES ? T->n - i0 : HS_TR_START_LANES;
+        /* the lanes that want no start: a solve that stops at once (N = 0) */
         double c[HS_TR_START_LANES], t1[HS_TR_START_LANES], N[HS_TR_START_LANES];
         double mu2[HS_TR_START_LANES], mu_z[HS_TR_START_LANES], C0[HS_TR_START_LANES];
-        hs_tr_solve_t *who[HS_TR_START_LANES];
-        int nq = 0;
-        for (; i0 < n && nq < HS_TR_START_LANES; ++i0) {
-            hs_tr_solve_t *si = s[i0];
-            if (!si->wants_start) continue;
-            c[nq] = si->c;
-            t1[nq] = si->t1;
-            N[nq] = si->N;
-            mu2[nq] = si->mu2;
-            mu_z[nq] = si->mu_z;
-            who[nq++] = si;
-        }
-        if (nq > 0) tr_start_lanes(nq, c, t1, N, mu2, mu_z, C0);
         for (int j = 0; j < nq; ++j) {
-            hs_tr_solve_t *sj = who[j];
-            sj->wants_start = 0;
-            sj->C = C0[j];
-            if (!(sj->C > sj->lo && sj->C < sj->hi)) sj->C = 0.5 * (sj->lo + sj->hi);
-            sj->it = 1;
-            tr_request(sj, TR_ITER, sj->C);
+            const int l = i0 + j, w = T->wants_start[l] != 0;
+            c[j] = w ? T->c[l] : 1.0;
+            t1[j] = w ? T->t1[l] : 1.0;
+            N[j] = w ? T->N[l] : 0.0;
+            mu2[j] = w ? T->mu2[l] : 0.0;
+            mu_z[j] = w ? T->mu_z[l] : 0.0;
+        }
+        tr_start_lanes(nq, c, t1, N, mu2, mu_z, C0);
+        for (int j = 0; j < nq; ++j) {
+            const int l = i0 + j;
+            if (!T->wants_start[l]) continue;
+            T->wants_start[l] = 0;
+            double C = C0[j];
+            if (!(C > T->lo[l] && C < T->hi[l])) C = 0.5 * (T->lo[l] + T->hi[l]);
+            T->C[l] = C;
+            T->it[l] = 1;
+            tr_request(T, l, TR_ITER, C);
         }
     }
 }
 
-int hs_tail_rotor_end(const hs_params_t *p, const hs_tr_solve_t *s, hs_tail_rotor_out_t *out)
+void hs_tail_rotor_lanes_end(hs_tr_lanes_t *T, hs_tail_rotor_out_t *out)
 {
-    if (s->final) return s->status;   /* out was filled by hs_tail_rotor_begin */
-    if (s->wants_start) {             /* never started: hs_tail_rotor_start not called */
-        zero_out(out);
-        return HS_EINVAL;
+    const int n = T->n;
+    const double a = T->a, sigma = T->sigma, B = T->B, R = T->R, G = T->G, k_cpl = T->k_cpl;
+    const double cc = T->cc, sc = T->sc, CD = T->CD;
+    const double r0 = T->r3[0], r1 = T->r3[1], r2 = T->r3[2];
+    const double tax1 = G * cc, tax2 = -sc;
+    double Tt[HS_TR_LANES], Q_[HS_TR_LANES], lamTR_[HS_TR_LANES], th_[HS_TR_LANES];
+    int any = 0;
+    for (int l = 0; l < n; ++l) any |= !T->final[l];
+    if (!any) return;
+    /* ---- loads at lam, every lane (those that stop: unused) */
+    for (int l = 0; l < n; ++l) {
+        const double lam = T->lam[l];
+        const double lamTR = lam - T->mu_z[l];                          /* Eq. 77 */
+        const double CT = T->c[l] * (T->N[l] - lam * T->t1[l]);          /* blade element */
+        const double Th = CT * T->A[l];
+        const double theta_eff = T->theta_p[l] - k_cpl * Th;             /* Eq. 74 */
+        const double CQi = lamTR * 0.5 * a * sigma
+                           * (theta_eff * B * B * B / 3.0 - 0.5 * lamTR * B * B);
+        const double CQ0 = sigma * CD / 8.0 * (1.0 + 4.6 * T->mu2[l]); /* Eq. 80 */
+        Q_[l] = (CQi + CQ0) * T->A[l] * R;
+        Tt[l] = Th;
+        lamTR_[l] = lamTR;
+        th_[l] = theta_eff;
     }
-    const double a = s->a, sigma = s->sigma, B = s->B, A = s->A, R = s->R, G = s->G;
-    const double lam = s->lam;
-    const double r[3] = {p->x_TR, p->y_TR, p->z_TR};
-    const double tax[3] = {0.0, G * s->cc, -s->sc};
-
-    /* ---- loads at lam */
-    const double lamTR = lam - s->mu_z;                            /* Eq. 77 */
-    const double CT = s->c * (s->N - lam * s->t1);                 /* blade element */
-    const double T = CT * A;
-    const double theta_eff = s->theta_p - s->k_cpl * T;            /* Eq. 74 */
-    const double CQi = lamTR * 0.5 * a * sigma
-                       * (theta_eff * B * B * B / 3.0 - 0.5 * lamTR * B * B);
-    const double CQ0 = sigma * p->CD_TR / 8.0 * (1.0 + 4.6 * s->mu2); /* Eq. 80 */
-    const double Q = (CQi + CQ0) * A * R;
-
-    out->F_b[0] = 0.0;
-    out->F_b[1] = tax[1] * T;                                      /* Eq. 78: T along t */
-    out->F_b[2] = tax[2] * T;
-    /* r_TR x F_b + Q G t  (Eq. 80: (0, Q, 0) without cant) */
-    out->M_b[0] = r[1] * out->F_b[2] - r[2] * out->F_b[1];
-    out->M_b[1] = r[2] * out->F_b[0] - r[0] * out->F_b[2] + Q * s->cc;
-    out->M_b[2] = r[0] * out->F_b[1] - r[1] * out->F_b[0] - G * s->sc * Q;
-    out->thrust = T;
-    out->torque = Q;
-    out->power = Q * s->Om;
-    out->lambda_dw = lam;
-    out->lambda_TR = lamTR;
-    out->theta_eff = theta_eff;
-    out->iterations = s->it;
-    out->converged = s->conv;
-
-    if (!(isfinite(T) && isfinite(Q))) {
-        zero_out(out);
-        return HS_ENONFINITE;
+    for (int l = 0; l < n; ++l) {
+        if (T->final[l]) continue;   /* out was filled by hs_tail_rotor_lanes_begin */
+        hs_tail_rotor_out_t *o = out + l;
+        if (T->wants_start[l]) {      /* never started: hs_tail_rotor_lanes_starts not called */
+            zero_out(o);
+            T->status[l] = HS_EINVAL;
+            continue;
+        }
+        const double Th = Tt[l], Q = Q_[l];
+        o->F_b[0] = 0.0;
+        o->F_b[1] = tax1 * Th;                                        /* Eq. 78: T along t */
+        o->F_b[2] = tax2 * Th;
+        /* r_TR x F_b + Q G t  (Eq. 80: (0, Q, 0) without cant) */
+        o->M_b[0] = r1 * o->F_b[2] - r2 * o->F_b[1];
+        o->M_b[1] = r2 * o->F_b[0] - r0 * o->F_b[2] + Q * cc;
+        o->M_b[2] = r0 * o->F_b[1] - r1 * o->F_b[0] - G * sc * Q;
+        o->thrust = Th;
+        o->torque = Q;
+        o->power = Q * T->Om[l];
+        o->lambda_dw = T->lam[l];
+        o->lambda_TR = lamTR_[l];
+        o->theta_eff = th_[l];
+        o->iterations = T->it[l];
+        o->converged = T->conv[l];
+        if (!(isfinite(Th) && isfinite(Q))) {
+            zero_out(o);
+            T->status[l] = HS_ENONFINITE;
+            continue;
+        }
+        T->status[l] = T->conv[l] ? HS_OK : HS_ENOCONV;
     }
-    return s->conv ? HS_OK : HS_ENOCONV;
 }
 
 int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b[3],
                      const double omega_b[3], double theta_TR, int max_iter, double tol,
                      hs_tail_rotor_out_t *out)
 {
-    hs_tr_solve_t s;
-    const int st = hs_tail_rotor_begin(p, 0, Omega_MR, V_air_b, omega_b, theta_TR, max_iter,
-                                       tol, &s, out);
-    if (s.final) return st;
-    hs_tr_solve_t *sp = &s;
-    hs_tail_rotor_starts(1, &sp);
+    if (out == NULL) return HS_EINVAL;
+    if (V_air_b == NULL || omega_b == NULL) {
+        zero_out(out);
+        return HS_EINVAL;
+    }
+    /* the lanes' solve with one lane (the batch's path, tail_rotor.h) */
+    hs_tr_lanes_t T;
+    hs_tail_rotor_lanes_begin(p, 0, 1, &Omega_MR, V_air_b, omega_b, 1, &theta_TR, max_iter, tol,
+                              &T, out);
+    if (T.final[0]) return T.status[0];
+    hs_tail_rotor_lanes_starts(&T);
     /* induced inflow of thrust coefficient C: Johnson's empirical model (inflow.h),
      * whose "climb" velocity is the hub's motion along the thrust, -mu_z */
-    while (s.pending != TR_DONE)
-        hs_tail_rotor_advance(&s, hs_inflow_lambda_emp(s.mu_xy, -s.mu_z, s.C_req));
-    return hs_tail_rotor_end(p, &s, out);
+    while (T.pending[0] != TR_DONE)
+        hs_tail_rotor_lanes_advance(&T, 0, hs_inflow_lambda_emp(T.mu_xy[0], -T.mu_z[0], T.C_req[0]));
+    hs_tail_rotor_lanes_end(&T, out);
+    return T.status[0];
 }
 
 int hs_tail_rotor(const hs_params_t *p, double Omega_MR, const double V_air_b[3],

@@ -162,49 +162,58 @@ int hs_tail_rotor_ex(const hs_params_t *p, double Omega_MR, const double V_air_b
                      const double omega_b[3], double theta_TR, int max_iter, double tol,
                      hs_tail_rotor_out_t *out);
 
-/* The same computation in steps, so that a caller can evaluate the starts
- * and the induced inflow of many tail rotors together (the batch's vector
- * path):
- *   st = hs_tail_rotor_begin(p, 0, ..., &s, out); checks and set-up
- *   hs_tail_rotor_starts(1, &sp);                  the start (sp = &s)
- *   while (s.pending)                              one lambda_i a step:
- *       hs_tail_rotor_advance(&s, hs_inflow_lambda_emp(s.mu_xy, -s.mu_z, s.C_req));
- *   st = hs_tail_rotor_end(p, &s, out);            the loads
- * (when s.final is set after begin, out is already the result and st its
- * status; end then returns that status and leaves out alone; a solve that
- * wanted its start and never got it ends in HS_EINVAL).  This is
- * hs_tail_rotor_ex: the same arithmetic, the same bits.
- * hs_tail_rotor_starts: the starts of those of s[0..n) that want one
- * (s[i]->wants_start), HS_TR_START_LANES at a time: momentum theory at the
- * rotor's own flow, 2 lambda V = c (N - lambda t1), V = |(mu, lambda - mu_z)|,
- * by Newton steps from the exact hover root (the start where a step fails),
- * the same bits whatever n. */
+/* The same computation for many tail rotors at once, in steps, so that a
+ * caller can evaluate their starts and induced inflow together (the
+ * batch's vector path), the solves' state in structure-of-arrays form, one
+ * lane a rotor (hs_tail_rotor_ex is this with one lane: the same
+ * arithmetic, the same bits):
+ *   hs_tail_rotor_lanes_begin(p, 0, n, ...);   checks and set-up of lanes [0, n)
+ *   hs_tail_rotor_lanes_starts(&T);             the starts
+ *   while some T.pending[l]:                    one lambda_i a step and lane:
+ *       hs_tail_rotor_lanes_advance(&T, l, hs_inflow_lambda_emp(T.mu_xy[l], -T.mu_z[l], T.C_req[l]));
+ *   hs_tail_rotor_lanes_end(&T, out);           the loads
+ * Lane l's inputs: Omega_MR[l], theta_TR[l], V_air_b[l + i ld] and
+ * omega_b[l + i ld] (component i); its result out[l] and status T.status[l]
+ * after end (where T.final[l] is set after begin, out[l] is already the
+ * result and T.status[l] its status; a lane that wanted its start and never
+ * got it ends in HS_EINVAL).  p_checked: the caller has checked the
+ * parameters (hs_tail_rotor_params_check; a caller that evaluates many tail
+ * rotors of one model checks them once).  The starts: momentum theory at the
+ * rotor's own flow, 2 lambda V = c (N - lambda t1), V = |(mu, lambda -
+ * mu_z)|, by Newton steps from the exact hover root (the start where a step
+ * fails), HS_TR_START_LANES lanes at a time, the same bits whatever n. */
+#define HS_TR_LANES 32
 #define HS_TR_START_LANES 16
-typedef struct hs_tr_solve {
-    int wants_start;   /* 1 after begin until hs_tail_rotor_start */
-    int pending;       /* nonzero while the solve waits for lambda_i at C_req */
-    double C_req;      /* thrust coefficient of the requested evaluation */
-    double mu_xy, mu_z;   /* its arguments: hs_inflow_lambda_emp(mu_xy, -mu_z, C_req) */
-    int final;         /* 1: out already holds the result (error, stopped rotor) */
-    int status;
-    /* residual constants and iteration state (tail_rotor.c) */
-    double c, t1, N, tolC;
-    double C, lo, hi, r_lo, r_hi, C_prev, r_prev, r, lam;
-    int side, it, conv, max_iter;
-    /* for the loads */
-    double a, sigma, B, R, A, k_cpl, theta_p, mu2, cc, sc, G, Om;
-} hs_tr_solve_t;
+typedef struct hs_tr_lanes {
+    int n;                /* lanes in use, <= HS_TR_LANES */
+    int max_iter;
+    /* the parameters' constants, every lane's (tail_rotor.c) */
+    double a, sigma, B, R, k_cpl, cc, sc, G, CD, r3[3];
+    /* lane l's state */
+    int status[HS_TR_LANES];
+    int final[HS_TR_LANES];        /* 1: out[l] already holds the result (error, stopped rotor) */
+    int wants_start[HS_TR_LANES];  /* 1 after begin until hs_tail_rotor_lanes_starts */
+    int pending[HS_TR_LANES];      /* nonzero while the solve waits for lambda_i at C_req[l] */
+    int side[HS_TR_LANES], it[HS_TR_LANES], conv[HS_TR_LANES];
+    double C_req[HS_TR_LANES];     /* thrust coefficient of the requested evaluation */
+    double mu_xy[HS_TR_LANES], mu_z[HS_TR_LANES];   /* its arguments: lambda_i(mu_xy, -mu_z, C_req) */
+    double c[HS_TR_LANES], t1[HS_TR_LANES], N[HS_TR_LANES], tolC[HS_TR_LANES];
+    double C[HS_TR_LANES], lo[HS_TR_LANES], hi[HS_TR_LANES], r_lo[HS_TR_LANES],
+        r_hi[HS_TR_LANES], C_prev[HS_TR_LANES], r_prev[HS_TR_LANES], r[HS_TR_LANES],
+        lam[HS_TR_LANES];
+    double A[HS_TR_LANES], theta_p[HS_TR_LANES], mu2[HS_TR_LANES], Om[HS_TR_LANES];
+} hs_tr_lanes_t;
 
 /* hs_tail_rotor's checks of the parameters it reads: HS_OK, HS_EPARAM (or
- * HS_EINVAL for NULL); begin makes them unless p_checked (a caller that
- * evaluates many tail rotors of one model checks its parameters once). */
+ * HS_EINVAL for NULL). */
 int hs_tail_rotor_params_check(const hs_params_t *p);
-int hs_tail_rotor_begin(const hs_params_t *p, int p_checked, double Omega_MR,
-                        const double V_air_b[3], const double omega_b[3], double theta_TR,
-                        int max_iter, double tol, hs_tr_solve_t *s, hs_tail_rotor_out_t *out);
-void hs_tail_rotor_starts(int n, hs_tr_solve_t *const *s);
-void hs_tail_rotor_advance(hs_tr_solve_t *s, double lambda_i);
-int hs_tail_rotor_end(const hs_params_t *p, const hs_tr_solve_t *s, hs_tail_rotor_out_t *out);
+void hs_tail_rotor_lanes_begin(const hs_params_t *p, int p_checked, int n, const double *Omega_MR,
+                               const double *V_air_b, const double *omega_b, size_t ld,
+                               const double *theta_TR, int max_iter, double tol,
+                               hs_tr_lanes_t *T, hs_tail_rotor_out_t *out);
+void hs_tail_rotor_lanes_starts(hs_tr_lanes_t *T);
+void hs_tail_rotor_lanes_advance(hs_tr_lanes_t *T, int l, double lambda_i);
+void hs_tail_rotor_lanes_end(hs_tr_lanes_t *T, hs_tail_rotor_out_t *out);
 
 #ifdef __cplusplus
 }

@@ -65,34 +65,40 @@ void t_batch(const hs_params_t *p, long n, const double *Om, const double *V,
         q[14] = r.theta_eff; q[15] = r.iterations; q[16] = r.converged; q[17] = st;
     }
 }
-/* the same cases through the steps (tail_rotor.h), every start in one
- * hs_tail_rotor_starts call (HS_TR_START_LANES at a time); no_start: the
- * starts left out, each solve ended as it is (HS_EINVAL) */
+/* the same cases through the lanes' steps (tail_rotor.h), HS_TR_LANES cases
+ * a call: begin, the starts of all of them (HS_TR_START_LANES at a time),
+ * each lane's solve, end; no_start: the starts left out, each solve ended as
+ * it is (HS_EINVAL) */
 void t_batch_steps(const hs_params_t *p, long n, const double *Om, const double *V,
                    const double *w, const double *th, int no_start, double *o)
 {
-    hs_tr_solve_t *s = malloc((size_t)n * sizeof *s);
-    hs_tr_solve_t **sp = calloc((size_t)n, sizeof *sp);
-    hs_tail_rotor_out_t *r = malloc((size_t)n * sizeof *r);
-    int *st = malloc((size_t)n * sizeof *st);
+    static hs_tr_lanes_t T;
     const int p_checked = hs_tail_rotor_params_check(p) == HS_OK;   /* as the batch does */
-    for (long i = 0; i < n; ++i) {
-        st[i] = hs_tail_rotor_begin(p, p_checked, Om[i], V + 3 * i, w + 3 * i, th[i],
-                                    HS_TR_MAX_ITER, HS_TR_TOL, &s[i], &r[i]);
-        sp[i] = &s[i];
+    for (long i0 = 0; i0 < n; i0 += HS_TR_LANES) {
+        const int nl = (int)(n - i0 < HS_TR_LANES ? n - i0 : HS_TR_LANES);
+        double Vr[3 * HS_TR_LANES], wr[3 * HS_TR_LANES];   /* component rows, as the batch's */
+        hs_tail_rotor_out_t r[HS_TR_LANES];
+        for (int l = 0; l < nl; ++l)
+            for (int k = 0; k < 3; ++k) {
+                Vr[k * HS_TR_LANES + l] = V[3 * (i0 + l) + k];
+                wr[k * HS_TR_LANES + l] = w[3 * (i0 + l) + k];
+            }
+        hs_tail_rotor_lanes_begin(p, p_checked, nl, Om + i0, Vr, wr, HS_TR_LANES, th + i0,
+                                  HS_TR_MAX_ITER, HS_TR_TOL, &T, r);
+        if (!no_start) hs_tail_rotor_lanes_starts(&T);
+        for (int l = 0; l < nl; ++l)
+            while (T.pending[l])
+                hs_tail_rotor_lanes_advance(&T, l, hs_inflow_lambda_emp(T.mu_xy[l], -T.mu_z[l], T.C_req[l]));
+        hs_tail_rotor_lanes_end(&T, r);
+        for (int l = 0; l < nl; ++l) {
+            double *q = o + NOUT * (i0 + l);
+            for (int k = 0; k < 3; ++k) { q[k] = r[l].F_b[k]; q[3 + k] = r[l].M_b[k]; }
+            q[6] = r[l].thrust; q[7] = r[l].torque; q[8] = r[l].power; q[9] = r[l].lambda_dw;
+            q[10] = r[l].lambda_TR; q[11] = r[l].mu_xy; q[12] = r[l].mu_z; q[13] = r[l].Omega_TR;
+            q[14] = r[l].theta_eff; q[15] = r[l].iterations; q[16] = r[l].converged;
+            q[17] = T.status[l];
+        }
     }
-    if (!no_start) hs_tail_rotor_starts((int)n, sp);
-    for (long i = 0; i < n; ++i) {
-        while (s[i].pending)
-            hs_tail_rotor_advance(&s[i], hs_inflow_lambda_emp(s[i].mu_xy, -s[i].mu_z, s[i].C_req));
-        st[i] = hs_tail_rotor_end(p, &s[i], &r[i]);
-        double *q = o + NOUT * i;
-        for (int k = 0; k < 3; ++k) { q[k] = r[i].F_b[k]; q[3 + k] = r[i].M_b[k]; }
-        q[6] = r[i].thrust; q[7] = r[i].torque; q[8] = r[i].power; q[9] = r[i].lambda_dw;
-        q[10] = r[i].lambda_TR; q[11] = r[i].mu_xy; q[12] = r[i].mu_z; q[13] = r[i].Omega_TR;
-        q[14] = r[i].theta_eff; q[15] = r[i].iterations; q[16] = r[i].converged; q[17] = st[i];
-    }
-    free(s); free(sp); free(r); free(st);
 }
 """
 NOUT = 18
@@ -335,13 +341,14 @@ def test_dense_grid_converges_and_is_finite(lib, gamma):
 
 
 def test_steps_with_the_starts_together_equal_the_single_call_bit_for_bit(lib):
-    """The batch's path (tail_rotor.h): hs_tail_rotor_begin for every case, the
-    momentum-theory starts of all of them in one hs_tail_rotor_starts call (16
-    lanes at a time, their Newton steps together, each lane stopping where the
-    one-case loop stops), then each solve: the same bits as hs_tail_rotor case by
-    case, on the grid's first 4000 cases (hover, reverse and oblique flow, the
-    vortex-ring state), with yaw rates and a stopped rotor mixed in.  A solve
-    whose start was never given ends in HS_EINVAL, not in a silent result."""
+    """The batch's path (tail_rotor.h): hs_tail_rotor_lanes_begin for 32 cases a
+    call, the momentum-theory starts of all of them in one
+    hs_tail_rotor_lanes_starts call (16 lanes at a time, their Newton steps
+    together, each lane stopping where the one-case loop stops), then each
+    lane's solve: the same bits as hs_tail_rotor case by case (one lane), on the
+    grid's first 4000 cases (hover, reverse and oblique flow, the vortex-ring
+    state), with yaw rates and a stopped rotor mixed in.  A solve whose start
+    was never given ends in HS_EINVAL, not in a silent result."""
     P = Params(lib)
     V, th = _grid_cases(P)
     V, th = np.ascontiguousarray(V[:4000]), np.ascontiguousarray(th[:4000])
