@@ -490,8 +490,12 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, monkeypatch, cc, opt):
     GCC 12 fused the rotations' products into FMA instructions in the AVX-512 variant:
     blade_kinematics_lanes.inc), their frame orthonormal; the blade loads lanes likewise;
     the blade elements of the batch's layout (station by station across the blades,
-    hs_be_blades_eval) the same bits as blade by blade.  With clang too (every bit-for-bit check failed before the build passed
-    -ffp-contract=off: clang contracts by default)."""
+    hs_be_blades_eval) the same bits as blade by blade; the state arithmetic
+    (state_lanes.inc: finiteness checks, RK4 stage states and results) the
+    single-vehicle expressions' bits; one block work area serving two models in
+    turns, each model's block derivatives its hs_derivative's.  With clang too
+    (every bit-for-bit check failed before the build passed -ffp-contract=off:
+    clang contracts by default)."""
     import re
     import subprocess
 
@@ -509,7 +513,7 @@ def test_the_vector_kernels_pieces_from_c(tmp_path, monkeypatch, cc, opt):
     proc = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     m = re.search(r"^(\d+) passed, (\d+) failed$", proc.stdout, re.M)
-    assert m is not None and int(m.group(1)) == 32 and int(m.group(2)) == 0, proc.stdout
+    assert m is not None and int(m.group(1)) == 37 and int(m.group(2)) == 0, proc.stdout
 
 
 def test_c_batch_program(c_batch_exe):

@@ -29,9 +29,18 @@
  * - the fuselage lanes (fuselage_lanes.inc), every kernel, against
  *   hs_fuselage_loads bit for bit, and both against the loads from libm's
  *   angles and hs_fuselage_coeffs.
+ * - the state arithmetic (state_lanes.inc), every kernel: the finiteness
+ *   check against hs_all_finite (an inf or NaN at every place, every length
+ *   to 40), the RK4 stage state and result against integrate.c's expressions
+ *   written out, bit for bit;
+ * - one block work area shared by two models of different hub geometry and
+ *   hinge offsets, in turns: each model's block derivatives bit for bit its
+ *   hs_derivative's (the blade lanes' model rows are kept between calls only
+ *   while the model's values are the same).
  * Built and run by tests/test_batch.py; prints the worst errors in ulp of the
  * libm value and "N passed, N failed"; exits non-zero on any failure.
  */
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -753,6 +762,98 @@ int main(void)
         }
         CHECK(rl_runs >= 3 * NA && rl_one, "rotor loads lanes: a block == each vehicle alone bit for bit, every kernel");
         CHECK(rl_formula, "rotor loads lanes == the gravity, hinge and sum expressions written out");
+    }
+    {   /* the state arithmetic (state_lanes.inc) */
+        int fin_same = 1, ar_same = 1, fin_cases = 0;
+        double v[48], k1[48], k2[48], k3[48], k4[48], y[48];
+        for (int kk = 0; kk < 3; ++kk) {
+            if (!hs_kernel_available(kernels[kk])) continue;
+            for (int n = 0; n <= 40; ++n) {
+                for (int i = 0; i < 48; ++i) {
+                    v[i] = 2.0 * uniform() - 1.0;
+                    k1[i] = 1e3 * (2.0 * uniform() - 1.0);
+                    k2[i] = 1e3 * (2.0 * uniform() - 1.0);
+                    k3[i] = 1e3 * (2.0 * uniform() - 1.0);
+                    k4[i] = 1e3 * (2.0 * uniform() - 1.0);
+                }
+                v[n] = v[n + 1] = NAN;   /* beyond n: never read */
+                fin_same &= hs_finite_lanes(kernels[kk], v, n) == 1 && hs_all_finite(v, n) == 1;
+                const double bad[4] = {INFINITY, -INFINITY, NAN, DBL_MAX};
+                for (int pos = 0; pos < n; ++pos)
+                    for (int b = 0; b < 4; ++b) {
+                        const double keep = v[pos];
+                        v[pos] = bad[b];
+                        fin_same &= hs_finite_lanes(kernels[kk], v, n) == hs_all_finite(v, n);
+                        fin_same &= hs_all_finite(v, n) == (b == 3);
+                        v[pos] = keep;
+                        ++fin_cases;
+                    }
+                const double h = 0.5 * 0.00163;
+                hs_stage_lanes(kernels[kk], n, v, h, k1, y);
+                for (int i = 0; i < n; ++i) ar_same &= y[i] == v[i] + h * k1[i];
+                const double dt = 0.00163;
+                hs_rk4_sum_lanes(kernels[kk], n, v, dt / 6.0, k1, k2, k3, k4, y);
+                for (int i = 0; i < n; ++i)
+                    ar_same &= y[i] == v[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        CHECK(fin_cases > 5000 && fin_same, "state lanes: finiteness == hs_all_finite, every place, length and kernel");
+        CHECK(ar_same, "state lanes: RK4 stage states and result == integrate.c's expressions bit for bit, every kernel");
+    }
+    {   /* one block work area, two models in turns */
+        hs_params_t pa, pb;
+        hs_params_trex(&pa);
+        hs_params_trex(&pb);
+        pb.e_F *= 1.5;
+        pb.x_H += 0.01;
+        pb.z_H -= 0.02;
+        hs_model_t *ma = NULL, *mb = NULL;
+        char msg[256];
+        const int ok_a = hs_model_create(&pa, NULL, &ma, msg, sizeof msg) == HS_OK;
+        const int ok_b = hs_model_create(&pb, NULL, &mb, msg, sizeof msg) == HS_OK;
+        CHECK(ok_a && ok_b, "two models for one work area");
+        static _Alignas(64) unsigned char wbuf[1 << 21];
+        hs_block_work_t *bw = (hs_block_work_t *)(void *)wbuf;
+        const int fits = hs_block_work_size() <= sizeof wbuf;
+        CHECK(fits, "block work area fits the test's buffer");
+        int turns_same = 1, turns = 0;
+        if (ok_a && ok_b && fits) {
+            hs_block_work_init(bw);
+            const int nx = ma->d.nx;
+            enum { NV = 5 };
+            double xs[NV][HS_NX_MAX], xd[NV][HS_NX_MAX], ref[HS_NX_MAX];
+            hs_input_t in[NV];
+            const double *xp[NV];
+            const hs_input_t *ip[NV];
+            double *dp[NV];
+            int st[NV];
+            for (int v = 0; v < NV; ++v) {
+                memset(&in[v], 0, sizeof in[v]);
+                for (int i = 0; i < nx; ++i) xs[v][i] = 0.0;
+                xs[v][HS_OMEGA] = pa.Omega_nom * (1.0 + 0.01 * v);
+                xs[v][HS_U] = 2.0 * v;
+                xs[v][HS_PSI_ROTOR] = 0.3 * v;
+                in[v].controls[0] = 0.08;
+                in[v].controls[3] = 0.05;
+                xp[v] = xs[v];
+                ip[v] = &in[v];
+                dp[v] = xd[v];
+            }
+            const hs_model_t *seq[5] = {ma, mb, mb, ma, mb};
+            for (int t = 0; t < 5; ++t) {
+                const hs_model_t *m = seq[t];
+                hs_derivative_block(m, m->be_kernel, bw, NV, xp, ip, dp, 0, st);
+                for (int v = 0; v < NV; ++v) {
+                    const int sr = hs_derivative(m, 0.0, xs[v], &in[v], ref);
+                    turns_same &= st[v] == HS_OK && sr == HS_OK
+                                  && memcmp(ref, xd[v], (size_t)nx * sizeof ref[0]) == 0;
+                }
+                ++turns;
+            }
+        }
+        CHECK(turns == 5 && turns_same, "one work area, two models in turns: each model's block == its hs_derivative bit for bit");
+        hs_model_free(ma);
+        hs_model_free(mb);
     }
     printf("%d passed, %d failed\n", passed, failed);
     return failed != 0;
