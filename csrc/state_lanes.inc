@@ -8,16 +8,11 @@
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
 #define HS_KFN(f) HS_KCAT(f, HS_KSUF)
 
-/* 1 if v[0..n) are all finite (hs_all_finite, model.h, at this width) */
+/* 1 if v[0..n) are all finite: hs_all_finite (model.h), inlined here and
+ * so vectorised at this variant's width */
 static HS_KATTR int HS_KFN(finite_lanes)(const double *restrict v, int n)
 {
-    uint64_t carry = 0;
-    for (int i = 0; i < n; ++i) {
-        uint64_t u;
-        memcpy(&u, v + i, sizeof u);
-        carry |= (u & UINT64_C(0x7FF0000000000000)) + UINT64_C(0x0010000000000000);
-    }
-    return (carry >> 63) == 0;
+    return hs_all_finite(v, n);
 }
 
 /* y = x + h k: an RK4 stage state */
