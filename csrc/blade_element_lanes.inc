@@ -130,6 +130,9 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
     const double *restrict idl_tab = m->af_inv_dlog_re;
     const double re_lo = re_tab[0], re_hi = re_tab[n_re - 1];
     const int32_t jn = n_re > 1 ? 1 : 0;   /* a second Re row */
+    /* the first of the Re rows 1..n_re-2 the row search counts (none: above
+     * every Re, NaN and infinity included) */
+    const double r1 = n_re > 2 ? re_tab[1] : HUGE_VAL;
     const double idalpha = 1.0 / dalpha, re_per_V = p->rho * p->c_bl / p->mu_air;
     const double half_rho_c = 0.5 * p->rho * p->c_bl;
     const double PI_ = 3.14159265358979323846, TWO_PI = 6.28318530717958647693;
@@ -143,10 +146,6 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
     _Alignas(64) double jr[HS_BE_CHUNK];
     _Alignas(64) int32_t ia[HS_BE_CHUNK], ci[HS_BE_CHUNK];
     _Alignas(64) double c00[HS_BE_CHUNK], c01[HS_BE_CHUNK], c10[HS_BE_CHUNK], c11[HS_BE_CHUNK];
-    /* the forces, local until the end of the chunk: stores the compiler can
-     * prove do not touch the tables it gathers from (else it keeps the
-     * loop scalar) */
-    _Alignas(64) double fxs[HS_BE_CHUNK], fzs[HS_BE_CHUNK];
     /* Eqs. 65 and 51, twist; angle of attack, Reynolds number, the alpha index */
     for (int l = 0; l < n; ++l) {
         const double r = rs[l * cs], c_t = cts[l * cs], s_t = sts[l * cs];
@@ -173,24 +172,25 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
         const double re = V * re_per_V;
         res[l] = re;
         lres[l] = hs_lm_log(re > 0.0 ? re : 1.0);
-        jr[l] = 0.0;
-        l0s[l] = lre_tab[0];
-        idls[l] = idl_tab[0];   /* 0 with one Re row */
+        jr[l] = r1 < re ? 1.0 : 0.0;   /* the Re rows' count, below: its first row */
     }
-    /* the Re row j = #{k in 1..n_re-2 : re[k] < Re} (rows ascending), its
-     * log(Re) and 1/(log Re_{j+1} - log Re_j), by selects (j as a double:
-     * selects of the compare's width; an int32 j took a repacked mask a row) */
-    for (int k = 1; k < n_re - 1; ++k) {
-        const double rk = re_tab[k], lk = lre_tab[k], ik = idl_tab[k], kd = (double)k;
-        for (int l = 0; l < n; ++l) {
-            const int above = rk < res[l];
-            jr[l] = above ? kd : jr[l];
-            l0s[l] = above ? lk : l0s[l];
-            idls[l] = above ? ik : idls[l];
-        }
+    /* the Re row j = #{k in 1..n_re-2 : re[k] < Re} (rows ascending: the
+     * last row below Re), counted as a double (adds of the compare's width;
+     * an int32 j took a repacked mask a row), then its log(Re) and
+     * 1/(log Re_{j+1} - log Re_j) loaded.  A count, not a select of k, log
+     * Re_k, 1/dlog Re_k a row: GCC turns `a[l] = c ? x : a[l]` into a masked
+     * store, which AMD's cores (Zen 2, Zen 3) run slowly */
+    for (int k = 2; k < n_re - 1; ++k) {
+        const double rk = re_tab[k];
+        for (int l = 0; l < n; ++l) jr[l] = jr[l] + (rk < res[l] ? 1.0 : 0.0);
     }
     /* the cells: of the alpha interval ia, the Re rows jr and jr + 1 */
-    for (int l = 0; l < n; ++l) ci[l] = offs[l * cs] + (int32_t)jr[l] * ncell + ia[l];
+    for (int l = 0; l < n; ++l) {
+        const int32_t j = (int32_t)jr[l];
+        l0s[l] = lre_tab[j];
+        idls[l] = idl_tab[j];
+        ci[l] = offs[l * cs] + j * ncell + ia[l];
+    }
     HS_KFN(be_cells)(n, cells, ci, c00, c01, c10, c11);
     /* the coefficient (linear in alpha, in log Re), Eqs. 52-55 */
     for (int l = 0; l < n; ++l) {
@@ -213,11 +213,9 @@ HS_BL_INLINE void HS_KFN(be_chunk)(const hs_model_t *m, const int n, const int c
         const int ok = V2 > 0.0;
         const double c_t = cts[l * cs], s_t = sts[l * cs];
         const double g0 = c_t * fs_x + s_t * fs_z, g1 = -s_t * fs_x + c_t * fs_z;
-        fxs[l] = ok ? g0 : 0.0;
-        fzs[l] = ok ? g1 : 0.0;
+        fx[l] = ok ? g0 : 0.0;
+        fz[l] = ok ? g1 : 0.0;
     }
-    memcpy(fx, fxs, (size_t)n * sizeof *fx);
-    memcpy(fz, fzs, (size_t)n * sizeof *fz);
 }
 
 /* hs_be_lanes_eval: one lane a station of a blade, the inputs replicated
@@ -226,10 +224,16 @@ static HS_KATTR void HS_KFN(be_lanes)(const hs_model_t *m, hs_be_lanes_t *L)
 {
     for (int c0 = 0; c0 < L->n; c0 += HS_BE_CHUNK) {
         const int n = L->n - c0 < HS_BE_CHUNK ? L->n - c0 : HS_BE_CHUNK;
+        /* the forces into locals, then L's arrays: stores the compiler can
+         * prove do not touch the tables the chunk reads (else it versions
+         * the loop for aliasing) */
+        _Alignas(64) double fx[HS_BE_CHUNK], fz[HS_BE_CHUNK];
         HS_KFN(be_chunk)(m, n, 1, m->be_r + c0, m->be_xr + c0, m->be_ct + c0, m->be_st + c0,
                          m->be_lift + c0, m->be_off + c0, L->U0x + c0, L->U0z + c0,
                          L->U1x + c0, L->U1z + c0, L->Uzx + c0, L->Uzz + c0, L->ORv + c0,
-                         L->lam0 + c0, L->lam1 + c0, L->fx + c0, L->fz + c0);
+                         L->lam0 + c0, L->lam1 + c0, fx, fz);
+        memcpy(L->fx + c0, fx, (size_t)n * sizeof *fx);
+        memcpy(L->fz + c0, fz, (size_t)n * sizeof *fz);
     }
 }
 
