@@ -19,6 +19,76 @@
 #define HS_KCAT(a, b) HS_KCAT2(a, b)
 #define HS_KFN(f) HS_KCAT(f, HS_KSUF)
 
+/* One step of mt_root's safeguarded Newton iteration on every lane still
+ * iterating (act != 0), from the iterates x, lo, hi, sp, pol, act (in) to
+ * the other set (out): a lane that exits leaves its result in x and stops.
+ * The sets are distinct arrays, so every store is unconditional (GCC turns
+ * a store a[l] = c ? y : a[l] into a masked store, which AMD's cores run
+ * slowly).  The flags act and pol as doubles 0 or 1, the test for lanes
+ * left in a loop of its own: otherwise GCC does not vectorise the loop.
+ * Returns whether a lane is still iterating. */
+static inline HS_KATTR int HS_KFN(vt_newton_pass)(
+    const int n, const double *restrict Vx, const double *restrict Vz,
+    const double *restrict xi, const double *restrict loi, const double *restrict hii,
+    const double *restrict spi, const double *restrict poli, const double *restrict ai,
+    double *restrict xo, double *restrict loo, double *restrict hio, double *restrict spo,
+    double *restrict polo, double *restrict ao)
+{
+    for (int l = 0; l < n; ++l) {
+        const double vx = Vx[l], vz = Vz[l], xl = xi[l];
+        const double u = vz + xl;
+        const double f = xl * xl * (vx * vx + u * u) - 1.0;
+        const int a0 = ai[l] != 0.0;
+        const int exit0 = f == 0.0;                       /* return x */
+        const double lol = f < 0.0 ? xl : loi[l];
+        const double hil = f < 0.0 ? hii[l] : xl;
+        const double df = 2.0 * xl * (vx * vx + 2.0 * xl * xl + 3.0 * vz * xl + vz * vz);
+        const double q = f / (df > 0.0 ? df : 1.0);
+        const double xq = xl - q;
+        /* mt_root's xn = df > 0 ? x - f/df : NAN enters only through
+         * `newton`, and a NAN is never inside the bracket; nor is 1e300
+         * (hi <= max(1, 1 - Vz) < 1e5 on these lanes), which stands in
+         * for it here: GCC vectorises the loop with neither a NAN nor
+         * an infinity in this select */
+        const double xd = (df > 0.0) ? xq : 1e300;
+        const int newton = (xd > lol) & (xd < hil);
+        const int exit1 = poli[l] != 0.0;                  /* return newton ? xn : x */
+        const double r1 = newton ? xq : xl;
+        const double mid = 0.5 * (lol + hil);
+        const double xn = newton ? xq : mid;
+        const double step = fabs(xn - xl);
+        const int exit2 = (step <= 1.0e-15 * xn) | (hil - lol <= 1.0e-15 * hil);
+        /* mt_root's quadratic-convergence exit */
+        const double d2f = 2.0 * (vx * vx + 6.0 * xl * xl + 6.0 * vz * xl + vz * vz);
+        const int exit3 = newton & (spi[l] < 1e300) & (step <= 1.0e-2 * spi[l])
+                          & (fabs(d2f) * step * step <= 2.2e-16 * df * xn);
+        const int polish = newton & (step <= 1.0e-6 * xn) & (step <= 1.0e-2 * spi[l]);
+        /* the first exit that applies, as in mt_root's loop (exits 2 and 3
+         * both return xn) */
+        double res = (exit2 | exit3) ? xn : 1.0;
+        res = exit1 ? r1 : res;
+        res = exit0 ? xl : res;
+        const int done = exit0 | exit1 | exit2 | exit3;
+        const int fin = a0 & done, cont = a0 & !done;
+        /* selects into locals, then stores (a select stored directly becomes
+         * a store in each arm, then masked stores) */
+        const double xr = fin ? res : xl, xs = cont ? xn : xr;
+        const double los = cont ? lol : loi[l], his = cont ? hil : hii[l];
+        const double pn = polish ? 1.0 : 0.0, pols = cont ? pn : poli[l];
+        const double sn = newton ? step : HUGE_VAL, sps = cont ? sn : spi[l];
+        const double as = cont ? 1.0 : 0.0;
+        xo[l] = xs;
+        loo[l] = los;
+        hio[l] = his;
+        polo[l] = pols;
+        spo[l] = sps;
+        ao[l] = as;
+    }
+    int left = 0;
+    for (int l = 0; l < n; ++l) left |= ao[l] != 0.0;
+    return left;
+}
+
 static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double *mu_z,
                                           const double *C, double *vtout)
 {
@@ -28,6 +98,8 @@ static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double 
     _Alignas(64) double x[HS_LANE_VEHICLES], lo[HS_LANE_VEHICLES], hi[HS_LANE_VEHICLES];
     _Alignas(64) double sp[HS_LANE_VEHICLES], v[HS_LANE_VEHICLES];
     _Alignas(64) double act[HS_LANE_VEHICLES], pol[HS_LANE_VEHICLES];
+    _Alignas(64) double x2[HS_LANE_VEHICLES], lo2[HS_LANE_VEHICLES], hi2[HS_LANE_VEHICLES];
+    _Alignas(64) double sp2[HS_LANE_VEHICLES], act2[HS_LANE_VEHICLES], pol2[HS_LANE_VEHICLES];
     _Alignas(64) int64_t fast[HS_LANE_VEHICLES];
     const double VXM = HS_J05_VXM, VZD = HS_J05_VZD;
     if (n > HS_LANE_VEHICLES) n = HS_LANE_VEHICLES;   /* the caller's batches are that size */
@@ -86,60 +158,25 @@ static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double 
             act[l] = fast[l] ? 1.0 : 0.0;
             v[l] = 1.0;
         }
-        /* the safeguarded Newton iterations, every lane to its own exit (the
-         * flags act and pol as doubles 0 or 1, the test for lanes left in a
-         * loop of its own: otherwise GCC does not vectorise the loop) */
-        for (int it = 0; it < 200; ++it) {
-            for (int l = 0; l < n; ++l) {
-                const double vx = Vx[l], vz = Vz[l], xl = x[l];
-                const double u = vz + xl;
-                const double f = xl * xl * (vx * vx + u * u) - 1.0;
-                const int a0 = act[l] != 0.0;
-                const int exit0 = f == 0.0;                       /* return x */
-                const double lol = f < 0.0 ? xl : lo[l];
-                const double hil = f < 0.0 ? hi[l] : xl;
-                const double df = 2.0 * xl * (vx * vx + 2.0 * xl * xl + 3.0 * vz * xl + vz * vz);
-                const double q = f / (df > 0.0 ? df : 1.0);
-                const double xq = xl - q;
-                /* mt_root's xn = df > 0 ? x - f/df : NAN enters only through
-                 * `newton`, and a NAN is never inside the bracket; nor is 1e300
-                 * (hi <= max(1, 1 - Vz) < 1e5 on these lanes), which stands in
-                 * for it here: GCC vectorises the loop with neither a NAN nor
-                 * an infinity in this select */
-                const double xd = (df > 0.0) ? xq : 1e300;
-                const int newton = (xd > lol) & (xd < hil);
-                const int exit1 = pol[l] != 0.0;                  /* return newton ? xn : x */
-                const double r1 = newton ? xq : xl;
-                const double mid = 0.5 * (lol + hil);
-                const double xn = newton ? xq : mid;
-                const double step = fabs(xn - xl);
-                const int exit2 = (step <= 1.0e-15 * xn) | (hil - lol <= 1.0e-15 * hil);
-                /* mt_root's quadratic-convergence exit */
-                const double d2f = 2.0 * (vx * vx + 6.0 * xl * xl + 6.0 * vz * xl + vz * vz);
-                const int exit3 = newton & (sp[l] < 1e300) & (step <= 1.0e-2 * sp[l])
-                                  & (fabs(d2f) * step * step <= 2.2e-16 * df * xn);
-                const int polish = newton & (step <= 1.0e-6 * xn) & (step <= 1.0e-2 * sp[l]);
-                /* the first exit that applies, as in mt_root's loop (exits 2 and 3
-                 * both return xn) */
-                double res = (exit2 | exit3) ? xn : 1.0;
-                res = exit1 ? r1 : res;
-                res = exit0 ? xl : res;
-                const int done = exit0 | exit1 | exit2 | exit3;
-                const int fin = a0 & done, cont = a0 & !done;
-                v[l] = fin ? res : v[l];
-                lo[l] = cont ? lol : lo[l];
-                hi[l] = cont ? hil : hi[l];
-                pol[l] = cont ? (polish ? 1.0 : 0.0) : pol[l];
-                sp[l] = cont ? (newton ? step : HUGE_VAL) : sp[l];
-                x[l] = cont ? xn : xl;
-                act[l] = cont ? 1.0 : 0.0;
+        /* the safeguarded Newton iterations, every lane to its own exit, two
+         * passes a trip, from one set of the iterates' arrays to the other
+         * (vt_newton_pass): a lane's result is left in x */
+        double *xa = x, *loa = lo, *hia = hi, *spa = sp, *pola = pol, *acta = act;
+        double *xb = x2, *lob = lo2, *hib = hi2, *spb = sp2, *polb = pol2, *actb = act2;
+        int left = 1;
+        for (int it = 0; it < 200 && left; it += 2) {
+            left = HS_KFN(vt_newton_pass)(n, Vx, Vz, xa, loa, hia, spa, pola, acta, xb, lob, hib,
+                                          spb, polb, actb);
+            if (!left) {
+                xa = xb;
+                break;
             }
-            int left = 0;
-            for (int l = 0; l < n; ++l) left |= act[l] != 0.0;
-            if (!left) break;
+            left = HS_KFN(vt_newton_pass)(n, Vx, Vz, xb, lob, hib, spb, polb, actb, xa, loa, hia,
+                                          spa, pola, acta);
         }
-        /* lanes still iterating after 200 steps: mt_root returns x */
-        for (int l = 0; l < n; ++l) v[l] = act[l] != 0.0 ? x[l] : v[l];
+        /* a finished lane's result, or (still iterating after 200 steps)
+         * mt_root's x */
+        for (int l = 0; l < n; ++l) v[l] = xa[l];
     }
     for (int l = 0; l < n; ++l)   /* hs_inflow_vt_eff: lh / J floored */
         vtout[l] = lh[l] / v[l] > HS_INFLOW_V_MIN ? lh[l] / v[l] : HS_INFLOW_V_MIN;   /* fmax */
