@@ -394,7 +394,7 @@ MUTATIONS: tuple[Mutation, ...] = (
              "the kernel's Reynolds-number row search stops at the second row", T_BATCH + T_ROTOR),
     Mutation("vec-re-row-first", "csrc/blade_element_lanes.inc",
              "jr[l] = r1 < re ? 1.0 : 0.0;",
-             "jr[l] = 0.0;",
+             "jr[l] = r1 < 0.0 * re ? 1.0 : 0.0;",
              "the kernel's Reynolds-number row count misses the first row", T_BATCH + T_ROTOR),
     Mutation("vec-newton-result", "csrc/inflow_lanes.inc",
              "const double xr = fin ? res : xl, xs = cont ? xn : xr;",
