@@ -397,9 +397,10 @@ MUTATIONS: tuple[Mutation, ...] = (
              "jr[l] = r1 < 0.0 * re ? 1.0 : 0.0;",
              "the kernel's Reynolds-number row count misses the first row", T_BATCH + T_ROTOR),
     Mutation("vec-newton-result", "csrc/inflow_lanes.inc",
-             "const double xr = fin ? res : xl, xs = cont ? xn : xr;",
-             "const double xr = xl, xs = cont ? xn : xr;",
-             "the lanes' V_T,eff keeps a finished lane's last iterate, not its exit's result",
+             "            if (!left) {\n                xa = xb;\n                break;",
+             "            if (!left) {\n                break;",
+             "the lanes' V_T,eff, when its lanes finish on a trip's first pass, returns the "
+             "iterates before that pass",
              T_BATCH),
     Mutation("vec-atan2-reduction", "csrc/lane_math.h",
              "const double r_big = PIO4_HI + (r + PIO4_LO);",
