@@ -156,7 +156,6 @@ static HS_KATTR void HS_KFN(vt_eff_lanes)(int n, const double *mu, const double 
             sp[l] = HUGE_VAL;
             pol[l] = 0.0;
             act[l] = fast[l] ? 1.0 : 0.0;
-            v[l] = 1.0;
         }
         /* the safeguarded Newton iterations, every lane to its own exit, two
          * passes a trip, from one set of the iterates' arrays to the other
