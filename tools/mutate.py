@@ -14,7 +14,9 @@ meson-python ninja patchelf``), and runs the tests that the mutation's file
 needs against it.  A mutation is *killed* when a test fails, *survived* when
 all pass, *stillborn* when it does not build, *untested* when no test of its
 selection ran (all skipped: an optional dependency such as gymnasium is
-missing); the last three make the run fail.
+missing) or the mutated code needs a CPU feature this machine lacks (the
+AVX-512 kernel's own lines, ``cpu=`` below); the last three make the run
+fail.
 
 Usage::
 
@@ -56,6 +58,19 @@ class Mutation:
     replace: str
     what: str
     tests: tuple[str, ...] = field(default_factory=tuple)
+    # a CPU feature (a /proc/cpuinfo flag) the mutated code needs to run at all:
+    # on a CPU without it the mutation is *untested*, not survived
+    cpu: str = ""
+
+
+def cpu_flags() -> set[str]:
+    """The CPU's feature flags from /proc/cpuinfo (empty where there is none)."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return set()
+    m = re.search(r"^flags\s*:\s*(.*)$", text, re.M)
+    return set(m.group(1).split()) if m else set()
 
 
 # Test selections by component (paths relative to the repository root).
@@ -423,7 +438,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation("vec-cells-transpose", "csrc/blade_element_lanes.inc",
              "_mm512_store_pd(c1 + l, _mm512_permutex2var_pd(u1, lo, u3));",
              "_mm512_store_pd(c1 + l, _mm512_permutex2var_pd(u0, hi, u2));",
-             "the AVX-512 kernel's cell transpose gives c[j+1][i] for c[j][i+1]", T_BATCH),
+             "the AVX-512 kernel's cell transpose gives c[j+1][i] for c[j][i+1]", T_BATCH,
+             cpu="avx512f"),
     Mutation("vec-be-drag-table", "csrc/main_rotor.c",
              "m->be_off[l] = j == 0 ? 0 : off_cd;",
              "m->be_off[l] = j == 0 ? 0 : 0 * off_cd;",
@@ -670,9 +686,14 @@ def main(argv=None) -> int:
             return 1
         print(f"baseline passes ({base['t_build']:.0f} s build, {base['t_test']:.0f} s tests)")
     t_all = time.perf_counter()
+    flags = cpu_flags()
     for i, m in enumerate(todo, 1):
         print(f"[{i}/{len(todo)}] {m.id} ...", end=" ", flush=True)
-        r = run_one(m, m.tests, args.timeout, args.keep)
+        if m.cpu and m.cpu not in flags:
+            r = {"status": "untested", "t_build": 0.0, "t_test": 0.0,
+                 "killers": [f"needs a CPU with {m.cpu}: the mutated code does not run on this one"]}
+        else:
+            r = run_one(m, m.tests, args.timeout, args.keep)
         results[m.id] = {"file": m.file, "what": m.what, **r}
         print(f"{r['status']} ({r['t_build'] + r['t_test']:.0f} s)", flush=True)
 
