@@ -63,6 +63,10 @@ class Mutation:
     cpu: str = ""
 
 
+# the /proc/cpuinfo flags the vector kernels test for (csrc/lanes.c, hs_kernel_available)
+KERNEL_CPU_FLAGS = frozenset({"avx2", "avx512f", "avx512dq", "avx512vl"})
+
+
 def cpu_flags() -> set[str]:
     """The CPU's feature flags from /proc/cpuinfo (empty where there is none)."""
     try:
@@ -568,6 +572,9 @@ def check(mutations, root: Path = ROOT) -> list[str]:
                 problems.append(f"{m.id}: test file {t} does not exist")
         if not m.tests:
             problems.append(f"{m.id}: no tests selected")
+        if m.cpu and m.cpu not in KERNEL_CPU_FLAGS:
+            problems.append(f"{m.id}: cpu={m.cpu!r} is not a flag a kernel needs "
+                            f"({', '.join(sorted(KERNEL_CPU_FLAGS))}): it would never run")
     return problems
 
 
